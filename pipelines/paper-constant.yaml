@@ -1,0 +1,15 @@
+# The paper's constant-population sweep (Methods; Tables S1-S3): 8 x 8 x 8 adhesion values,
+# 3 replicates = 1,536 simulations of N = 200 cells, 5,000,000 steps each.
+name: paper-constant
+seed: 20240601
+sweep:
+  j_bb: [0.00, 0.01, 0.05, 0.09, 0.13, 0.17, 0.21, 0.25]
+  j_oo: [0.00, 0.01, 0.05, 0.09, 0.13, 0.17, 0.21, 0.25]
+  j_bo: [0.00, 0.01, 0.05, 0.09, 0.13, 0.17, 0.21, 0.25]
+  replicates: 3
+simulate:
+  n_cells: 200
+  fractions: [0.6, 0.4]
+  half_width: 20        # the paper's box [-20, 20]^2 (its authors' code used 10: see paper-reference-box.yaml)
+  steps: 5000000
+  snapshot_every: 50000

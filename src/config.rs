@@ -1,0 +1,535 @@
+//! `pipeline.yaml`: parsing, defaults and validation.
+//!
+//! The file declares the pipeline seed, the sweep (value lists whose Cartesian product gives the
+//! simulations) and each stage's parameters; anything left out takes the paper's value. Unknown
+//! keys are errors, and every error names `file:line:column`, the key, the value and the allowed
+//! range. Everything is validated before any work starts.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use serde_saphyr::Spanned;
+
+use crate::model::{ModelError, ModelParams, Proliferation};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("{path}: cannot read the pipeline file: {source}")]
+    Read { path: PathBuf, source: std::io::Error },
+    /// Malformed YAML, an unknown key or a value of the wrong type.
+    #[error("{file}:{line}:{column}: {message}")]
+    Syntax { file: String, line: u64, column: u64, message: String },
+    /// A value of the right type outside its allowed range.
+    #[error("{file}:{location}: `{key}` = {value}: allowed {allowed}")]
+    Invalid { file: String, location: String, key: String, value: String, allowed: String },
+}
+
+/// Where a key sits in the file; "(default)" for keys the file does not set.
+struct SourceMap {
+    file: String,
+    positions: HashMap<String, (u64, u64)>,
+}
+
+impl SourceMap {
+    fn locate(&self, key: &str) -> String {
+        // A derived key (`adhesion[0][1]` from `sweep.j_bo`) may not appear itself: fall back
+        // to the nearest enclosing key that does.
+        let mut probe = key;
+        loop {
+            if let Some((line, column)) = self.positions.get(probe) {
+                return format!("{line}:{column}");
+            }
+            match probe.rfind(['.', '[']) {
+                Some(cut) => probe = &probe[..cut],
+                None => return "(default)".into(),
+            }
+        }
+    }
+
+    fn invalid(&self, key: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> ConfigError {
+        let key = key.into();
+        ConfigError::Invalid { file: self.file.clone(), location: self.locate(&key), key, value: value.to_string(), allowed: allowed.into() }
+    }
+}
+
+/// A YAML document as a tree of positions only: used to point validation errors at the value.
+enum Node {
+    Scalar,
+    Seq(Vec<Spanned<Node>>),
+    Map(Vec<(Spanned<String>, Spanned<Node>)>),
+}
+
+impl<'de> Deserialize<'de> for Node {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Node, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Node;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("any YAML value")
+            }
+            fn visit_bool<E>(self, _: bool) -> Result<Node, E> {
+                Ok(Node::Scalar)
+            }
+            fn visit_i64<E>(self, _: i64) -> Result<Node, E> {
+                Ok(Node::Scalar)
+            }
+            fn visit_u64<E>(self, _: u64) -> Result<Node, E> {
+                Ok(Node::Scalar)
+            }
+            fn visit_f64<E>(self, _: f64) -> Result<Node, E> {
+                Ok(Node::Scalar)
+            }
+            fn visit_str<E>(self, _: &str) -> Result<Node, E> {
+                Ok(Node::Scalar)
+            }
+            fn visit_unit<E>(self) -> Result<Node, E> {
+                Ok(Node::Scalar)
+            }
+            fn visit_none<E>(self) -> Result<Node, E> {
+                Ok(Node::Scalar)
+            }
+            fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> Result<Node, D::Error> {
+                Node::deserialize(d)
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Node, A::Error> {
+                let mut items = Vec::new();
+                while let Some(item) = seq.next_element()? {
+                    items.push(item);
+                }
+                Ok(Node::Seq(items))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
+                let mut entries = Vec::new();
+                while let Some(entry) = map.next_entry()? {
+                    entries.push(entry);
+                }
+                Ok(Node::Map(entries))
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
+}
+
+fn collect_positions(node: &Spanned<Node>, path: &str, out: &mut HashMap<String, (u64, u64)>) {
+    out.insert(path.to_string(), (node.referenced.line(), node.referenced.column()));
+    match &node.value {
+        Node::Scalar => {}
+        Node::Seq(items) => {
+            for (index, item) in items.iter().enumerate() {
+                collect_positions(item, &format!("{path}[{index}]"), out);
+            }
+        }
+        Node::Map(entries) => {
+            for (name, value) in entries {
+                let child = if path.is_empty() { name.value.clone() } else { format!("{path}.{}", name.value) };
+                collect_positions(value, &child, out);
+                // Point at the value where there is one on the key's line, else at the key.
+                if value.referenced.line() != name.referenced.line() {
+                    out.insert(child, (name.referenced.line(), name.referenced.column()));
+                }
+            }
+        }
+    }
+}
+
+/// The sweep: value lists whose Cartesian product, times the replicates, gives the simulations.
+/// An axis left out takes its single value from the `simulate` section.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sweep {
+    /// Blue–blue adhesion values (two cell types only).
+    pub j_bb: Option<Vec<f64>>,
+    /// Orange–orange adhesion values (two cell types only).
+    pub j_oo: Option<Vec<f64>>,
+    /// Blue–orange adhesion values (two cell types only).
+    pub j_bo: Option<Vec<f64>>,
+    /// Full K×K adhesion matrices, for K ≠ 2 (instead of j_bb/j_oo/j_bo).
+    pub adhesion: Option<Vec<Vec<Vec<f64>>>>,
+    /// Independent replicates per condition (different seeds).
+    #[serde(default = "one")]
+    pub replicates: u32,
+    pub n_cells: Option<Vec<usize>>,
+    pub half_width: Option<Vec<f64>>,
+    pub fractions: Option<Vec<Vec<f64>>>,
+    /// Proliferation off/on; "on" uses `simulate.proliferation` (or its defaults when null).
+    pub proliferation: Option<Vec<bool>>,
+}
+
+fn one() -> u32 {
+    1
+}
+
+/// Which frame of each simulation the per-simulation feature stages analyse.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FrameChoice {
+    Final,
+    Step(u64),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPipeline {
+    /// Name of the pipeline (default: the file's stem); keys the "previous run" state used by
+    /// `plan --explain`.
+    name: Option<String>,
+    seed: u64,
+    sweep: Sweep,
+    /// Names of the cell types, in type-index order (default blue, orange, green, …).
+    cell_types: Option<Vec<String>>,
+    #[serde(default)]
+    simulate: ModelParams,
+}
+
+/// A validated pipeline.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pipeline {
+    pub name: String,
+    pub seed: u64,
+    pub sweep: Sweep,
+    pub cell_types: Vec<String>,
+    /// The `simulate` section with defaults filled in (the base of every sweep point).
+    pub simulate: ModelParams,
+    /// One entry per simulation, in sweep order.
+    pub points: Vec<SweepPoint>,
+}
+
+/// The swept coordinates of one simulation (only the axes the sweep declares).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepPoint {
+    /// (axis name, value) pairs, e.g. ("j_bb", 0.25); used for labels and the catalog.
+    pub coordinates: Vec<(String, Coordinate)>,
+    pub replicate: u32,
+    /// The fully resolved model parameters of this simulation.
+    pub model: ModelParams,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Coordinate {
+    Number(f64),
+    Integer(u64),
+    Flag(bool),
+    Numbers(Vec<f64>),
+    Matrix(Vec<Vec<f64>>),
+}
+
+impl fmt::Display for Coordinate {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Coordinate::Number(v) => write!(f, "{v}"),
+            Coordinate::Integer(v) => write!(f, "{v}"),
+            Coordinate::Flag(v) => write!(f, "{v}"),
+            Coordinate::Numbers(v) => write!(f, "{v:?}"),
+            Coordinate::Matrix(v) => write!(f, "{v:?}"),
+        }
+    }
+}
+
+impl SweepPoint {
+    /// A stable human label, e.g. `j_bb=0.25,j_oo=0.01,j_bo=0,rep=1`.
+    pub fn label(&self) -> String {
+        let mut parts: Vec<String> = self.coordinates.iter().map(|(axis, value)| format!("{axis}={value}")).collect();
+        parts.push(format!("rep={}", self.replicate));
+        parts.join(",")
+    }
+}
+
+/// Largest number of simulations one pipeline may declare; a typo such as a 10^4-long list is
+/// caught here rather than after hours of work.
+pub const MAX_SIMULATIONS: usize = 1_000_000;
+
+impl Pipeline {
+    pub fn load(path: &Path) -> Result<Pipeline, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.to_path_buf(), source })?;
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("pipeline").to_string();
+        Pipeline::parse(&text, &path.display().to_string(), &stem)
+    }
+
+    /// Parses and validates `text`; `file` is used in messages, `default_name` names the pipeline
+    /// when the file does not.
+    pub fn parse(text: &str, file: &str, default_name: &str) -> Result<Pipeline, ConfigError> {
+        let syntax = |e: serde_saphyr::Error| {
+            let (line, column) = e.location().map(|l| (l.line(), l.column())).unwrap_or((0, 0));
+            let rendered = e.to_string().replace("<input>", file);
+            let first = rendered.lines().next().unwrap_or_default();
+            // serde-saphyr's first line reads "error: line L column C: message"; keep the message.
+            let message = first.split_once(&format!("line {line} column {column}: ")).map(|(_, m)| m).unwrap_or(first);
+            let snippet: Vec<&str> = rendered.lines().skip(1).collect();
+            ConfigError::Syntax { file: file.into(), line, column, message: format!("{message}\n{}", snippet.join("\n")) }
+        };
+        let raw: RawPipeline = serde_saphyr::from_str(text).map_err(syntax)?;
+        let tree: Spanned<Node> = serde_saphyr::from_str(text).map_err(syntax)?;
+        let mut positions = HashMap::new();
+        collect_positions(&tree, "", &mut positions);
+        let map = SourceMap { file: file.into(), positions };
+        let name = raw.name.clone().unwrap_or_else(|| default_name.to_string());
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)) || name.starts_with('.') {
+            return Err(map.invalid("name", format!("{name:?}"), "a non-empty name of letters, digits, '-', '_' and '.', not starting with '.'"));
+        }
+        let points = expand(&raw, &map)?;
+        let k = raw.simulate.fractions.len().max(1);
+        let cell_types = match &raw.cell_types {
+            Some(names) => {
+                if names.len() != k {
+                    return Err(map.invalid("cell_types", format!("{} names", names.len()), format!("{k} names, one per cell type")));
+                }
+                for (index, type_name) in names.iter().enumerate() {
+                    if !valid_identifier(type_name) || type_name == "all" || names[..index].contains(type_name) {
+                        return Err(map.invalid(format!("cell_types[{index}]"), format!("{type_name:?}"), "distinct names of letters, digits and '_', other than \"all\""));
+                    }
+                }
+                names.clone()
+            }
+            None => default_type_names(k),
+        };
+        Ok(Pipeline { name, seed: raw.seed, sweep: raw.sweep, cell_types, simulate: raw.simulate, points })
+    }
+}
+
+fn valid_identifier(text: &str) -> bool {
+    !text.is_empty() && text.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// blue, orange, green, then type3, type4, …
+pub fn default_type_names(k: usize) -> Vec<String> {
+    (0..k).map(|t| ["blue", "orange", "green"].get(t).map_or_else(|| format!("type{t}"), |s| s.to_string())).collect()
+}
+
+fn check_list<T>(map: &SourceMap, key: &str, list: &Option<Vec<T>>) -> Result<(), ConfigError> {
+    match list {
+        Some(values) if values.is_empty() => Err(map.invalid(key, "[]", "a non-empty list (leave the key out to use the simulate value)")),
+        _ => Ok(()),
+    }
+}
+
+fn check_adhesion_values(map: &SourceMap, key: &str, values: &[f64]) -> Result<(), ConfigError> {
+    for (index, &value) in values.iter().enumerate() {
+        if !value.is_finite() || value < 0.0 {
+            return Err(map.invalid(format!("{key}[{index}]"), value, "a finite adhesion strength >= 0"));
+        }
+    }
+    Ok(())
+}
+
+/// Expands the sweep into simulations, validating each against the model's rules.
+fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigError> {
+    let sweep = &raw.sweep;
+    for (key, list) in [("sweep.j_bb", &sweep.j_bb), ("sweep.j_oo", &sweep.j_oo), ("sweep.j_bo", &sweep.j_bo), ("sweep.half_width", &sweep.half_width)] {
+        check_list(map, key, list)?;
+    }
+    check_list(map, "sweep.adhesion", &sweep.adhesion)?;
+    check_list(map, "sweep.n_cells", &sweep.n_cells)?;
+    check_list(map, "sweep.fractions", &sweep.fractions)?;
+    check_list(map, "sweep.proliferation", &sweep.proliferation)?;
+    if sweep.replicates == 0 || sweep.replicates > 10_000 {
+        return Err(map.invalid("sweep.replicates", sweep.replicates, "1 ..= 10000"));
+    }
+    let pairwise = [&sweep.j_bb, &sweep.j_oo, &sweep.j_bo];
+    let uses_pairs = pairwise.iter().any(|l| l.is_some());
+    if uses_pairs && sweep.adhesion.is_some() {
+        return Err(map.invalid("sweep.adhesion", "a list of matrices", "either sweep.adhesion or sweep.j_bb/j_oo/j_bo, not both"));
+    }
+    if (uses_pairs || sweep.adhesion.is_some()) && raw_has_simulate_key(map, "simulate.adhesion") {
+        return Err(map.invalid("simulate.adhesion", "a matrix", "unset: the sweep sets the adhesion"));
+    }
+    for (key, list) in [("sweep.j_bb", &sweep.j_bb), ("sweep.j_oo", &sweep.j_oo), ("sweep.j_bo", &sweep.j_bo)] {
+        if let Some(values) = list {
+            check_adhesion_values(map, key, values)?;
+        }
+    }
+    for (axis, swept) in [
+        ("n_cells", sweep.n_cells.is_some()),
+        ("half_width", sweep.half_width.is_some()),
+        ("fractions", sweep.fractions.is_some()),
+    ] {
+        if swept && raw_has_simulate_key(map, &format!("simulate.{axis}")) {
+            return Err(map.invalid(format!("simulate.{axis}"), "a value", format!("unset: sweep.{axis} sets it")));
+        }
+    }
+
+    // Axes in a fixed nesting order: outermost first, replicates innermost.
+    let base = &raw.simulate;
+    let proliferation_axis: Vec<Option<bool>> = sweep.proliferation.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
+    let n_axis: Vec<Option<usize>> = sweep.n_cells.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
+    let width_axis: Vec<Option<f64>> = sweep.half_width.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
+    let fraction_axis: Vec<Option<(usize, Vec<f64>)>> =
+        sweep.fractions.clone().map_or(vec![None], |v| v.into_iter().enumerate().map(Some).collect());
+    let adhesion_axis: Vec<(Vec<(String, Coordinate)>, Option<Vec<Vec<f64>>>, String)> = adhesion_axis(sweep);
+
+    let total = proliferation_axis.len() * n_axis.len() * width_axis.len() * fraction_axis.len() * adhesion_axis.len() * sweep.replicates as usize;
+    if total > MAX_SIMULATIONS {
+        return Err(map.invalid("sweep", format!("{total} simulations"), format!("at most {MAX_SIMULATIONS}")));
+    }
+    let mut points = Vec::with_capacity(total);
+    for proliferation in &proliferation_axis {
+        for n_cells in &n_axis {
+            for half_width in &width_axis {
+                for fractions in &fraction_axis {
+                    for (adhesion_coordinates, adhesion, adhesion_key) in &adhesion_axis {
+                        let mut model = base.clone();
+                        let mut coordinates = Vec::new();
+                        if let Some(on) = proliferation {
+                            model.proliferation = if *on { Some(base.proliferation.clone().unwrap_or_else(Proliferation::default)) } else { None };
+                            coordinates.push(("proliferation".to_string(), Coordinate::Flag(*on)));
+                        }
+                        if let Some(n) = n_cells {
+                            model.n_cells = *n;
+                            coordinates.push(("n_cells".into(), Coordinate::Integer(*n as u64)));
+                        }
+                        if let Some(width) = half_width {
+                            model.half_width = *width;
+                            coordinates.push(("half_width".into(), Coordinate::Number(*width)));
+                        }
+                        if let Some((_, list)) = fractions {
+                            model.fractions = list.clone();
+                            coordinates.push(("fractions".into(), Coordinate::Numbers(list.clone())));
+                        }
+                        if let Some(matrix) = adhesion {
+                            if uses_pairs && model.fractions.len() != 2 {
+                                return Err(map.invalid(
+                                    "sweep.j_bb",
+                                    format!("a two-type sweep with {} cell types", model.fractions.len()),
+                                    "exactly 2 cell types for j_bb/j_oo/j_bo (use sweep.adhesion with K×K matrices otherwise)",
+                                ));
+                            }
+                            model.adhesion = matrix.clone();
+                        }
+                        coordinates.extend(adhesion_coordinates.iter().cloned());
+                        model.validate().map_err(|e| model_error(map, e, sweep, fractions.as_ref().map(|f| f.0), adhesion_key))?;
+                        for replicate in 0..sweep.replicates {
+                            points.push(SweepPoint { coordinates: coordinates.clone(), replicate, model: model.clone() });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(points)
+}
+
+/// The adhesion axis: (coordinates, matrix to set, the key a bad matrix is reported at).
+#[allow(clippy::type_complexity)]
+fn adhesion_axis(sweep: &Sweep) -> Vec<(Vec<(String, Coordinate)>, Option<Vec<Vec<f64>>>, String)> {
+    if let Some(matrices) = &sweep.adhesion {
+        return matrices
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (vec![("adhesion".into(), Coordinate::Matrix(m.clone()))], Some(m.clone()), format!("sweep.adhesion[{i}]")))
+            .collect();
+    }
+    if sweep.j_bb.is_none() && sweep.j_oo.is_none() && sweep.j_bo.is_none() {
+        return vec![(vec![], None, "simulate.adhesion".into())];
+    }
+    // An unswept pair takes the paper's default matrix entry.
+    let default = ModelParams::default().adhesion;
+    let values = |list: &Option<Vec<f64>>, fallback: f64| list.clone().unwrap_or_else(|| vec![fallback]);
+    let mut axis = Vec::new();
+    for &j_bo in &values(&sweep.j_bo, default[0][1]) {
+        for &j_bb in &values(&sweep.j_bb, default[0][0]) {
+            for &j_oo in &values(&sweep.j_oo, default[1][1]) {
+                let mut coordinates = Vec::new();
+                for (axis_name, list, value) in [("j_bb", &sweep.j_bb, j_bb), ("j_oo", &sweep.j_oo, j_oo), ("j_bo", &sweep.j_bo, j_bo)] {
+                    if list.is_some() {
+                        coordinates.push((axis_name.to_string(), Coordinate::Number(value)));
+                    }
+                }
+                axis.push((coordinates, Some(vec![vec![j_bb, j_bo], vec![j_bo, j_oo]]), "sweep".into()));
+            }
+        }
+    }
+    axis
+}
+
+fn raw_has_simulate_key(map: &SourceMap, key: &str) -> bool {
+    map.positions.contains_key(key)
+}
+
+/// Points a model validation error at the YAML key that set the value.
+fn model_error(map: &SourceMap, error: ModelError, sweep: &Sweep, fraction_index: Option<usize>, adhesion_key: &str) -> ConfigError {
+    match error {
+        ModelError::Invalid { field, value, allowed } => {
+            let root = field.split(['.', '[']).next().unwrap_or(&field);
+            let key = match root {
+                "n_cells" if sweep.n_cells.is_some() => "sweep.n_cells".to_string(),
+                "half_width" if sweep.half_width.is_some() => "sweep.half_width".to_string(),
+                "fractions" if sweep.fractions.is_some() => {
+                    format!("sweep.fractions[{}]{}", fraction_index.unwrap_or(0), &field["fractions".len()..])
+                }
+                "adhesion" if adhesion_key != "simulate.adhesion" => format!("{adhesion_key}{}", &field["adhesion".len()..]),
+                _ => format!("simulate.{field}"),
+            };
+            map.invalid(key, value, allowed)
+        }
+        other => map.invalid("simulate", "these parameters", other.to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Pipeline, ConfigError> {
+        Pipeline::parse(text, "p.yaml", "p")
+    }
+
+    #[test]
+    fn sweep_expands_in_order_with_defaults() {
+        let pipeline = parse("seed: 7\nsweep:\n  j_bb: [0.0, 0.25]\n  j_oo: [0.01]\n  j_bo: [0.0, 0.05]\n  replicates: 2\n").unwrap();
+        assert_eq!(pipeline.points.len(), 8);
+        assert_eq!(pipeline.points[0].label(), "j_bb=0,j_oo=0.01,j_bo=0,rep=0");
+        assert_eq!(pipeline.points[1].label(), "j_bb=0,j_oo=0.01,j_bo=0,rep=1");
+        assert_eq!(pipeline.points[2].label(), "j_bb=0.25,j_oo=0.01,j_bo=0,rep=0");
+        assert_eq!(pipeline.points[7].model.adhesion, vec![vec![0.25, 0.05], vec![0.05, 0.01]]);
+        assert_eq!(pipeline.points[0].model.dt, 0.02);
+        assert_eq!(pipeline.cell_types, ["blue", "orange"]);
+    }
+
+    #[test]
+    fn unknown_keys_are_located() {
+        let error = parse("seed: 1\nsweep:\n  j_bb: [0.1]\n  jbo: [0.1]\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:4:3: unknown field `jbo`"), "{error}");
+    }
+
+    #[test]
+    fn malformed_yaml_is_located() {
+        let error = parse("seed: 1\nsweep: [j_bb: 0.1\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:"), "{error}");
+    }
+
+    #[test]
+    fn out_of_range_values_name_key_value_and_range() {
+        let error = parse("seed: 1\nsweep:\n  j_bb: [0.1, -0.5]\n").unwrap_err().to_string();
+        assert_eq!(error, "p.yaml:3:15: `sweep.j_bb[1]` = -0.5: allowed a finite adhesion strength >= 0");
+        let error = parse("seed: 1\nsweep: {replicates: 0}\n").unwrap_err().to_string();
+        assert!(error.contains("`sweep.replicates` = 0: allowed 1 ..= 10000"), "{error}");
+        let error = parse("seed: 1\nsweep: {}\nsimulate:\n  dt: -0.1\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:4:7: `simulate.dt` = -0.1: allowed"), "{error}");
+        let error = parse("seed: 1\nsweep:\n  n_cells: [10, 0]\n").unwrap_err().to_string();
+        assert!(error.contains("`sweep.n_cells` = 0"), "{error}");
+        let error = parse("seed: 1\nsweep:\n  fractions: [[0.5, 0.4]]\n").unwrap_err().to_string();
+        assert!(error.contains("`sweep.fractions[0]`") && error.contains("sum"), "{error}");
+        let error = parse("seed: 1\nsweep:\n  j_bb: []\n").unwrap_err().to_string();
+        assert!(error.contains("`sweep.j_bb` = []: allowed a non-empty list"), "{error}");
+        let error = parse("seed: 1\nsweep: {}\nsimulate:\n  dt: .nan\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:4:7: non-finite float"), "{error}");
+    }
+
+    #[test]
+    fn conflicting_axes_are_refused() {
+        let error = parse("seed: 1\nsweep:\n  j_bb: [0.1]\nsimulate:\n  adhesion: [[0, 0], [0, 0]]\n").unwrap_err().to_string();
+        assert!(error.contains("`simulate.adhesion`") && error.contains("the sweep sets"), "{error}");
+        let error = parse("seed: 1\nsweep:\n  j_bb: [0.1]\nsimulate:\n  fractions: [0.5, 0.3, 0.2]\n  adhesion: null\n").unwrap_err().to_string();
+        assert!(error.contains("adhesion"), "{error}");
+    }
+
+    #[test]
+    fn three_types_sweep_full_matrices() {
+        let text = "seed: 1\nsweep:\n  adhesion: [[[0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]]]\nsimulate:\n  fractions: [0.5, 0.3, 0.2]\n";
+        let pipeline = parse(text).unwrap();
+        assert_eq!(pipeline.cell_types, ["blue", "orange", "green"]);
+        let asymmetric = "seed: 1\nsweep:\n  adhesion: [[[0.1, 0.2, 0], [0, 0.1, 0], [0, 0, 0.1]]]\nsimulate:\n  fractions: [0.5, 0.3, 0.2]\n";
+        let error = parse(asymmetric).unwrap_err().to_string();
+        assert!(error.contains("`sweep.adhesion[0][1][0]`") && error.contains("symmetric"), "{error}");
+    }
+}

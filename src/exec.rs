@@ -1,0 +1,292 @@
+//! Running a planned graph: what is missing runs in parallel (one process per task), what is
+//! cached is skipped, and every result is published atomically.
+//!
+//! Concurrency with other runs on the same store is by per-key locks: a worker takes the key's
+//! lock, re-checks the store (another run may have finished the task meanwhile), runs, publishes
+//! and releases. Two runs of one pipeline therefore never compute a task twice at the same time
+//! and never fail on each other's locks.
+
+use std::collections::BinaryHeap;
+use std::cmp::Reverse;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::{Condvar, Mutex};
+use std::time::{Instant, SystemTime, UNIX_EPOCH};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::catalog;
+use crate::pipeline::{Graph, PipelineError, Reason, RunState, Task, TaskState, plan};
+use crate::stage::{TaskInput, TaskSpec};
+use crate::store::{Lookup, RunInfo, Store, StoreError};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ExecError {
+    #[error(transparent)]
+    Pipeline(#[from] PipelineError),
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("{count} task(s) failed; first: {first}")]
+    Failed { count: usize, first: String },
+}
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Tasks run at the same time (each stage process is single-threaded).
+    pub jobs: usize,
+    /// The driver executable: each stage runs as `DRIVER stage NAME --task … --out …`, the same
+    /// code as the standalone stage binary, so a `cargo run` never meets a stale stage binary.
+    pub driver: PathBuf,
+    /// Show a progress bar on stderr (drawn only when stderr is a terminal).
+    pub progress: bool,
+    /// Print one line per finished task.
+    pub verbose: bool,
+    /// Only run tasks of these sweep points (plus nothing downstream that gathers): `--shard`.
+    pub only_points: Option<Vec<usize>>,
+}
+
+/// What a run did.
+#[derive(Clone, Debug, Default)]
+pub struct RunSummary {
+    pub total: usize,
+    pub cached: usize,
+    /// Tasks this run computed, by index.
+    pub ran: Vec<usize>,
+    /// Tasks another concurrent run finished while this one waited for the key.
+    pub done_elsewhere: usize,
+    /// Tasks recomputed because their artifact was corrupt, with the reason.
+    pub recomputed_corrupt: Vec<(usize, String)>,
+    /// Tasks left out by `only_points`.
+    pub skipped: usize,
+    pub wall_seconds: f64,
+}
+
+struct Schedule {
+    ready: BinaryHeap<Reverse<usize>>,
+    waiting_on: Vec<usize>,
+    in_flight: usize,
+    failures: Vec<String>,
+    ran: Vec<usize>,
+    done_elsewhere: usize,
+}
+
+enum Outcome {
+    Ran,
+    DoneElsewhere,
+}
+
+pub fn run(graph: &Graph, store: &Store, options: &RunOptions) -> Result<RunSummary, ExecError> {
+    let started = Instant::now();
+    let states = plan(graph, store)?;
+    let selected: Vec<bool> = match &options.only_points {
+        None => vec![true; graph.tasks.len()],
+        Some(points) => graph.tasks.iter().map(|t| t.point.is_some_and(|p| points.contains(&p))).collect(),
+    };
+    let to_run: Vec<bool> = states.iter().zip(&selected).map(|(s, &sel)| sel && matches!(s, TaskState::Run(_))).collect();
+    let mut summary = RunSummary {
+        total: graph.tasks.len(),
+        cached: states.iter().filter(|s| **s == TaskState::Cached).count(),
+        skipped: selected.iter().zip(&states).filter(|(sel, s)| !**sel && **s != TaskState::Cached).count(),
+        ..RunSummary::default()
+    };
+    for (index, state) in states.iter().enumerate() {
+        if to_run[index]
+            && let TaskState::Run(Reason::Corrupt(why)) = state
+        {
+            eprintln!("recomputing {}: artifact {} is corrupt: {why}", graph.tasks[index].id, graph.tasks[index].key.short(12));
+            summary.recomputed_corrupt.push((index, why.clone()));
+        }
+    }
+
+    let mut dependents = vec![Vec::new(); graph.tasks.len()];
+    let mut waiting_on = vec![0usize; graph.tasks.len()];
+    for (index, task) in graph.tasks.iter().enumerate() {
+        for (_, upstream) in &task.inputs {
+            if to_run[*upstream] {
+                dependents[*upstream].push(index);
+                waiting_on[index] += 1;
+            }
+        }
+    }
+    let ready = (0..graph.tasks.len()).filter(|&i| to_run[i] && waiting_on[i] == 0).map(Reverse).collect();
+    let count = to_run.iter().filter(|&&r| r).count();
+    let bar = progress_bar(count as u64, options.progress);
+    let schedule = Mutex::new(Schedule { ready, waiting_on, in_flight: 0, failures: Vec::new(), ran: Vec::new(), done_elsewhere: 0 });
+    let wake = Condvar::new();
+
+    std::thread::scope(|scope| {
+        for _ in 0..options.jobs.max(1).min(count.max(1)) {
+            scope.spawn(|| worker(graph, store, options, &to_run, &dependents, &schedule, &wake, &bar));
+        }
+    });
+    bar.finish_and_clear();
+
+    let schedule = schedule.into_inner().expect("no worker panics while holding the schedule");
+    save_state(graph, store)?;
+    summary.ran = schedule.ran;
+    summary.ran.sort_unstable();
+    summary.done_elsewhere = schedule.done_elsewhere;
+    summary.wall_seconds = started.elapsed().as_secs_f64();
+    if let Some(first) = schedule.failures.first() {
+        return Err(ExecError::Failed { count: schedule.failures.len(), first: first.clone() });
+    }
+    Ok(summary)
+}
+
+/// Records which key each task had in this run (for explanations next time), and refreshes the
+/// pipeline's catalog view when the catalog exists.
+fn save_state(graph: &Graph, store: &Store) -> Result<(), ExecError> {
+    let mut state = RunState::load(store, &graph.pipeline)?;
+    for task in &graph.tasks {
+        if store.record(&task.key)?.is_some() {
+            state.tasks.insert(task.id.clone(), task.key);
+        }
+    }
+    state.save(store, &graph.pipeline)?;
+    let catalog = graph.catalog();
+    if let Lookup::Valid(_) = store.lookup(&catalog.key)? {
+        let bytes = std::fs::read(store.artifact_path(&catalog.key)).map_err(|source| StoreError::Io { path: store.artifact_path(&catalog.key), source })?;
+        crate::store::write_atomically(&catalog::view_path(store, &graph.pipeline), &bytes, false)?;
+    }
+    Ok(())
+}
+
+fn progress_bar(len: u64, show: bool) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(len), if show { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() });
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} tasks, ETA {eta} {msg}")
+            .expect("the template is valid"),
+    );
+    bar
+}
+
+#[allow(clippy::too_many_arguments)]
+fn worker(
+    graph: &Graph,
+    store: &Store,
+    options: &RunOptions,
+    to_run: &[bool],
+    dependents: &[Vec<usize>],
+    schedule: &Mutex<Schedule>,
+    wake: &Condvar,
+    bar: &ProgressBar,
+) {
+    loop {
+        let index = {
+            let mut s = schedule.lock().expect("schedule lock");
+            loop {
+                if !s.failures.is_empty() {
+                    return;
+                }
+                if let Some(Reverse(index)) = s.ready.pop() {
+                    s.in_flight += 1;
+                    break index;
+                }
+                if s.in_flight == 0 {
+                    return;
+                }
+                s = wake.wait(s).expect("schedule lock");
+            }
+        };
+        let task = &graph.tasks[index];
+        bar.set_message(task.id.clone());
+        let started = Instant::now();
+        let outcome = execute(graph, store, options, task);
+        let mut s = schedule.lock().expect("schedule lock");
+        s.in_flight -= 1;
+        match outcome {
+            Ok(outcome) => {
+                match outcome {
+                    Outcome::Ran => s.ran.push(index),
+                    Outcome::DoneElsewhere => s.done_elsewhere += 1,
+                }
+                if options.verbose {
+                    bar.println(format!("done {} ({:.2} s)", task.id, started.elapsed().as_secs_f64()));
+                }
+                for &next in &dependents[index] {
+                    s.waiting_on[next] -= 1;
+                    if s.waiting_on[next] == 0 && to_run[next] {
+                        s.ready.push(Reverse(next));
+                    }
+                }
+                bar.inc(1);
+            }
+            Err(message) => s.failures.push(format!("{}: {message}", task.id)),
+        }
+        wake.notify_all();
+    }
+}
+
+fn execute(graph: &Graph, store: &Store, options: &RunOptions, task: &Task) -> Result<Outcome, String> {
+    let _lock = store.lock(&task.key).map_err(|e| e.to_string())?;
+    if let Lookup::Valid(_) = store.lookup(&task.key).map_err(|e| e.to_string())? {
+        return Ok(Outcome::DoneElsewhere);
+    }
+    store.remove_leftovers(&task.key).map_err(|e| e.to_string())?;
+    let started = Instant::now();
+    let temporary = store.temporary_path(&task.key).map_err(|e| e.to_string())?;
+    let result = if task.stage.runs_as_process() {
+        run_process(graph, store, &options.driver, task, &temporary)
+    } else {
+        catalog::write(graph, store, task, &temporary).map_err(|e| e.to_string())
+    };
+    if let Err(message) = result {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(message);
+    }
+    let run = RunInfo {
+        wall_seconds: started.elapsed().as_secs_f64(),
+        finished_unix_seconds: SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0),
+    };
+    store.publish(&task.preimage, &temporary, &run).map_err(|e| e.to_string())?;
+    Ok(Outcome::Ran)
+}
+
+/// Runs a stage as its own process on a task file; the child dies with the driver (PR_SET_PDEATHSIG), so a
+/// killed run leaves no orphan writing into the store.
+fn run_process(graph: &Graph, store: &Store, driver: &Path, task: &Task, out: &Path) -> Result<(), String> {
+    let spec = TaskSpec {
+        key: task.key,
+        preimage: task.preimage.clone(),
+        inputs: task
+            .inputs
+            .iter()
+            .map(|(role, upstream)| {
+                let key = graph.tasks[*upstream].key;
+                TaskInput { role: role.clone(), key, path: store.artifact_path(&key) }
+            })
+            .collect(),
+    };
+    let spec_path = out.with_extension("task.json");
+    std::fs::write(&spec_path, serde_json::to_vec_pretty(&spec).expect("task specs serialise"))
+        .map_err(|e| format!("{}: {e}", spec_path.display()))?;
+    let binary = driver;
+    let mut command = Command::new(driver);
+    command.arg("stage").arg(task.stage.name()).arg("--task").arg(&spec_path).arg("--out").arg(out).stdin(Stdio::null()).stdout(Stdio::null()).stderr(Stdio::piped());
+    // SAFETY: prctl is async-signal-safe and touches no memory of the parent.
+    unsafe {
+        std::os::unix::process::CommandExt::pre_exec(&mut command, || {
+            if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let result = command.spawn().map_err(|e| format!("cannot start {}: {e}", binary.display())).and_then(|mut child| {
+        let mut stderr = String::new();
+        if let Some(mut pipe) = child.stderr.take() {
+            let _ = pipe.read_to_string(&mut stderr);
+        }
+        let status = child.wait().map_err(|e| format!("{}: {e}", binary.display()))?;
+        if status.success() {
+            Ok(())
+        } else {
+            let tail: Vec<&str> = stderr.lines().rev().take(20).collect::<Vec<_>>().into_iter().rev().collect();
+            Err(format!("{} exited with {status}:\n{}", binary.display(), tail.join("\n")))
+        }
+    });
+    let _ = std::fs::remove_file(&spec_path);
+    result
+}

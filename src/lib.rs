@@ -1,0 +1,15 @@
+//! celltopo: simulations of mixed cell populations, their persistent homology, and an
+//! unsupervised classification of their spatial patterns.
+
+pub mod archive;
+pub mod canonical;
+pub mod catalog;
+pub mod cli;
+pub mod config;
+pub mod exec;
+pub mod gc;
+pub mod model;
+pub mod pipeline;
+pub mod stage;
+pub mod store;
+pub mod table;

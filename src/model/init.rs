@@ -1,0 +1,126 @@
+//! Initial condition: exact type counts and rejection-sampled positions.
+
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+
+use super::error::ModelError;
+use super::neighbours::CellGrid;
+use super::periodic::PeriodicBox;
+
+/// Tries per cell before rejection sampling gives up with [`ModelError::Placement`].
+pub const PLACEMENT_ATTEMPTS_PER_CELL: u64 = 1_000_000;
+
+/// Exact number of cells of each type: ⌊f_k·N⌋ each, then the remaining cells go one by one to
+/// the types with the largest remainders f_k·N − ⌊f_k·N⌋, ties to the lower type index
+/// (Hamilton's largest-remainder rule). The counts always sum to N; 60 %/40 % of 200 gives 120/80.
+pub fn type_counts(fractions: &[f64], n_cells: usize) -> Vec<usize> {
+    let quotas: Vec<f64> = fractions.iter().map(|f| f * n_cells as f64).collect();
+    let mut counts: Vec<usize> = quotas.iter().map(|q| q.floor() as usize).collect();
+    let assigned: usize = counts.iter().sum();
+    let mut order: Vec<usize> = (0..fractions.len()).collect();
+    // Stable sort: equal remainders keep the lower type first.
+    order.sort_by(|&a, &b| (quotas[b] - quotas[b].floor()).total_cmp(&(quotas[a] - quotas[a].floor())));
+    // A sum of floors can only fall short of N (by less than K), never exceed it; the fractions sum
+    // to 1 within 1e-9, and the saturating_sub guards against a floor that rounded up.
+    for &t in order.iter().cycle().take(n_cells.saturating_sub(assigned)) {
+        counts[t] += 1;
+    }
+    counts
+}
+
+/// Cell types in creation order: the exact counts of [`type_counts`], shuffled (Fisher–Yates) so
+/// that the type of a cell does not depend on its place in the sequential rejection sampling.
+pub fn assign_types(rng: &mut ChaCha8Rng, fractions: &[f64], n_cells: usize) -> Vec<u8> {
+    let mut types = Vec::with_capacity(n_cells);
+    for (t, &count) in type_counts(fractions, n_cells).iter().enumerate() {
+        types.extend(std::iter::repeat_n(t as u8, count));
+    }
+    for i in (1..types.len()).rev() {
+        let j = rng.random_range(0..=i);
+        types.swap(i, j);
+    }
+    types
+}
+
+/// Sequential rejection sampling: each cell is drawn uniformly in [-L + margin, L - margin)² until
+/// its minimum-image distance to every cell placed before it is at least `min_separation`.
+pub fn place_cells(
+    rng: &mut ChaCha8Rng,
+    periodic: &PeriodicBox,
+    n_cells: usize,
+    min_separation: f64,
+    edge_margin: f64,
+) -> Result<(Vec<f64>, Vec<f64>), ModelError> {
+    let low = -periodic.half_width() + edge_margin;
+    let high = periodic.half_width() - edge_margin;
+    let mut grid = CellGrid::new(periodic, min_separation);
+    let (mut x, mut y) = (Vec::with_capacity(n_cells), Vec::with_capacity(n_cells));
+    let sep_sq = min_separation * min_separation;
+    for placed in 0..n_cells {
+        let mut attempts = 0;
+        loop {
+            if attempts == PLACEMENT_ATTEMPTS_PER_CELL {
+                return Err(ModelError::Placement {
+                    n_cells,
+                    half_width: periodic.half_width(),
+                    edge_margin,
+                    min_separation,
+                    placed,
+                    attempts,
+                });
+            }
+            attempts += 1;
+            let cx = rng.random_range(low..high);
+            let cy = rng.random_range(low..high);
+            let mut free = true;
+            grid.for_each_near(cx, cy, |j| free &= periodic.distance_squared(cx, cy, x[j], y[j]) >= sep_sq);
+            if free {
+                grid.insert(placed, cx, cy);
+                x.push(cx);
+                y.push(cy);
+                break;
+            }
+        }
+    }
+    Ok((x, y))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn type_counts_by_largest_remainder() {
+        assert_eq!(type_counts(&[0.6, 0.4], 200), vec![120, 80]);
+        // 1/3 each of 100: 33.33 each, the one leftover cell goes to type 0 (tie → lower index).
+        assert_eq!(type_counts(&[1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0], 100), vec![34, 33, 33]);
+        // 0.5/0.3/0.2 of 7: quotas 3.5, 2.1, 1.4 → floors 3, 2, 1, leftover to type 0.
+        assert_eq!(type_counts(&[0.5, 0.3, 0.2], 7), vec![4, 2, 1]);
+        assert_eq!(type_counts(&[0.9, 0.1], 1), vec![1, 0]);
+        assert_eq!(type_counts(&[1.0], 5), vec![5]);
+    }
+
+    #[test]
+    fn placement_respects_separation_box_and_margin() {
+        let periodic = PeriodicBox::new(10.0);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let (x, y) = place_cells(&mut rng, &periodic, 200, 1.0, 1.6).unwrap();
+        for i in 0..x.len() {
+            assert!(x[i] >= -8.4 && x[i] < 8.4 && y[i] >= -8.4 && y[i] < 8.4);
+            for j in 0..i {
+                assert!(periodic.distance_squared(x[i], y[i], x[j], y[j]) >= 1.0);
+            }
+        }
+    }
+
+    #[test]
+    fn impossible_placement_reports_the_request() {
+        let periodic = PeriodicBox::new(2.0);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        // A 4×4 box holds at most 16 cells 1.0 apart (square lattice); 40 cannot fit.
+        let err = place_cells(&mut rng, &periodic, 40, 1.0, 0.0).unwrap_err();
+        let text = err.to_string();
+        assert!(text.contains("40 cells") && text.contains("[-2, 2)"), "{text}");
+    }
+}

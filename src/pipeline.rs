@@ -1,0 +1,264 @@
+//! The task graph of a pipeline, and planning: what is cached, what must run, and why.
+//!
+//! Keys are Merkle-style: a task's key hashes its stage, version, resolved parameters and the
+//! keys of its inputs (themselves content keys all the way down to the pipeline file). Every
+//! key is therefore known before anything runs, so planning is O(number of tasks), needs no
+//! artifact to be read, and the same paths can be handed to Snakemake or a SLURM array.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde_json::{Value, json};
+
+use crate::canonical::Key;
+use crate::config::{Pipeline, SweepPoint};
+use crate::stage::StageKind;
+use crate::stage::simulate::{SimulateParams, derive_seed};
+use crate::store::{InputRef, Lookup, Preimage, Store, StoreError};
+
+/// One unit of work.
+#[derive(Clone, Debug)]
+pub struct Task {
+    /// Logical identity, stable across parameter changes, e.g. `simulate[j_bb=0.25,…,rep=0]`;
+    /// used to explain what changed since the previous run.
+    pub id: String,
+    pub stage: StageKind,
+    pub params: Value,
+    /// (role, index of the upstream task) pairs.
+    pub inputs: Vec<(String, usize)>,
+    pub preimage: Preimage,
+    pub key: Key,
+    /// The sweep point a per-simulation task belongs to.
+    pub point: Option<usize>,
+}
+
+/// All tasks of a pipeline in topological order (inputs before their consumers).
+#[derive(Clone, Debug)]
+pub struct Graph {
+    pub pipeline: Pipeline,
+    pub tasks: Vec<Task>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum PipelineError {
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("cannot compute a key: {0}")]
+    Key(#[from] crate::canonical::CanonicalError),
+    #[error("{path}: {message}")]
+    State { path: PathBuf, message: String },
+}
+
+impl Graph {
+    pub fn build(pipeline: &Pipeline) -> Result<Graph, PipelineError> {
+        let mut graph = Graph { pipeline: pipeline.clone(), tasks: Vec::new() };
+        let mut simulations = Vec::with_capacity(pipeline.points.len());
+        for (index, point) in pipeline.points.iter().enumerate() {
+            let params = SimulateParams { seed: derive_seed(pipeline.seed, &point.model, point.replicate), model: point.model.clone() };
+            let params = serde_json::to_value(&params).expect("parameters serialise");
+            simulations.push(graph.push(format!("simulate[{}]", point.label()), StageKind::Simulate, params, vec![], Some(index))?);
+        }
+        let catalog_params = json!({
+            "pipeline": pipeline.name,
+            "cell_types": pipeline.cell_types,
+            "points": pipeline.points.iter().map(point_json).collect::<Vec<_>>(),
+        });
+        let catalog_inputs = simulations.iter().map(|&s| ("positions".to_string(), s)).collect();
+        graph.push("catalog".into(), StageKind::Catalog, catalog_params, catalog_inputs, None)?;
+        Ok(graph)
+    }
+
+    fn push(&mut self, id: String, stage: StageKind, params: Value, inputs: Vec<(String, usize)>, point: Option<usize>) -> Result<usize, PipelineError> {
+        let preimage = Preimage {
+            stage: stage.name().into(),
+            version: stage.version(),
+            params: params.clone(),
+            inputs: inputs.iter().map(|(role, index)| InputRef { role: role.clone(), key: self.tasks[*index].key }).collect(),
+        };
+        let key = preimage.key()?;
+        self.tasks.push(Task { id, stage, params, inputs, preimage, key, point });
+        Ok(self.tasks.len() - 1)
+    }
+
+    pub fn keys(&self) -> impl Iterator<Item = Key> + '_ {
+        self.tasks.iter().map(|t| t.key)
+    }
+
+    /// The catalog task (the last one).
+    pub fn catalog(&self) -> &Task {
+        self.tasks.last().expect("a graph always ends with its catalog")
+    }
+}
+
+/// A sweep point's coordinates as JSON, for the catalog.
+fn point_json(point: &SweepPoint) -> Value {
+    let mut map = serde_json::Map::new();
+    for (axis, value) in &point.coordinates {
+        let value = match value {
+            crate::config::Coordinate::Number(v) => json!(v),
+            crate::config::Coordinate::Integer(v) => json!(v),
+            crate::config::Coordinate::Flag(v) => json!(v),
+            crate::config::Coordinate::Numbers(v) => json!(v),
+            crate::config::Coordinate::Matrix(v) => json!(v),
+        };
+        map.insert(axis.clone(), value);
+    }
+    map.insert("replicate".into(), json!(point.replicate));
+    Value::Object(map)
+}
+
+/// Why a task must run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reason {
+    /// No run of this task is known on this store.
+    New,
+    /// Same key as recorded, but the artifact is unusable.
+    Corrupt(String),
+    /// The previous run of this task had another key; what differs, field by field.
+    Changed(Vec<String>),
+    /// The previous run's key is known but its record is gone (e.g. removed by `gc`).
+    Missing,
+}
+
+impl std::fmt::Display for Reason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Reason::New => f.write_str("new"),
+            Reason::Corrupt(why) => write!(f, "artifact corrupt: {why}"),
+            Reason::Changed(diffs) => f.write_str(&diffs.join("; ")),
+            Reason::Missing => f.write_str("artifact missing from the store"),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum TaskState {
+    Cached,
+    Run(Reason),
+}
+
+/// The previous successful run of a pipeline on a store: task id → key. Written at the end of
+/// every run; only used to explain reruns, never to decide them (keys decide).
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+pub struct RunState {
+    pub tasks: BTreeMap<String, Key>,
+}
+
+pub fn pipeline_dir(store: &Store, pipeline: &Pipeline) -> PathBuf {
+    store.root().join("pipelines").join(&pipeline.name)
+}
+
+fn state_path(store: &Store, pipeline: &Pipeline) -> PathBuf {
+    pipeline_dir(store, pipeline).join("state.json")
+}
+
+impl RunState {
+    pub fn load(store: &Store, pipeline: &Pipeline) -> Result<RunState, PipelineError> {
+        Self::load_path(&state_path(store, pipeline))
+    }
+
+    pub fn load_path(path: &Path) -> Result<RunState, PipelineError> {
+        match std::fs::read(path) {
+            Ok(bytes) => serde_json::from_slice(&bytes).map_err(|e| PipelineError::State { path: path.into(), message: e.to_string() }),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(RunState::default()),
+            Err(e) => Err(PipelineError::State { path: path.into(), message: e.to_string() }),
+        }
+    }
+
+    pub fn save(&self, store: &Store, pipeline: &Pipeline) -> Result<(), PipelineError> {
+        let mut text = serde_json::to_vec_pretty(self).expect("run state serialises");
+        text.push(b'\n');
+        crate::store::write_atomically(&state_path(store, pipeline), &text, true)?;
+        Ok(())
+    }
+}
+
+/// Checks every task against the store (in parallel: it is stat calls and small reads).
+pub fn plan(graph: &Graph, store: &Store) -> Result<Vec<TaskState>, PipelineError> {
+    let previous = RunState::load(store, &graph.pipeline)?;
+    let lookups: Vec<Lookup> = graph.tasks.par_iter().map(|task| store.lookup(&task.key)).collect::<Result<_, _>>()?;
+    let by_key: HashMap<Key, usize> = graph.tasks.iter().enumerate().map(|(i, t)| (t.key, i)).collect();
+    let mut states = Vec::with_capacity(graph.tasks.len());
+    for (task, lookup) in graph.tasks.iter().zip(lookups) {
+        let state = match lookup {
+            Lookup::Valid(_) => TaskState::Cached,
+            Lookup::Corrupt { reason } => TaskState::Run(Reason::Corrupt(reason)),
+            Lookup::Missing => TaskState::Run(explain(graph, store, &previous, task, &by_key)?),
+        };
+        states.push(state);
+    }
+    Ok(states)
+}
+
+fn explain(graph: &Graph, store: &Store, previous: &RunState, task: &Task, by_key: &HashMap<Key, usize>) -> Result<Reason, PipelineError> {
+    let Some(old_key) = previous.tasks.get(&task.id) else { return Ok(Reason::New) };
+    if *old_key == task.key {
+        return Ok(Reason::Missing);
+    }
+    let Some(old) = store.record(old_key)? else {
+        return Ok(Reason::Changed(vec![format!("key changed from {} (no longer recorded)", old_key.short(12))]));
+    };
+    let mut diffs = Vec::new();
+    if old.preimage.version != task.preimage.version {
+        diffs.push(format!("stage version bumped from {} to {}", old.preimage.version, task.preimage.version));
+    }
+    diff_values("", &old.preimage.params, &task.preimage.params, &mut diffs);
+    // Inputs are compared as multisets per role: a gathering stage has many inputs per role.
+    let mut old_inputs: HashMap<(&str, Key), usize> = HashMap::new();
+    for input in &old.preimage.inputs {
+        *old_inputs.entry((input.role.as_str(), input.key)).or_default() += 1;
+    }
+    let mut changed_roles: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
+    for input in &task.preimage.inputs {
+        match old_inputs.get_mut(&(input.role.as_str(), input.key)) {
+            Some(count) if *count > 0 => *count -= 1,
+            _ => {
+                let upstream = by_key.get(&input.key).map(|&i| graph.tasks[i].id.as_str()).unwrap_or("?");
+                changed_roles.entry(input.role.as_str()).or_default().push(upstream);
+            }
+        }
+    }
+    for (role, upstream) in changed_roles {
+        if upstream.len() == 1 {
+            diffs.push(format!("input {role} changed ({} reruns)", upstream[0]));
+        } else {
+            diffs.push(format!("{} {role} inputs changed", upstream.len()));
+        }
+    }
+    if diffs.is_empty() {
+        diffs.push("inputs changed".into());
+    }
+    Ok(Reason::Changed(diffs))
+}
+
+/// Lists the differences between two parameter trees as `path: old -> new`.
+fn diff_values(path: &str, old: &Value, new: &Value, out: &mut Vec<String>) {
+    const MAX_DIFFS: usize = 8;
+    if out.len() >= MAX_DIFFS || old == new {
+        return;
+    }
+    match (old, new) {
+        (Value::Object(a), Value::Object(b)) => {
+            let mut names: Vec<&String> = a.keys().chain(b.keys()).collect();
+            names.sort();
+            names.dedup();
+            for name in names {
+                let child = if path.is_empty() { name.clone() } else { format!("{path}.{name}") };
+                diff_values(&child, a.get(name).unwrap_or(&Value::Null), b.get(name).unwrap_or(&Value::Null), out);
+            }
+        }
+        (Value::Array(a), Value::Array(b)) if a.len() == b.len() => {
+            for (index, (x, y)) in a.iter().zip(b).enumerate() {
+                diff_values(&format!("{path}[{index}]"), x, y, out);
+            }
+        }
+        _ => {
+            let show = |v: &Value| {
+                let text = v.to_string();
+                if text.chars().count() > 60 { format!("{}…", text.chars().take(57).collect::<String>()) } else { text }
+            };
+            out.push(format!("parameter {path} changed from {} to {}", show(old), show(new)));
+        }
+    }
+}

@@ -1,0 +1,151 @@
+//! Stages: the units of work, and the protocol between the driver and a stage binary.
+//!
+//! The driver resolves every parameter and computes every key in-process, then runs each stage
+//! binary as its own process with explicit paths: `STAGE --task TASK.json --out TMP.parquet`.
+//! The task file carries the key, its preimage and the input artifacts' paths; the stage writes
+//! its table (with the preimage in the footer) to `TMP.parquet` and exits 0. The driver then
+//! publishes it. The same binaries also run standalone with flags (see each `--help`), which is
+//! how Snakemake or a SLURM array can call them without the driver.
+
+pub mod simulate;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::canonical::{Key, canonical_json};
+use crate::store::{InputRef, Preimage};
+use crate::table;
+
+#[derive(Debug, thiserror::Error)]
+pub enum StageError {
+    #[error("{path}: cannot read the task file: {message}")]
+    Task { path: PathBuf, message: String },
+    #[error("task is for stage `{found}` version {found_version}, this binary is `{expected}` version {expected_version}")]
+    WrongStage { found: String, found_version: u32, expected: String, expected_version: u32 },
+    #[error("parameters of stage `{stage}`: {message}")]
+    Params { stage: String, message: String },
+    #[error("task needs an input with role `{role}`")]
+    MissingInput { role: String },
+    #[error(transparent)]
+    Table(#[from] table::TableError),
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+    #[error("{0}")]
+    Arrow(#[from] arrow_schema::ArrowError),
+}
+
+/// Every stage the driver knows, with the algorithm version that is part of its keys. Bump a
+/// version whenever a stage's output for the same inputs and parameters changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum StageKind {
+    Simulate,
+    /// The sweep's table of contents; computed in-process by the driver.
+    Catalog,
+}
+
+impl StageKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            StageKind::Simulate => "simulate",
+            StageKind::Catalog => "catalog",
+        }
+    }
+
+    pub fn version(self) -> u32 {
+        match self {
+            StageKind::Simulate => simulate::VERSION,
+            StageKind::Catalog => 1,
+        }
+    }
+
+    /// Whether the stage runs as its own process (`celltopo stage NAME`); the catalog is
+    /// computed by the driver itself.
+    pub fn runs_as_process(self) -> bool {
+        !matches!(self, StageKind::Catalog)
+    }
+
+    pub fn from_name(name: &str) -> Option<StageKind> {
+        [StageKind::Simulate, StageKind::Catalog].into_iter().find(|s| s.name() == name)
+    }
+}
+
+/// Runs the task file at `task_path` for `stage`, writing its artifact to `out`: the entry point
+/// of `celltopo stage NAME` (which the driver spawns) and of each stage binary's `--task` mode.
+pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(), StageError> {
+    let task = TaskSpec::read(task_path)?;
+    match stage {
+        StageKind::Simulate => simulate::run_task(&task, out),
+        StageKind::Catalog => Err(StageError::Params { stage: stage.name().into(), message: "the catalog is computed by the driver".into() }),
+    }
+}
+
+/// One input of a task: its role, its key and where its artifact is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskInput {
+    pub role: String,
+    pub key: Key,
+    pub path: PathBuf,
+}
+
+/// What the driver hands a stage binary.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    pub key: Key,
+    pub preimage: Preimage,
+    pub inputs: Vec<TaskInput>,
+}
+
+impl TaskSpec {
+    pub fn read(path: &Path) -> Result<TaskSpec, StageError> {
+        let text = std::fs::read_to_string(path).map_err(|e| StageError::Task { path: path.into(), message: e.to_string() })?;
+        serde_json::from_str(&text).map_err(|e| StageError::Task { path: path.into(), message: e.to_string() })
+    }
+
+    /// Checks that the task is for `stage` at this binary's version, and decodes its parameters.
+    pub fn params<T: serde::de::DeserializeOwned>(&self, stage: StageKind) -> Result<T, StageError> {
+        if self.preimage.stage != stage.name() || self.preimage.version != stage.version() {
+            return Err(StageError::WrongStage {
+                found: self.preimage.stage.clone(),
+                found_version: self.preimage.version,
+                expected: stage.name().into(),
+                expected_version: stage.version(),
+            });
+        }
+        serde_json::from_value(self.preimage.params.clone())
+            .map_err(|e| StageError::Params { stage: stage.name().into(), message: e.to_string() })
+    }
+
+    pub fn input(&self, role: &str) -> Result<&TaskInput, StageError> {
+        self.inputs.iter().find(|i| i.role == role).ok_or_else(|| StageError::MissingInput { role: role.into() })
+    }
+
+    /// The footer metadata of this task's artifact.
+    pub fn footer(&self) -> BTreeMap<String, String> {
+        footer(&self.preimage, Some(self.key))
+    }
+}
+
+/// Footer key-value metadata: stage, version, canonical parameters, input keys and (when run by
+/// the driver) the artifact's own key, so that a file explains itself in Polars or pyarrow.
+pub fn footer(preimage: &Preimage, key: Option<Key>) -> BTreeMap<String, String> {
+    let mut meta = BTreeMap::new();
+    meta.insert(table::META_STAGE.into(), preimage.stage.clone());
+    meta.insert(table::META_VERSION.into(), preimage.version.to_string());
+    meta.insert(table::META_PARAMS.into(), canonical_json(&preimage.params).unwrap_or_else(|_| "null".into()));
+    let inputs = serde_json::to_value(&preimage.inputs).expect("input refs serialise");
+    meta.insert(table::META_INPUTS.into(), canonical_json(&inputs).expect("input refs are canonical"));
+    if let Some(key) = key {
+        meta.insert(table::META_KEY.into(), key.hex());
+    }
+    meta
+}
+
+/// The preimage of a standalone run: the same as the driver's except that inputs are keyed by
+/// the blake3 of their bytes (there is no store to know them by).
+pub fn standalone_preimage(stage: StageKind, params: serde_json::Value, inputs: Vec<InputRef>) -> Preimage {
+    Preimage { stage: stage.name().into(), version: stage.version(), params, inputs }
+}

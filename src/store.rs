@@ -1,0 +1,525 @@
+//! The content-addressed artifact store.
+//!
+//! Layout under the store root (default `data/`):
+//! ```text
+//! objects/ab/<key>.parquet   the artifact (deterministic bytes)
+//! objects/ab/<key>.json      its record: the key's preimage and the blake3 + size of the bytes
+//! objects/ab/<key>.run.json  how this host produced it (wall time, when); not part of identity
+//! objects/ab/<key>.stat      stat fingerprint cache, so unchanged files are not re-hashed
+//! objects/ab/<key>.lock      per-key lock file (no global lock)
+//! ```
+//! Publishing is atomic: the artifact is written to a temporary file in its final directory,
+//! fsynced, renamed into place, and the record is written the same way *last*. A record therefore
+//! never exists without its complete artifact, and a crash at any instant leaves either no
+//! artifact (an unrecorded file is ignored and overwritten) or a complete one.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Read, Write};
+use std::os::unix::fs::MetadataExt;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::canonical::Key;
+
+/// The record format tag; bump when the record's meaning changes.
+pub const RECORD_FORMAT: &str = "celltopo-record/1";
+
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: io::Error },
+    #[error("{path}: malformed record: {message}")]
+    BadRecord { path: PathBuf, message: String },
+    #[error("artifact {key} is not in the store")]
+    Missing { key: Key },
+    #[error("artifact {key} is corrupt: {reason}")]
+    Corrupt { key: Key, reason: String },
+}
+
+fn io_err(path: &Path) -> impl FnOnce(io::Error) -> StoreError + '_ {
+    move |source| StoreError::Io { path: path.to_path_buf(), source }
+}
+
+/// One input of an artifact, as it appears in the key's preimage.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct InputRef {
+    /// The role of the input for the stage ("positions", "diagrams", …).
+    pub role: String,
+    /// The input's key: an artifact key, or the blake3 of an external file's bytes.
+    pub key: Key,
+}
+
+/// What an artifact's key is the hash of. Serialised canonically to derive the key.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Preimage {
+    pub stage: String,
+    pub version: u32,
+    pub params: Value,
+    pub inputs: Vec<InputRef>,
+}
+
+impl Preimage {
+    pub fn to_value(&self) -> Value {
+        serde_json::to_value(self).expect("a preimage always converts to JSON")
+    }
+
+    pub fn key(&self) -> Result<Key, crate::canonical::CanonicalError> {
+        Key::of_value(&self.to_value())
+    }
+}
+
+/// The bytes an artifact must have.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Digest {
+    pub blake3: Key,
+    pub bytes: u64,
+}
+
+/// The deterministic sidecar of an artifact.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Record {
+    pub format: String,
+    pub key: Key,
+    pub preimage: Preimage,
+    pub artifact: Digest,
+}
+
+/// How one host produced an artifact; kept apart from the record so records stay deterministic.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunInfo {
+    pub wall_seconds: f64,
+    pub finished_unix_seconds: u64,
+}
+
+/// The result of checking one key against the store.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Lookup {
+    /// Complete and verified (by hash, or by an unchanged stat fingerprint of a verified file).
+    Valid(Box<Record>),
+    /// Never built here.
+    Missing,
+    /// Recorded, but the file is missing, truncated or its bytes differ from the record.
+    Corrupt { reason: String },
+}
+
+/// What `stat` says of a file; if it has not changed since the file was hashed, it is not
+/// hashed again (the same trade-off as git's index: ctime cannot be set by user space).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+struct Fingerprint {
+    bytes: u64,
+    mtime_ns: i128,
+    ctime_ns: i128,
+    inode: u64,
+    device: u64,
+}
+
+impl Fingerprint {
+    fn of(meta: &fs::Metadata) -> Fingerprint {
+        Fingerprint {
+            bytes: meta.len(),
+            mtime_ns: meta.mtime() as i128 * 1_000_000_000 + meta.mtime_nsec() as i128,
+            ctime_ns: meta.ctime() as i128 * 1_000_000_000 + meta.ctime_nsec() as i128,
+            inode: meta.ino(),
+            device: meta.dev(),
+        }
+    }
+}
+
+/// An exclusive lock on one key, released on drop (and by the OS if the process dies).
+#[must_use]
+pub struct KeyLock {
+    _file: File,
+}
+
+#[derive(Clone, Debug)]
+pub struct Store {
+    root: PathBuf,
+}
+
+impl Store {
+    /// Opens (creating if needed) a store rooted at `root`.
+    pub fn open(root: impl Into<PathBuf>) -> Result<Store, StoreError> {
+        let root = root.into();
+        let objects = root.join("objects");
+        fs::create_dir_all(&objects).map_err(io_err(&objects))?;
+        Ok(Store { root })
+    }
+
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    fn shard(&self, key: &Key) -> PathBuf {
+        self.root.join("objects").join(key.short(2))
+    }
+
+    /// Where the artifact of `key` lives (whether or not it exists).
+    pub fn artifact_path(&self, key: &Key) -> PathBuf {
+        self.shard(key).join(format!("{key}.parquet"))
+    }
+
+    /// The artifact's path relative to the store root, as stored in catalogs.
+    pub fn relative_artifact_path(&self, key: &Key) -> String {
+        format!("objects/{}/{key}.parquet", key.short(2))
+    }
+
+    pub fn record_path(&self, key: &Key) -> PathBuf {
+        self.shard(key).join(format!("{key}.json"))
+    }
+
+    fn run_info_path(&self, key: &Key) -> PathBuf {
+        self.shard(key).join(format!("{key}.run.json"))
+    }
+
+    fn fingerprint_path(&self, key: &Key) -> PathBuf {
+        self.shard(key).join(format!("{key}.stat"))
+    }
+
+    /// A fresh temporary path in the artifact's final directory (same filesystem, so the
+    /// publishing rename is atomic). Its name starts with `.tmp-` so `gc` can clear leftovers.
+    pub fn temporary_path(&self, key: &Key) -> Result<PathBuf, StoreError> {
+        let shard = self.shard(key);
+        fs::create_dir_all(&shard).map_err(io_err(&shard))?;
+        let file = tempfile::Builder::new()
+            .prefix(&format!(".tmp-{key}-"))
+            .suffix(".parquet")
+            .tempfile_in(&shard)
+            .map_err(io_err(&shard))?;
+        let (_, path) = file.keep().map_err(|e| StoreError::Io { path: shard.clone(), source: e.error })?;
+        Ok(path)
+    }
+
+    /// Takes the key's lock, waiting while another process or thread holds it.
+    pub fn lock(&self, key: &Key) -> Result<KeyLock, StoreError> {
+        let file = self.lock_file(key)?;
+        file.lock().map_err(io_err(&self.shard(key)))?;
+        Ok(KeyLock { _file: file })
+    }
+
+    /// Removes temporary files of `key` left by killed runs. The caller holds the key's lock, so
+    /// no live process is writing them.
+    pub fn remove_leftovers(&self, key: &Key) -> Result<(), StoreError> {
+        let prefix = format!(".tmp-{key}-");
+        let shard = self.shard(key);
+        let entries = match fs::read_dir(&shard) {
+            Ok(entries) => entries,
+            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(()),
+            Err(e) => return Err(io_err(&shard)(e)),
+        };
+        for entry in entries.filter_map(Result::ok) {
+            if entry.file_name().to_str().is_some_and(|name| name.starts_with(&prefix)) {
+                let _ = fs::remove_file(entry.path());
+            }
+        }
+        Ok(())
+    }
+
+    /// Takes the key's lock if nobody holds it.
+    pub fn try_lock(&self, key: &Key) -> Result<Option<KeyLock>, StoreError> {
+        let file = self.lock_file(key)?;
+        match file.try_lock() {
+            Ok(()) => Ok(Some(KeyLock { _file: file })),
+            Err(std::fs::TryLockError::WouldBlock) => Ok(None),
+            Err(std::fs::TryLockError::Error(e)) => Err(io_err(&self.shard(key))(e)),
+        }
+    }
+
+    fn lock_file(&self, key: &Key) -> Result<File, StoreError> {
+        let shard = self.shard(key);
+        fs::create_dir_all(&shard).map_err(io_err(&shard))?;
+        let path = shard.join(format!("{key}.lock"));
+        OpenOptions::new().create(true).truncate(false).write(true).open(&path).map_err(io_err(&path))
+    }
+
+    /// Re-hashes every recorded artifact; returns (key, reason) for each that fails.
+    pub fn verify_all(&self) -> Result<Vec<(Key, String)>, StoreError> {
+        let mut failures = Vec::new();
+        for key in self.recorded_keys()? {
+            match self.record(&key) {
+                Ok(Some(record)) => {
+                    if let Some(reason) = self.verify_bytes(&key, &record)? {
+                        failures.push((key, reason));
+                    }
+                }
+                Ok(None) => {}
+                Err(StoreError::BadRecord { message, .. }) => failures.push((key, format!("record unreadable: {message}"))),
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(failures)
+    }
+
+    /// Reads the record of `key`, if there is one.
+    pub fn record(&self, key: &Key) -> Result<Option<Record>, StoreError> {
+        let path = self.record_path(key);
+        let text = match fs::read_to_string(&path) {
+            Ok(text) => text,
+            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => return Err(io_err(&path)(e)),
+        };
+        let record: Record = serde_json::from_str(&text)
+            .map_err(|e| StoreError::BadRecord { path: path.clone(), message: e.to_string() })?;
+        if record.key != *key || record.format != RECORD_FORMAT {
+            return Err(StoreError::BadRecord { path, message: format!("record is for {} ({})", record.key, record.format) });
+        }
+        Ok(Some(record))
+    }
+
+    /// Checks `key`: cheap when the file's stat fingerprint is unchanged since it was last hashed,
+    /// a full re-hash otherwise. A malformed record counts as corrupt, never as valid.
+    pub fn lookup(&self, key: &Key) -> Result<Lookup, StoreError> {
+        let record = match self.record(key) {
+            Ok(Some(record)) => record,
+            Ok(None) => return Ok(Lookup::Missing),
+            Err(StoreError::BadRecord { message, .. }) => return Ok(Lookup::Corrupt { reason: format!("record unreadable: {message}") }),
+            Err(e) => return Err(e),
+        };
+        let path = self.artifact_path(key);
+        let meta = match fs::metadata(&path) {
+            Ok(meta) => meta,
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                return Ok(Lookup::Corrupt { reason: "artifact file is missing".into() });
+            }
+            Err(e) => return Err(io_err(&path)(e)),
+        };
+        if meta.len() != record.artifact.bytes {
+            return Ok(Lookup::Corrupt {
+                reason: format!("truncated or altered: {} bytes, record says {}", meta.len(), record.artifact.bytes),
+            });
+        }
+        let fingerprint = Fingerprint::of(&meta);
+        if self.cached_fingerprint(key) == Some(fingerprint) {
+            return Ok(Lookup::Valid(Box::new(record)));
+        }
+        match self.verify_bytes(key, &record)? {
+            Some(reason) => Ok(Lookup::Corrupt { reason }),
+            None => Ok(Lookup::Valid(Box::new(record))),
+        }
+    }
+
+    /// Re-hashes the artifact; `Some(reason)` if it does not match its record. On a match the
+    /// stat fingerprint is refreshed so the next lookup is cheap.
+    pub fn verify_bytes(&self, key: &Key, record: &Record) -> Result<Option<String>, StoreError> {
+        let path = self.artifact_path(key);
+        let (digest, meta) = match hash_file(&path) {
+            Ok(found) => found,
+            Err(StoreError::Io { source, .. }) if source.kind() == io::ErrorKind::NotFound => {
+                return Ok(Some("artifact file is missing".into()));
+            }
+            Err(e) => return Err(e),
+        };
+        if digest != record.artifact {
+            return Ok(Some(format!(
+                "bytes differ from the record: blake3 {} ({} bytes), record says {} ({} bytes)",
+                digest.blake3.short(16),
+                digest.bytes,
+                record.artifact.blake3.short(16),
+                record.artifact.bytes
+            )));
+        }
+        self.remember_fingerprint(key, &meta);
+        Ok(None)
+    }
+
+    fn cached_fingerprint(&self, key: &Key) -> Option<Fingerprint> {
+        let text = fs::read(self.fingerprint_path(key)).ok()?;
+        serde_json::from_slice(&text).ok()
+    }
+
+    /// Best effort: the fingerprint is only a cache, so failing to write it costs a re-hash later.
+    fn remember_fingerprint(&self, key: &Key, meta: &fs::Metadata) {
+        let bytes = serde_json::to_vec(&Fingerprint::of(meta)).expect("fingerprints serialise");
+        let _ = write_atomically(&self.fingerprint_path(key), &bytes, false);
+    }
+
+    /// Moves a finished temporary artifact into place and records it. The caller holds the key's
+    /// lock. Returns the record.
+    pub fn publish(&self, preimage: &Preimage, temporary: &Path, run: &RunInfo) -> Result<Record, StoreError> {
+        let key = preimage.key().map_err(|e| StoreError::BadRecord { path: temporary.to_path_buf(), message: e.to_string() })?;
+        let file = File::open(temporary).map_err(io_err(temporary))?;
+        file.sync_all().map_err(io_err(temporary))?;
+        drop(file);
+        let (digest, _) = hash_file(temporary)?;
+        let final_path = self.artifact_path(&key);
+        fs::rename(temporary, &final_path).map_err(io_err(&final_path))?;
+        sync_dir(&self.shard(&key))?;
+        let meta = fs::metadata(&final_path).map_err(io_err(&final_path))?;
+        let record = Record { format: RECORD_FORMAT.into(), key, preimage: preimage.clone(), artifact: digest };
+        let mut text = serde_json::to_vec_pretty(&record).expect("records serialise");
+        text.push(b'\n');
+        write_atomically(&self.record_path(&key), &text, true)?;
+        let mut run_text = serde_json::to_vec_pretty(run).expect("run info serialises");
+        run_text.push(b'\n');
+        write_atomically(&self.run_info_path(&key), &run_text, false)?;
+        self.remember_fingerprint(&key, &meta);
+        Ok(record)
+    }
+
+    /// The run information of an artifact, if recorded.
+    pub fn run_info(&self, key: &Key) -> Option<RunInfo> {
+        serde_json::from_slice(&fs::read(self.run_info_path(key)).ok()?).ok()
+    }
+
+    /// Every key that has a record, in key order.
+    pub fn recorded_keys(&self) -> Result<Vec<Key>, StoreError> {
+        let mut keys = Vec::new();
+        for (_, name) in self.object_files()? {
+            if let Some(stem) = name.strip_suffix(".json").filter(|s| !s.ends_with(".run"))
+                && let Ok(key) = stem.parse::<Key>()
+            {
+                keys.push(key);
+            }
+        }
+        keys.sort();
+        Ok(keys)
+    }
+
+    /// Every file under `objects/`, as (path, file name), in a stable order.
+    pub fn object_files(&self) -> Result<Vec<(PathBuf, String)>, StoreError> {
+        let objects = self.root.join("objects");
+        let mut files = Vec::new();
+        let mut shards: Vec<_> = fs::read_dir(&objects).map_err(io_err(&objects))?.filter_map(Result::ok).collect();
+        shards.sort_by_key(|entry| entry.file_name());
+        for shard in shards {
+            if !shard.path().is_dir() {
+                continue;
+            }
+            let shard_path = shard.path();
+            for entry in fs::read_dir(&shard_path).map_err(io_err(&shard_path))?.filter_map(Result::ok) {
+                if let Some(name) = entry.file_name().to_str() {
+                    files.push((entry.path(), name.to_string()));
+                }
+            }
+        }
+        files.sort();
+        Ok(files)
+    }
+
+    /// Removes an artifact and everything beside it, record first so that a crash part-way
+    /// leaves an unrecorded file (ignored) rather than a record without its artifact.
+    pub fn remove(&self, key: &Key) -> Result<(), StoreError> {
+        let _lock = self.lock(key)?;
+        for path in [
+            self.record_path(key),
+            self.artifact_path(key),
+            self.run_info_path(key),
+            self.fingerprint_path(key),
+        ] {
+            match fs::remove_file(&path) {
+                Ok(()) => {}
+                Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+                Err(e) => return Err(io_err(&path)(e)),
+            }
+        }
+        Ok(())
+    }
+}
+
+/// blake3 and size of a file's bytes, with the metadata read before hashing.
+pub fn hash_file(path: &Path) -> Result<(Digest, fs::Metadata), StoreError> {
+    let mut file = File::open(path).map_err(io_err(path))?;
+    let meta = file.metadata().map_err(io_err(path))?;
+    let mut hasher = blake3::Hasher::new();
+    let mut buffer = vec![0u8; 1 << 16];
+    let mut bytes = 0u64;
+    loop {
+        let read = file.read(&mut buffer).map_err(io_err(path))?;
+        if read == 0 {
+            break;
+        }
+        bytes += read as u64;
+        hasher.update(&buffer[..read]);
+    }
+    Ok((Digest { blake3: Key::from_hash(hasher.finalize()), bytes }, meta))
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
+/// readers see the old content or the new, never a mix. With `durable`, fsyncs file and directory.
+pub fn write_atomically(path: &Path, bytes: &[u8], durable: bool) -> Result<(), StoreError> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    fs::create_dir_all(dir).map_err(io_err(dir))?;
+    let mut file = tempfile::Builder::new().prefix(".tmp-").tempfile_in(dir).map_err(io_err(dir))?;
+    file.write_all(bytes).map_err(io_err(path))?;
+    if durable {
+        file.as_file().sync_all().map_err(io_err(path))?;
+    }
+    file.persist(path).map_err(|e| StoreError::Io { path: path.to_path_buf(), source: e.error })?;
+    if durable {
+        sync_dir(dir)?;
+    }
+    Ok(())
+}
+
+fn sync_dir(dir: &Path) -> Result<(), StoreError> {
+    File::open(dir).and_then(|d| d.sync_all()).map_err(io_err(dir))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn preimage(value: i64) -> Preimage {
+        Preimage { stage: "test".into(), version: 1, params: json!({"value": value}), inputs: vec![] }
+    }
+
+    fn publish(store: &Store, value: i64, bytes: &[u8]) -> Record {
+        let pre = preimage(value);
+        let key = pre.key().unwrap();
+        let tmp = store.temporary_path(&key).unwrap();
+        fs::write(&tmp, bytes).unwrap();
+        store.publish(&pre, &tmp, &RunInfo { wall_seconds: 0.0, finished_unix_seconds: 0 }).unwrap()
+    }
+
+    #[test]
+    fn published_artifacts_are_found_and_verified() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let record = publish(&store, 1, b"hello");
+        assert_eq!(record.artifact, Digest { blake3: Key::of_bytes(b"hello"), bytes: 5 });
+        assert!(matches!(store.lookup(&record.key).unwrap(), Lookup::Valid(_)));
+        assert_eq!(store.lookup(&preimage(2).key().unwrap()).unwrap(), Lookup::Missing);
+        assert_eq!(store.recorded_keys().unwrap(), vec![record.key]);
+        let leftovers: Vec<_> = store.object_files().unwrap().into_iter().filter(|(_, n)| n.starts_with(".tmp-")).collect();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
+    }
+
+    #[test]
+    fn truncation_and_bit_flips_are_detected() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let record = publish(&store, 1, b"hello world");
+        let path = store.artifact_path(&record.key);
+        fs::write(&path, b"hello").unwrap();
+        assert!(matches!(store.lookup(&record.key).unwrap(), Lookup::Corrupt { reason } if reason.contains("truncated")));
+        fs::write(&path, b"hellO world").unwrap();
+        assert!(matches!(store.lookup(&record.key).unwrap(), Lookup::Corrupt { reason } if reason.contains("bytes differ")));
+        fs::remove_file(&path).unwrap();
+        assert!(matches!(store.lookup(&record.key).unwrap(), Lookup::Corrupt { reason } if reason.contains("missing")));
+    }
+
+    #[test]
+    fn an_unrecorded_file_is_not_an_artifact() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let key = preimage(7).key().unwrap();
+        fs::create_dir_all(store.artifact_path(&key).parent().unwrap()).unwrap();
+        fs::write(store.artifact_path(&key), b"half-written").unwrap();
+        assert_eq!(store.lookup(&key).unwrap(), Lookup::Missing);
+    }
+
+    #[test]
+    fn removal_takes_everything() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let record = publish(&store, 3, b"abc");
+        store.remove(&record.key).unwrap();
+        assert_eq!(store.lookup(&record.key).unwrap(), Lookup::Missing);
+        let names: Vec<_> = store.object_files().unwrap().into_iter().map(|(_, n)| n).filter(|n| !n.ends_with(".lock")).collect();
+        assert!(names.is_empty(), "{names:?}");
+    }
+}

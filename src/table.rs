@@ -1,0 +1,291 @@
+//! Parquet I/O shared by every stage: deterministic writing, self-describing footers, typed
+//! column access with errors that name the file and the column.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use arrow_array::{Array, ArrayRef, FixedSizeListArray, Float32Array, Float64Array, RecordBatch};
+use arrow_schema::{ArrowError, DataType, Field};
+use parquet::arrow::ArrowWriter;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::basic::Compression;
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::{EnabledStatistics, WriterProperties};
+
+/// Footer metadata keys; every artifact carries them so a file is self-describing in Polars
+/// (`pl.read_parquet_schema` / pyarrow's `schema.metadata`).
+pub const META_STAGE: &str = "celltopo.stage";
+pub const META_VERSION: &str = "celltopo.version";
+pub const META_PARAMS: &str = "celltopo.params";
+pub const META_INPUTS: &str = "celltopo.inputs";
+pub const META_KEY: &str = "celltopo.key";
+
+#[derive(Debug, thiserror::Error)]
+pub enum TableError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {source}")]
+    Parquet { path: PathBuf, source: parquet::errors::ParquetError },
+    #[error("{path}: {source}")]
+    Arrow { path: PathBuf, source: ArrowError },
+    #[error("{path}: column `{column}` is missing (columns present: {present})")]
+    MissingColumn { path: PathBuf, column: String, present: String },
+    #[error("{path}: column `{column}` has type {found}, expected {expected}")]
+    WrongType { path: PathBuf, column: String, found: String, expected: String },
+    #[error("{path}: column `{column}`, row {row}: {message}")]
+    BadValue { path: PathBuf, column: String, row: usize, message: String },
+}
+
+/// Writer settings fixed once so that identical tables give identical bytes: one codec, no
+/// page-index or bloom-filter variations, a row group size independent of the machine.
+fn writer_properties(metadata: &BTreeMap<String, String>) -> WriterProperties {
+    WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_statistics_enabled(EnabledStatistics::Chunk)
+        .set_max_row_group_row_count(Some(1 << 20))
+        .set_key_value_metadata(Some(
+            metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect(),
+        ))
+        .build()
+}
+
+/// Writes `batch` to `path` (overwriting) with `metadata` in the footer, fsynced.
+pub fn write_parquet(path: &Path, batch: &RecordBatch, metadata: &BTreeMap<String, String>) -> Result<(), TableError> {
+    let io = |source| TableError::Io { path: path.to_path_buf(), source };
+    let file = File::create(path).map_err(io)?;
+    let mut writer = ArrowWriter::try_new(file, batch.schema(), Some(writer_properties(metadata)))
+        .map_err(|source| TableError::Parquet { path: path.to_path_buf(), source })?;
+    writer.write(batch).map_err(|source| TableError::Parquet { path: path.to_path_buf(), source })?;
+    let file = writer.into_inner().map_err(|source| TableError::Parquet { path: path.to_path_buf(), source })?;
+    file.sync_all().map_err(|source| TableError::Io { path: path.to_path_buf(), source })
+}
+
+/// Writes to a temporary file beside `path` and renames it into place, so a standalone stage
+/// run never leaves a partial file where a complete one is expected.
+pub fn write_parquet_atomically(path: &Path, batch: &RecordBatch, metadata: &BTreeMap<String, String>) -> Result<(), TableError> {
+    let io = |source| TableError::Io { path: path.to_path_buf(), source };
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    let temporary = tempfile::Builder::new().prefix(".tmp-").suffix(".parquet").tempfile_in(dir).map_err(io)?;
+    write_parquet(temporary.path(), batch, metadata)?;
+    temporary.persist(path).map_err(|e| TableError::Io { path: path.to_path_buf(), source: e.error })?;
+    Ok(())
+}
+
+/// A whole Parquet file in memory: its rows as one batch, and its footer metadata.
+pub struct Table {
+    pub path: PathBuf,
+    pub batch: RecordBatch,
+    pub metadata: BTreeMap<String, String>,
+}
+
+impl Table {
+    pub fn read(path: &Path) -> Result<Table, TableError> {
+        let file = File::open(path).map_err(|source| TableError::Io { path: path.to_path_buf(), source })?;
+        let parquet = |source| TableError::Parquet { path: path.to_path_buf(), source };
+        let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(parquet)?;
+        let metadata = builder
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()
+            .map(|kvs| kvs.iter().map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default())).collect())
+            .unwrap_or_default();
+        let schema = builder.schema().clone();
+        let reader = builder.build().map_err(parquet)?;
+        let batches: Vec<RecordBatch> = reader
+            .collect::<Result<_, _>>()
+            .map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;
+        let batch = arrow_select_concat(&schema, &batches).map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;
+        Ok(Table { path: path.to_path_buf(), batch, metadata })
+    }
+
+    pub fn num_rows(&self) -> usize {
+        self.batch.num_rows()
+    }
+
+    pub fn has_column(&self, name: &str) -> bool {
+        self.batch.schema().index_of(name).is_ok()
+    }
+
+    pub fn column(&self, name: &str) -> Result<&ArrayRef, TableError> {
+        let schema = self.batch.schema();
+        match schema.index_of(name) {
+            Ok(index) => Ok(self.batch.column(index)),
+            Err(_) => Err(TableError::MissingColumn {
+                path: self.path.clone(),
+                column: name.into(),
+                present: schema.fields().iter().map(|f| f.name().as_str()).collect::<Vec<_>>().join(", "),
+            }),
+        }
+    }
+
+    fn typed<'a, T: 'static>(&'a self, name: &str, expected: &str) -> Result<&'a T, TableError> {
+        let column = self.column(name)?;
+        column.as_any().downcast_ref::<T>().ok_or_else(|| TableError::WrongType {
+            path: self.path.clone(),
+            column: name.into(),
+            found: column.data_type().to_string(),
+            expected: expected.into(),
+        })
+    }
+
+    /// A column of any primitive numeric type, as f64, refusing nulls.
+    pub fn f64_column(&self, name: &str) -> Result<Vec<f64>, TableError> {
+        let column = self.column(name)?;
+        let cast = arrow_cast_f64(column).ok_or_else(|| TableError::WrongType {
+            path: self.path.clone(),
+            column: name.into(),
+            found: column.data_type().to_string(),
+            expected: "a number".into(),
+        })?;
+        self.no_nulls(name, column)?;
+        Ok(cast)
+    }
+
+    /// A column of non-negative integers, as u64, refusing nulls, negatives and fractions.
+    pub fn u64_column(&self, name: &str) -> Result<Vec<u64>, TableError> {
+        let values = self.f64_column(name)?;
+        values
+            .iter()
+            .enumerate()
+            .map(|(row, &v)| {
+                if v >= 0.0 && v.fract() == 0.0 && v < 2f64.powi(53) {
+                    Ok(v as u64)
+                } else {
+                    Err(TableError::BadValue { path: self.path.clone(), column: name.into(), row, message: format!("{v} is not a non-negative integer") })
+                }
+            })
+            .collect()
+    }
+
+    pub fn string_column(&self, name: &str) -> Result<Vec<String>, TableError> {
+        let column = self.column(name)?;
+        self.no_nulls(name, column)?;
+        let strings = arrow_array::cast::AsArray::as_string_opt::<i32>(column.as_ref())
+            .map(|a| a.iter().map(|s| s.unwrap_or_default().to_string()).collect())
+            .or_else(|| {
+                arrow_array::cast::AsArray::as_string_view_opt(column.as_ref())
+                    .map(|a| a.iter().map(|s| s.unwrap_or_default().to_string()).collect())
+            });
+        strings.ok_or_else(|| TableError::WrongType {
+            path: self.path.clone(),
+            column: name.into(),
+            found: column.data_type().to_string(),
+            expected: "Utf8".into(),
+        })
+    }
+
+    /// A `FixedSizeList<f32>` column as (width, flat row-major values).
+    pub fn vector_column(&self, name: &str) -> Result<(usize, Vec<f32>), TableError> {
+        let list: &FixedSizeListArray = self.typed(name, "FixedSizeList<Float32>")?;
+        self.no_nulls(name, list)?;
+        let values = list.values().as_any().downcast_ref::<Float32Array>().ok_or_else(|| TableError::WrongType {
+            path: self.path.clone(),
+            column: name.into(),
+            found: list.data_type().to_string(),
+            expected: "FixedSizeList<Float32>".into(),
+        })?;
+        let width = list.value_length() as usize;
+        let start = list.offset() * width;
+        Ok((width, values.values()[start..start + list.len() * width].to_vec()))
+    }
+
+    fn no_nulls(&self, name: &str, column: &dyn Array) -> Result<(), TableError> {
+        match (0..column.len()).find(|&row| column.is_null(row)) {
+            Some(row) => Err(TableError::BadValue { path: self.path.clone(), column: name.into(), row, message: "null".into() }),
+            None => Ok(()),
+        }
+    }
+}
+
+fn arrow_select_concat(schema: &arrow_schema::SchemaRef, batches: &[RecordBatch]) -> Result<RecordBatch, ArrowError> {
+    if batches.len() == 1 {
+        return Ok(batches[0].clone());
+    }
+    arrow_select::concat::concat_batches(schema, batches)
+}
+
+fn arrow_cast_f64(column: &ArrayRef) -> Option<Vec<f64>> {
+    use arrow_array::cast::AsArray;
+    use arrow_array::types::*;
+    let values = match column.data_type() {
+        DataType::Float64 => column.as_primitive::<Float64Type>().values().to_vec(),
+        DataType::Float32 => column.as_primitive::<Float32Type>().values().iter().map(|&v| v as f64).collect(),
+        DataType::Int64 => column.as_primitive::<Int64Type>().values().iter().map(|&v| v as f64).collect(),
+        DataType::Int32 => column.as_primitive::<Int32Type>().values().iter().map(|&v| v as f64).collect(),
+        DataType::Int16 => column.as_primitive::<Int16Type>().values().iter().map(|&v| v as f64).collect(),
+        DataType::Int8 => column.as_primitive::<Int8Type>().values().iter().map(|&v| v as f64).collect(),
+        DataType::UInt64 => column.as_primitive::<UInt64Type>().values().iter().map(|&v| v as f64).collect(),
+        DataType::UInt32 => column.as_primitive::<UInt32Type>().values().iter().map(|&v| v as f64).collect(),
+        DataType::UInt16 => column.as_primitive::<UInt16Type>().values().iter().map(|&v| v as f64).collect(),
+        DataType::UInt8 => column.as_primitive::<UInt8Type>().values().iter().map(|&v| v as f64).collect(),
+        _ => return None,
+    };
+    Some(values)
+}
+
+/// A `FixedSizeList<f32>` array of `width`-long rows from flat row-major values.
+pub fn vector_array(width: usize, values: Vec<f32>) -> Result<FixedSizeListArray, ArrowError> {
+    let item = Arc::new(Field::new("item", DataType::Float32, false));
+    let width = i32::try_from(width).map_err(|_| ArrowError::InvalidArgumentError(format!("vector width {width} too large")))?;
+    FixedSizeListArray::try_new(item, width, Arc::new(Float32Array::from(values)), None)
+}
+
+/// An f64 column.
+pub fn f64_array(values: Vec<f64>) -> ArrayRef {
+    Arc::new(Float64Array::from(values))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use arrow_array::StringArray;
+    use arrow_schema::Schema;
+
+    fn sample() -> RecordBatch {
+        let vectors = vector_array(3, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]).unwrap();
+        let schema = Schema::new(vec![
+            Field::new("sim", DataType::Utf8, false),
+            Field::new("x", DataType::Float64, false),
+            Field::new("v", vectors.data_type().clone(), false),
+        ]);
+        RecordBatch::try_new(
+            Arc::new(schema),
+            vec![Arc::new(StringArray::from(vec!["a", "b"])), f64_array(vec![0.5, -1.0]), Arc::new(vectors)],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn round_trip_with_metadata_and_identical_bytes() {
+        let dir = tempfile::tempdir().unwrap();
+        let meta = BTreeMap::from([(META_STAGE.to_string(), "test".to_string())]);
+        let (a, b) = (dir.path().join("a.parquet"), dir.path().join("b.parquet"));
+        write_parquet_atomically(&a, &sample(), &meta).unwrap();
+        write_parquet_atomically(&b, &sample(), &meta).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+        let table = Table::read(&a).unwrap();
+        assert_eq!(table.metadata.get(META_STAGE).map(String::as_str), Some("test"));
+        assert_eq!(table.string_column("sim").unwrap(), ["a", "b"]);
+        assert_eq!(table.f64_column("x").unwrap(), [0.5, -1.0]);
+        assert_eq!(table.vector_column("v").unwrap(), (3, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]));
+    }
+
+    #[test]
+    fn errors_name_the_file_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.parquet");
+        write_parquet(&path, &sample(), &BTreeMap::new()).unwrap();
+        let table = Table::read(&path).unwrap();
+        let missing = table.f64_column("y").unwrap_err().to_string();
+        assert!(missing.contains("t.parquet") && missing.contains("`y` is missing") && missing.contains("sim, x, v"), "{missing}");
+        let wrong = table.f64_column("sim").unwrap_err().to_string();
+        assert!(wrong.contains("`sim` has type Utf8"), "{wrong}");
+        let fraction = table.u64_column("x").unwrap_err().to_string();
+        assert!(fraction.contains("row 0") && fraction.contains("0.5"), "{fraction}");
+    }
+}

@@ -1,0 +1,146 @@
+//! `simulate`: one run of the agent-based model, written as a Parquet table of positions.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use clap::Parser;
+
+use celltopo::model::{ModelParams, Proliferation};
+use celltopo::stage::simulate::{SimulateParams, run};
+use celltopo::stage::{StageKind, run_task_file, standalone_preimage};
+use celltopo::table::write_parquet_atomically;
+
+/// Simulate two (or K) cell types in a periodic box: self-propulsion with periodic
+/// repolarisation, Morse-type adhesion set by a symmetric K×K matrix, optional contact-inhibited
+/// proliferation. Writes every snapshot's positions (`sim, frame, step, cell, cell_type, x, y`).
+///
+/// Parameters left out take the paper's values. Flags are named like the keys of the
+/// `simulate:` section of pipeline.yaml; `--params FILE` reads such a section (YAML or JSON),
+/// and flags override it. Example:
+///   simulate --n-cells 200 --half-width 20 --j-bb 0.25 --j-oo 0.01 --j-bo 0 --steps 5000000 --seed 1 --out sim.parquet
+#[derive(Parser)]
+#[command(name = "simulate", version, about, long_about, verbatim_doc_comment)]
+struct Args {
+    /// Output Parquet file (written atomically).
+    #[arg(long)]
+    out: PathBuf,
+    /// A task file from the driver (then no other parameter may be given).
+    #[arg(long, conflicts_with_all = ["params", "seed"])]
+    task: Option<PathBuf>,
+    /// A `simulate:` section as a YAML or JSON file; flags override its values.
+    #[arg(long)]
+    params: Option<PathBuf>,
+    /// Random seed of this simulation.
+    #[arg(long, required_unless_present = "task")]
+    seed: Option<u64>,
+    #[arg(long, visible_alias = "n")]
+    n_cells: Option<usize>,
+    /// Half-width L of the box [-L, L)^2 (paper: 20; the authors' code: 10).
+    #[arg(long)]
+    half_width: Option<f64>,
+    /// Population fractions per type, comma-separated (default 0.6,0.4).
+    #[arg(long, value_delimiter = ',')]
+    fractions: Option<Vec<f64>>,
+    /// Blue–blue adhesion (two types).
+    #[arg(long)]
+    j_bb: Option<f64>,
+    /// Orange–orange adhesion (two types).
+    #[arg(long)]
+    j_oo: Option<f64>,
+    /// Blue–orange adhesion (two types).
+    #[arg(long)]
+    j_bo: Option<f64>,
+    /// Full K×K adhesion matrix, rows separated by ';', entries by ',' (e.g. "0.1,0;0,0.1").
+    #[arg(long, conflicts_with_all = ["j_bb", "j_oo", "j_bo"])]
+    adhesion: Option<String>,
+    #[arg(long)]
+    dt: Option<f64>,
+    #[arg(long)]
+    eta: Option<f64>,
+    #[arg(long)]
+    r_max: Option<f64>,
+    #[arg(long)]
+    attraction_length: Option<f64>,
+    #[arg(long)]
+    repulsion_length: Option<f64>,
+    #[arg(long)]
+    repulsion_ratio: Option<f64>,
+    #[arg(long)]
+    propulsion: Option<f64>,
+    #[arg(long)]
+    repolarisation_interval: Option<u64>,
+    #[arg(long)]
+    initial_timer_max: Option<u64>,
+    #[arg(long)]
+    min_separation: Option<f64>,
+    #[arg(long)]
+    edge_margin: Option<f64>,
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Steps between snapshots (0 = final frame only).
+    #[arg(long)]
+    snapshot_every: Option<u64>,
+    /// Switch on contact-inhibited proliferation (with the paper's cycle unless given).
+    #[arg(long)]
+    proliferation: bool,
+    /// Cell cycle length in steps (implies --proliferation).
+    #[arg(long)]
+    cycle_steps: Option<u64>,
+}
+
+fn main() -> ExitCode {
+    celltopo::cli::exit_status(simulate(Args::parse()))
+}
+
+fn simulate(args: Args) -> Result<ExitCode> {
+    if let Some(task) = &args.task {
+        run_task_file(StageKind::Simulate, task, &args.out)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let mut model = match &args.params {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+            serde_saphyr::from_str::<ModelParams>(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?
+        }
+        None => ModelParams::default(),
+    };
+    macro_rules! set {
+        ($($field:ident),*) => { $( if let Some(value) = args.$field.clone() { model.$field = value; } )* };
+    }
+    set!(n_cells, half_width, fractions, dt, eta, r_max, attraction_length, repulsion_length, repulsion_ratio, propulsion);
+    set!(repolarisation_interval, initial_timer_max, min_separation, edge_margin, steps, snapshot_every);
+    if let Some(text) = &args.adhesion {
+        model.adhesion = text
+            .split(';')
+            .map(|row| row.split(',').map(|v| v.trim().parse::<f64>()).collect::<Result<Vec<_>, _>>())
+            .collect::<Result<_, _>>()
+            .with_context(|| format!("--adhesion {text:?}: expected rows like \"0.1,0;0,0.1\""))?;
+    }
+    if args.j_bb.is_some() || args.j_oo.is_some() || args.j_bo.is_some() {
+        if model.adhesion.len() != 2 {
+            bail!("--j-bb/--j-oo/--j-bo need two cell types; use --adhesion for {} types", model.adhesion.len());
+        }
+        let j_bo = args.j_bo.unwrap_or(model.adhesion[0][1]);
+        model.adhesion = vec![vec![args.j_bb.unwrap_or(model.adhesion[0][0]), j_bo], vec![j_bo, args.j_oo.unwrap_or(model.adhesion[1][1])]];
+    }
+    if args.proliferation || args.cycle_steps.is_some() {
+        let mut proliferation = model.proliferation.take().unwrap_or_else(Proliferation::default);
+        if let Some(cycle) = args.cycle_steps {
+            proliferation.cycle_steps = cycle;
+        }
+        model.proliferation = Some(proliferation);
+    }
+    model.validate()?;
+    let params = SimulateParams { seed: args.seed.expect("clap requires --seed without --task"), model };
+    let bar = indicatif::ProgressBar::new(params.model.steps);
+    bar.set_style(indicatif::ProgressStyle::with_template("{wide_bar} {pos}/{len} steps, ETA {eta}").expect("valid template"));
+    let batch = run(&params, &mut |done| bar.set_position(done))?;
+    bar.finish_and_clear();
+    // No inputs: the standalone key equals the driver's, and so do the bytes.
+    let preimage = standalone_preimage(StageKind::Simulate, serde_json::to_value(&params)?, vec![]);
+    let key = preimage.key()?;
+    write_parquet_atomically(&args.out, &batch, &celltopo::stage::footer(&preimage, Some(key)))?;
+    eprintln!("wrote {} ({} rows, sim {})", args.out.display(), batch.num_rows(), params.sim_id());
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,103 @@
+//! Archives, restore and reading artifacts from Python Polars.
+
+mod common;
+
+use std::io::Write;
+
+use common::*;
+
+#[test]
+fn every_artifact_reads_in_polars_with_proper_dtypes() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    let report = python_script("check_artifacts.py", &[scratch.path().join("data").as_os_str()]);
+    assert!(report.contains(r#"stages read: {"catalog": 1, "simulate": 8}"#), "{report}");
+}
+
+#[test]
+fn archive_verify_restore_round_trip() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    scratch.ok(&["archive", "run.tar"]);
+    scratch.ok(&["archive", "again.tar"]);
+    assert!(std::fs::read(scratch.path().join("run.tar")).unwrap() == std::fs::read(scratch.path().join("again.tar")).unwrap(), "archives are deterministic");
+    let verified = scratch.ok(&["verify", "run.tar"]);
+    assert!(verified.contains("all") && verified.contains("members match"), "{verified}");
+
+    scratch.ok(&["restore", "run.tar", "--store", "restored"]);
+    let rerun = scratch.ok(&["run", "--no-progress", "--store", "restored"]);
+    assert_eq!(counts(&rerun), (9, 0, 9), "a restored store needs no recomputation: {rerun}");
+    let original = deterministic_files(&scratch.path().join("data"));
+    let restored = deterministic_files(&scratch.path().join("restored"));
+    assert!(original == restored, "restored store differs from the original");
+}
+
+#[test]
+fn a_tampered_archive_fails_verification() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    scratch.ok(&["archive", "run.tar"]);
+    let mut bytes = std::fs::read(scratch.path().join("run.tar")).unwrap();
+    // Flip a byte inside the first member's data (after its 512-byte header).
+    bytes[600] ^= 0x01;
+    std::fs::write(scratch.path().join("bad.tar"), &bytes).unwrap();
+    let output = scratch.celltopo(&["verify", "bad.tar"]);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("manifest says"), "{}", stderr(&output));
+    let restore = scratch.celltopo(&["restore", "bad.tar", "--store", "restored"]);
+    assert!(!restore.status.success());
+    assert!(!scratch.path().join("restored/objects").read_dir().map(|mut d| d.next().is_some()).unwrap_or(false), "nothing restored");
+
+    std::fs::write(scratch.path().join("short.tar"), &bytes[..bytes.len() / 2]).unwrap();
+    let output = scratch.celltopo(&["verify", "short.tar"]);
+    assert!(!output.status.success(), "a truncated archive verified");
+}
+
+/// A tar member with an arbitrary raw name (the tar crate refuses to write `..` itself).
+fn raw_member(out: &mut Vec<u8>, name: &str, data: &[u8], kind: u8) {
+    let mut header = [0u8; 512];
+    header[..name.len()].copy_from_slice(name.as_bytes());
+    header[100..107].copy_from_slice(b"0000644");
+    header[108..115].copy_from_slice(b"0000000");
+    header[116..123].copy_from_slice(b"0000000");
+    header[124..135].copy_from_slice(format!("{:011o}", data.len()).as_bytes());
+    header[136..147].copy_from_slice(b"00000000000");
+    header[156] = kind;
+    header[257..263].copy_from_slice(b"ustar\0");
+    header[263..265].copy_from_slice(b"00");
+    header[148..156].copy_from_slice(b"        ");
+    let sum: u32 = header.iter().map(|&b| b as u32).sum();
+    header[148..155].copy_from_slice(format!("{sum:06o}\0").as_bytes());
+    out.extend_from_slice(&header);
+    out.extend_from_slice(data);
+    out.resize(out.len().div_ceil(512) * 512, 0);
+}
+
+#[test]
+fn archive_members_that_escape_are_refused() {
+    let scratch = Scratch::new();
+    for (name, kind, why) in [
+        ("../escape.txt", b'0', "`..`"),
+        ("/tmp/absolute.txt", b'0', "absolute"),
+        ("objects/ab/../../x.parquet", b'0', "`..`"),
+        ("pipelines/p/state.json", b'2', "entries are not allowed"),
+        ("objects/ab/evil.sh", b'0', "unknown object file type"),
+    ] {
+        let mut tar = Vec::new();
+        raw_member(&mut tar, name, b"payload", kind);
+        tar.extend_from_slice(&[0u8; 1024]);
+        let path = scratch.path().join("evil.tar");
+        std::fs::File::create(&path).unwrap().write_all(&tar).unwrap();
+        for command in [vec!["verify", "evil.tar"], vec!["restore", "evil.tar", "--store", "restored"]] {
+            let output = scratch.celltopo(&command);
+            assert!(!output.status.success(), "{command:?} accepted {name}");
+            let message = stderr(&output);
+            assert!(message.contains("refusing member") && message.contains(why), "{name}: {message}");
+        }
+        assert!(!scratch.path().parent().unwrap().join("escape.txt").exists());
+        assert!(!std::path::Path::new("/tmp/absolute.txt").exists());
+    }
+}

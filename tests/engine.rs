@@ -1,0 +1,227 @@
+//! The pipeline engine end to end, through the real `celltopo` binary.
+
+mod common;
+
+use common::*;
+
+#[test]
+fn second_run_executes_nothing() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    let first = scratch.ok(&["run", "--no-progress"]);
+    assert_eq!(counts(&first), (9, 9, 0), "{first}");
+    let second = scratch.ok(&["run", "--no-progress"]);
+    assert_eq!(counts(&second), (9, 0, 9), "{second}");
+    let plan = scratch.ok(&["plan"]);
+    assert!(plan.contains("0 of 9 tasks would run"), "{plan}");
+}
+
+#[test]
+fn changing_one_sweep_value_reruns_exactly_its_simulations() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    // j_bb 0.25 → 0.21: its 2 J_BO values × 2 replicates = 4 simulations, plus the catalog.
+    scratch.write("pipeline.yaml", &SMALL.replace("j_bb: [0.0, 0.25]", "j_bb: [0.0, 0.21]"));
+    let plan = scratch.ok(&["plan", "--explain"]);
+    assert!(plan.contains("5 of 9 tasks would run"), "{plan}");
+    assert!(plan.contains("4 positions inputs changed"), "{plan}");
+    assert!(plan.contains("parameter points[2].j_bb changed from 0.25 to 0.21"), "{plan}");
+    assert_eq!(plan.lines().filter(|l| l.starts_with("run simulate[j_bb=0.21")).count(), 4, "{plan}");
+    let rerun = scratch.ok(&["run", "--no-progress"]);
+    assert_eq!(counts(&rerun), (9, 5, 4), "{rerun}");
+}
+
+#[test]
+fn a_parameter_change_is_explained_field_by_field() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    scratch.write("pipeline.yaml", &SMALL.replace("n_cells: 40", "n_cells: 41"));
+    let plan = scratch.ok(&["plan", "--explain"]);
+    assert!(plan.contains("run simulate[j_bb=0,j_oo=0.01,j_bo=0,rep=0]: parameter model.n_cells changed from 40 to 41"), "{plan}");
+    assert!(plan.contains("9 of 9 tasks would run"), "{plan}");
+}
+
+#[test]
+fn jobs_1_and_jobs_2_give_identical_stores() {
+    let one = Scratch::new();
+    let two = Scratch::new();
+    for scratch in [&one, &two] {
+        scratch.write("pipeline.yaml", SMALL);
+    }
+    one.ok(&["run", "--no-progress", "--jobs", "1"]);
+    two.ok(&["run", "--no-progress", "--jobs", "2"]);
+    let (a, b) = (deterministic_files(&one.path().join("data")), deterministic_files(&two.path().join("data")));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    for (path, bytes) in &a {
+        assert!(b[path] == *bytes, "{path} differs between --jobs 1 and --jobs 2");
+    }
+    assert!(a.len() >= 9 * 2 + 2, "expected artifacts, records, state and catalog; got {}", a.len());
+}
+
+#[test]
+fn a_corrupt_artifact_is_detected_reported_and_recomputed() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    let store = scratch.path().join("data");
+    let reference = deterministic_files(&store);
+    let files = artifacts(&store);
+    let (truncated, flipped) = (&files[0], &files[1]);
+    let bytes = std::fs::read(truncated).unwrap();
+    std::fs::write(truncated, &bytes[..bytes.len() / 2]).unwrap();
+    let mut bytes = std::fs::read(flipped).unwrap();
+    let middle = bytes.len() / 2;
+    bytes[middle] ^= 0x10;
+    std::fs::write(flipped, &bytes).unwrap();
+
+    let verify = scratch.celltopo(&["verify"]);
+    assert!(!verify.status.success(), "verify accepted a corrupt store");
+    let report = stderr(&verify);
+    assert!(report.contains("2 of 9 artifacts failed verification"), "{report}");
+    assert!(report.contains("bytes differ from the record"), "{report}");
+
+    let plan = scratch.ok(&["plan", "--explain"]);
+    assert!(plan.contains("artifact corrupt: truncated or altered"), "{plan}");
+    let rerun = scratch.celltopo(&["run", "--no-progress"]);
+    assert!(rerun.status.success(), "{}", stderr(&rerun));
+    assert_eq!(stderr(&rerun).matches("is corrupt").count(), 2, "{}", stderr(&rerun));
+    assert_eq!(counts(&stdout(&rerun)).1, 2);
+    assert!(deterministic_files(&store) == reference, "recomputed artifacts differ from the originals");
+    scratch.ok(&["verify"]);
+}
+
+#[test]
+fn two_concurrent_runs_both_succeed_with_identical_results() {
+    let shared = Scratch::new();
+    shared.write("pipeline.yaml", SMALL);
+    let spawn = || {
+        std::process::Command::new(DRIVER)
+            .args(["run", "--no-progress", "--jobs", "2"])
+            .current_dir(shared.path())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (first, second) = (spawn(), spawn());
+    let (first, second) = (first.wait_with_output().unwrap(), second.wait_with_output().unwrap());
+    assert!(first.status.success() && second.status.success(), "{}\n{}", stderr(&first), stderr(&second));
+    let (a, b) = (counts(&stdout(&first)), counts(&stdout(&second)));
+    assert_eq!(a.1 + b.1, 9, "each task is computed by exactly one of the runs: {a:?} {b:?}");
+
+    let alone = Scratch::new();
+    alone.write("pipeline.yaml", SMALL);
+    alone.ok(&["run", "--no-progress"]);
+    assert!(deterministic_files(&shared.path().join("data")) == deterministic_files(&alone.path().join("data")));
+}
+
+#[test]
+fn kill_9_at_any_moment_loses_nothing_and_changes_nothing() {
+    let reference = Scratch::new();
+    reference.write("pipeline.yaml", SMALL);
+    reference.ok(&["run", "--no-progress"]);
+    let expected = deterministic_files(&reference.path().join("data"));
+
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    // Fixed delays spread over the run: before the first publish, mid-run, near the end.
+    for delay_ms in [5u64, 40, 90, 150, 230, 330, 460] {
+        let mut child = std::process::Command::new(DRIVER)
+            .args(["run", "--no-progress", "--jobs", "2"])
+            .current_dir(scratch.path())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        // Whatever was published must already be complete and verified.
+        if scratch.path().join("data/objects").exists() {
+            scratch.ok(&["verify"]);
+        }
+    }
+    scratch.ok(&["run", "--no-progress"]);
+    let found = deterministic_files(&scratch.path().join("data"));
+    assert_eq!(found.keys().collect::<Vec<_>>(), expected.keys().collect::<Vec<_>>());
+    assert!(found == expected, "artifacts after kills differ from an uninterrupted run");
+    let leftovers = scratch.ok(&["gc", "--dry-run"]);
+    assert!(leftovers.contains("would remove 0 artifacts"), "{leftovers}");
+}
+
+#[test]
+fn bad_pipelines_get_located_errors_before_any_work() {
+    let scratch = Scratch::new();
+    let cases = [
+        ("seed: 1\nsweep:\n  j_bb: [0.1\n", "pipeline.yaml:"),
+        ("seed: 1\nsweep:\n  j_bb: [0.1]\n  jbo: [0.0]\n", "pipeline.yaml:4:3: unknown field `jbo`"),
+        ("seed: 1\nsweep:\n  j_bb: [0.1, -0.2]\n", "pipeline.yaml:3:15: `sweep.j_bb[1]` = -0.2: allowed a finite adhesion strength >= 0"),
+        ("seed: 1\nsweep: {}\nsimulate:\n  n_cells: 0\n", "pipeline.yaml:4:12: `simulate.n_cells` = 0: allowed 1 ..="),
+        ("seed: 1\nsweep: {}\nsimulate:\n  dt: 0\n", "pipeline.yaml:4:7: `simulate.dt` = 0: allowed"),
+        ("seed: 1\nsweep:\n  fractions: [[0.7, 0.4]]\n", "`sweep.fractions[0]` = [0.7, 0.4] (sum 1.1"),
+        ("seed: 1\nsweep:\n  j_oo: []\n", "`sweep.j_oo` = []: allowed a non-empty list"),
+        ("seed: 1\nsweep: {}\nsimulate:\n  n_cells: 100000\n  half_width: 5\n", "simulate"),
+    ];
+    for (text, expected) in cases {
+        scratch.write("pipeline.yaml", text);
+        let output = scratch.celltopo(&["run", "--no-progress"]);
+        assert!(!output.status.success(), "accepted {text:?}");
+        let message = stderr(&output);
+        assert!(message.starts_with("error: ") && message.contains(expected), "for {text:?} expected {expected:?}, got:\n{message}");
+        assert!(!scratch.path().join("data/objects").exists() || artifacts(&scratch.path().join("data")).is_empty(), "work started for {text:?}");
+    }
+}
+
+#[test]
+fn names_that_could_escape_the_store_are_refused() {
+    let scratch = Scratch::new();
+    for (text, key) in [
+        (format!("name: ../escape\n{SMALL}"), "`name`"),
+        (format!("name: a/b\n{SMALL}"), "`name`"),
+        (format!("name: /abs\n{SMALL}"), "`name`"),
+        (format!("cell_types: [blue, ../orange]\n{SMALL}"), "`cell_types[1]`"),
+        (format!("cell_types: [blue, all]\n{SMALL}"), "`cell_types[1]`"),
+    ] {
+        scratch.write("pipeline.yaml", &text);
+        let output = scratch.celltopo(&["plan"]);
+        assert!(!output.status.success(), "accepted {text:?}");
+        assert!(stderr(&output).contains(key), "{}", stderr(&output));
+    }
+}
+
+#[test]
+fn gc_removes_only_unreferenced_artifacts() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    scratch.write("pipeline.yaml", &SMALL.replace("replicates: 2", "replicates: 1"));
+    let dry = scratch.ok(&["gc", "--dry-run"]);
+    // Four replicate-1 simulations and the old catalog are no longer referenced.
+    assert!(dry.contains("would remove 5 artifacts"), "{dry}");
+    let plan = scratch.ok(&["plan"]);
+    assert!(plan.contains("1 of 5 tasks would run"), "only the catalog changes: {plan}");
+    scratch.ok(&["gc"]);
+    assert_eq!(artifacts(&scratch.path().join("data")).len(), 4);
+    let rerun = scratch.ok(&["run", "--no-progress"]);
+    assert_eq!(counts(&rerun), (5, 1, 4), "{rerun}");
+    scratch.ok(&["verify"]);
+}
+
+#[test]
+fn shards_partition_the_simulations_and_the_gather_finishes() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    let mut ran = 0;
+    for shard in ["0/3", "1/3", "2/3"] {
+        ran += counts(&scratch.ok(&["run", "--no-progress", "--shard", shard])).1;
+    }
+    assert_eq!(ran, 8, "each simulation runs in exactly one shard");
+    let gather = scratch.ok(&["run", "--no-progress"]);
+    assert_eq!(counts(&gather), (9, 1, 8), "{gather}");
+    let reference = Scratch::new();
+    reference.write("pipeline.yaml", SMALL);
+    reference.ok(&["run", "--no-progress"]);
+    assert!(deterministic_files(&scratch.path().join("data")) == deterministic_files(&reference.path().join("data")));
+}
