@@ -12,6 +12,7 @@ use arrow_schema::{DataType, Field, Schema};
 use crate::config::Pipeline;
 use crate::pipeline::Task;
 use crate::pipeline::Graph;
+use crate::stage::StageKind;
 use crate::stage::simulate::SimulateParams;
 use crate::store::Store;
 use crate::table::{self, TableError};
@@ -32,7 +33,8 @@ pub fn write(graph: &Graph, store: &Store, catalog: &Task, out: &Path) -> Result
     for (role, upstream) in &catalog.inputs {
         let task = &graph.tasks[*upstream];
         let Some(point) = task.point else { continue };
-        if let Ok(params) = serde_json::from_value::<SimulateParams>(task.params.clone()) {
+        if task.stage == StageKind::Simulate {
+            let params: SimulateParams = serde_json::from_value(task.params.clone()).expect("the graph holds valid simulate parameters");
             sims[point] = params.sim_id();
             seeds[point] = params.seed;
         }

@@ -13,6 +13,7 @@ use serde::Deserialize;
 use serde_saphyr::Spanned;
 
 use crate::model::{ModelError, ModelParams, Proliferation};
+use crate::stage::diagrams::{DiagramsSection, Subset, default_subset_names, resolve_subsets};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -180,6 +181,8 @@ struct RawPipeline {
     cell_types: Option<Vec<String>>,
     #[serde(default)]
     simulate: ModelParams,
+    #[serde(default)]
+    diagrams: DiagramsSection,
 }
 
 /// A validated pipeline.
@@ -193,6 +196,9 @@ pub struct Pipeline {
     pub simulate: ModelParams,
     /// One entry per simulation, in sweep order.
     pub points: Vec<SweepPoint>,
+    pub diagrams: DiagramsSection,
+    /// The diagrams' subsets, resolved against `cell_types`.
+    pub subsets: Vec<Subset>,
 }
 
 /// The swept coordinates of one simulation (only the axes the sweep declares).
@@ -283,7 +289,22 @@ impl Pipeline {
             }
             None => default_type_names(k),
         };
-        Ok(Pipeline { name, seed: raw.seed, sweep: raw.sweep, cell_types, simulate: raw.simulate, points })
+        let diagrams = &raw.diagrams;
+        if diagrams.max_dim > 1 {
+            return Err(map.invalid("diagrams.max_dim", diagrams.max_dim, "0 (components) or 1 (components and loops)"));
+        }
+        if !diagrams.threshold.is_finite() || diagrams.threshold <= 0.0 {
+            return Err(map.invalid("diagrams.threshold", diagrams.threshold, "a finite filtration threshold > 0"));
+        }
+        let subset_names = diagrams.subsets.clone().unwrap_or_else(|| default_subset_names(&cell_types));
+        if subset_names.is_empty() {
+            return Err(map.invalid("diagrams.subsets", "[]", "at least one subset (\"all\", a type name, or types joined by '+')"));
+        }
+        let subsets = resolve_subsets(&subset_names, &cell_types).map_err(|message| {
+            let (index, rest) = message.split_once("] ").unwrap_or(("", &message));
+            map.invalid(format!("diagrams.subsets{index}]"), rest, "\"all\", a cell type name, or cell type names joined by '+'")
+        })?;
+        Ok(Pipeline { name, seed: raw.seed, sweep: raw.sweep, cell_types, simulate: raw.simulate, points, diagrams: raw.diagrams, subsets })
     }
 }
 
@@ -521,6 +542,16 @@ mod tests {
         assert!(error.contains("`simulate.adhesion`") && error.contains("the sweep sets"), "{error}");
         let error = parse("seed: 1\nsweep:\n  j_bb: [0.1]\nsimulate:\n  fractions: [0.5, 0.3, 0.2]\n  adhesion: null\n").unwrap_err().to_string();
         assert!(error.contains("adhesion"), "{error}");
+    }
+
+    #[test]
+    fn diagram_subsets_are_resolved_and_checked() {
+        let pipeline = parse("seed: 1\nsweep: {}\n").unwrap();
+        assert_eq!(pipeline.subsets.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(), ["all", "blue", "orange"]);
+        let error = parse("seed: 1\nsweep: {}\ndiagrams:\n  subsets: [all, purple]\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:4:18: `diagrams.subsets[1]` = \"purple\": unknown cell type"), "{error}");
+        let error = parse("seed: 1\nsweep: {}\ndiagrams:\n  threshold: -1\n").unwrap_err().to_string();
+        assert!(error.contains("`diagrams.threshold` = -1"), "{error}");
     }
 
     #[test]

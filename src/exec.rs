@@ -69,7 +69,7 @@ struct Schedule {
     in_flight: usize,
     failures: Vec<String>,
     ran: Vec<usize>,
-    done_elsewhere: usize,
+    finished_elsewhere: Vec<usize>,
 }
 
 enum Outcome {
@@ -113,7 +113,7 @@ pub fn run(graph: &Graph, store: &Store, options: &RunOptions) -> Result<RunSumm
     let ready = (0..graph.tasks.len()).filter(|&i| to_run[i] && waiting_on[i] == 0).map(Reverse).collect();
     let count = to_run.iter().filter(|&&r| r).count();
     let bar = progress_bar(count as u64, options.progress);
-    let schedule = Mutex::new(Schedule { ready, waiting_on, in_flight: 0, failures: Vec::new(), ran: Vec::new(), done_elsewhere: 0 });
+    let schedule = Mutex::new(Schedule { ready, waiting_on, in_flight: 0, failures: Vec::new(), ran: Vec::new(), finished_elsewhere: Vec::new() });
     let wake = Condvar::new();
 
     std::thread::scope(|scope| {
@@ -124,10 +124,14 @@ pub fn run(graph: &Graph, store: &Store, options: &RunOptions) -> Result<RunSumm
     bar.finish_and_clear();
 
     let schedule = schedule.into_inner().expect("no worker panics while holding the schedule");
-    save_state(graph, store)?;
+    let mut complete: Vec<bool> = states.iter().map(|s| *s == TaskState::Cached).collect();
+    for &index in schedule.ran.iter().chain(&schedule.finished_elsewhere) {
+        complete[index] = true;
+    }
+    save_state(graph, store, &complete)?;
     summary.ran = schedule.ran;
     summary.ran.sort_unstable();
-    summary.done_elsewhere = schedule.done_elsewhere;
+    summary.done_elsewhere = schedule.finished_elsewhere.len();
     summary.wall_seconds = started.elapsed().as_secs_f64();
     if let Some(first) = schedule.failures.first() {
         return Err(ExecError::Failed { count: schedule.failures.len(), first: first.clone() });
@@ -136,19 +140,36 @@ pub fn run(graph: &Graph, store: &Store, options: &RunOptions) -> Result<RunSumm
 }
 
 /// Records which key each task had in this run (for explanations next time), and refreshes the
-/// pipeline's catalog view when the catalog exists.
-fn save_state(graph: &Graph, store: &Store) -> Result<(), ExecError> {
-    let mut state = RunState::load(store, &graph.pipeline)?;
-    for task in &graph.tasks {
-        if store.record(&task.key)?.is_some() {
-            state.tasks.insert(task.id.clone(), task.key);
+/// pipeline's catalog view when the catalog exists. Holds the pipeline directory's lock, so that
+/// leftovers of a killed run's writes there can be cleared safely.
+fn save_state(graph: &Graph, store: &Store, complete: &[bool]) -> Result<(), ExecError> {
+    let dir = crate::pipeline::pipeline_dir(store, &graph.pipeline);
+    std::fs::create_dir_all(&dir).map_err(|source| StoreError::Io { path: dir.clone(), source })?;
+    let lock_path = dir.join(".lock");
+    let lock = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(&lock_path).map_err(|source| StoreError::Io { path: lock_path.clone(), source })?;
+    lock.lock().map_err(|source| StoreError::Io { path: lock_path.clone(), source })?;
+    for entry in std::fs::read_dir(&dir).map_err(|source| StoreError::Io { path: dir.clone(), source })?.filter_map(Result::ok) {
+        if entry.file_name().to_string_lossy().starts_with(".tmp-") {
+            let _ = std::fs::remove_file(entry.path());
         }
     }
-    state.save(store, &graph.pipeline)?;
+    let previous = RunState::load(store, &graph.pipeline)?;
+    let mut state = previous.clone();
+    for (task, _) in graph.tasks.iter().zip(complete).filter(|(_, done)| **done) {
+        state.tasks.insert(task.id.clone(), task.key);
+    }
+    if state.tasks != previous.tasks {
+        state.save(store, &graph.pipeline)?;
+    }
     let catalog = graph.catalog();
-    if let Lookup::Valid(_) = store.lookup(&catalog.key)? {
-        let bytes = std::fs::read(store.artifact_path(&catalog.key)).map_err(|source| StoreError::Io { path: store.artifact_path(&catalog.key), source })?;
-        crate::store::write_atomically(&catalog::view_path(store, &graph.pipeline), &bytes, false)?;
+    if complete[graph.tasks.len() - 1] {
+        let view = catalog::view_path(store, &graph.pipeline);
+        let current = store.record(&catalog.key)?.map(|r| r.artifact);
+        if crate::store::hash_file(&view).ok().map(|(digest, _)| digest) != current {
+            let source = store.artifact_path(&catalog.key);
+            let bytes = std::fs::read(&source).map_err(|e| StoreError::Io { path: source, source: e })?;
+            crate::store::write_atomically(&view, &bytes, false)?;
+        }
     }
     Ok(())
 }
@@ -200,7 +221,7 @@ fn worker(
             Ok(outcome) => {
                 match outcome {
                     Outcome::Ran => s.ran.push(index),
-                    Outcome::DoneElsewhere => s.done_elsewhere += 1,
+                    Outcome::DoneElsewhere => s.finished_elsewhere.push(index),
                 }
                 if options.verbose {
                     bar.println(format!("done {} ({:.2} s)", task.id, started.elapsed().as_secs_f64()));

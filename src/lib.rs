@@ -13,3 +13,4 @@ pub mod pipeline;
 pub mod stage;
 pub mod store;
 pub mod table;
+pub mod topology;

@@ -14,6 +14,7 @@ use serde_json::{Value, json};
 use crate::canonical::Key;
 use crate::config::{Pipeline, SweepPoint};
 use crate::stage::StageKind;
+use crate::stage::diagrams::{DiagramsParams, FrameSelection};
 use crate::stage::simulate::{SimulateParams, derive_seed};
 use crate::store::{InputRef, Lookup, Preimage, Store, StoreError};
 
@@ -53,19 +54,31 @@ pub enum PipelineError {
 impl Graph {
     pub fn build(pipeline: &Pipeline) -> Result<Graph, PipelineError> {
         let mut graph = Graph { pipeline: pipeline.clone(), tasks: Vec::new() };
-        let mut simulations = Vec::with_capacity(pipeline.points.len());
+        let mut per_simulation = Vec::with_capacity(pipeline.points.len() * 2);
         for (index, point) in pipeline.points.iter().enumerate() {
+            let label = point.label();
             let params = SimulateParams { seed: derive_seed(pipeline.seed, &point.model, point.replicate), model: point.model.clone() };
             let params = serde_json::to_value(&params).expect("parameters serialise");
-            simulations.push(graph.push(format!("simulate[{}]", point.label()), StageKind::Simulate, params, vec![], Some(index))?);
+            let simulation = graph.push(format!("simulate[{label}]"), StageKind::Simulate, params, vec![], Some(index))?;
+            per_simulation.push(("positions".to_string(), simulation));
+            let section = &pipeline.diagrams;
+            let params = DiagramsParams {
+                frames: section.frame_step.map_or(FrameSelection::Final, FrameSelection::Step),
+                max_dim: section.max_dim,
+                threshold: section.threshold,
+                torus_half_width: section.periodic.then_some(point.model.half_width),
+                subsets: pipeline.subsets.clone(),
+            };
+            let params = serde_json::to_value(&params).expect("parameters serialise");
+            let diagrams = graph.push(format!("diagrams[{label}]"), StageKind::Diagrams, params, vec![("positions".into(), simulation)], Some(index))?;
+            per_simulation.push(("diagrams".to_string(), diagrams));
         }
         let catalog_params = json!({
             "pipeline": pipeline.name,
             "cell_types": pipeline.cell_types,
             "points": pipeline.points.iter().map(point_json).collect::<Vec<_>>(),
         });
-        let catalog_inputs = simulations.iter().map(|&s| ("positions".to_string(), s)).collect();
-        graph.push("catalog".into(), StageKind::Catalog, catalog_params, catalog_inputs, None)?;
+        graph.push("catalog".into(), StageKind::Catalog, catalog_params, per_simulation, None)?;
         Ok(graph)
     }
 

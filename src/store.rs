@@ -203,7 +203,8 @@ impl Store {
     /// Removes temporary files of `key` left by killed runs. The caller holds the key's lock, so
     /// no live process is writing them.
     pub fn remove_leftovers(&self, key: &Key) -> Result<(), StoreError> {
-        let prefix = format!(".tmp-{key}-");
+        // Both `.tmp-<key>-…` (artifacts) and `.tmp-<key>.json-…` (records and sidecars).
+        let prefix = format!(".tmp-{key}");
         let shard = self.shard(key);
         let entries = match fs::read_dir(&shard) {
             Ok(entries) => entries,
@@ -442,7 +443,9 @@ pub fn hash_file(path: &Path) -> Result<(Digest, fs::Metadata), StoreError> {
 pub fn write_atomically(path: &Path, bytes: &[u8], durable: bool) -> Result<(), StoreError> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir).map_err(io_err(dir))?;
-    let mut file = tempfile::Builder::new().prefix(".tmp-").tempfile_in(dir).map_err(io_err(dir))?;
+    // Named after the final file, so leftovers of a killed write can be traced to their key.
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("file");
+    let mut file = tempfile::Builder::new().prefix(&format!(".tmp-{name}-")).tempfile_in(dir).map_err(io_err(dir))?;
     file.write_all(bytes).map_err(io_err(path))?;
     if durable {
         file.as_file().sync_all().map_err(io_err(path))?;

@@ -103,6 +103,60 @@ impl Table {
         Ok(Table { path: path.to_path_buf(), batch, metadata })
     }
 
+    /// Reads a CSV file with a header row (e.g. positions segmented from microscopy): a column
+    /// whose every value parses as a number becomes Float64, any other column Utf8.
+    pub fn read_csv(path: &Path) -> Result<Table, TableError> {
+        let bad = |row: usize, column: &str, message: String| TableError::BadValue { path: path.to_path_buf(), column: column.into(), row, message };
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_path(path)
+            .map_err(|e| bad(0, "", format!("cannot read CSV: {e}")))?;
+        let headers: Vec<String> = reader.headers().map_err(|e| bad(0, "", format!("bad CSV header: {e}")))?.iter().map(String::from).collect();
+        let mut cells: Vec<Vec<String>> = vec![Vec::new(); headers.len()];
+        for (row, record) in reader.records().enumerate() {
+            let record = record.map_err(|e| bad(row, "", format!("bad CSV record: {e}")))?;
+            for (column, value) in record.iter().enumerate() {
+                cells[column].push(value.to_string());
+            }
+        }
+        let mut fields = Vec::with_capacity(headers.len());
+        let mut columns: Vec<ArrayRef> = Vec::with_capacity(headers.len());
+        for (name, values) in headers.iter().zip(cells) {
+            let numbers: Option<Vec<f64>> = values.iter().map(|v| v.parse::<f64>().ok()).collect();
+            match numbers {
+                Some(numbers) => {
+                    fields.push(Field::new(name, DataType::Float64, false));
+                    columns.push(f64_array(numbers));
+                }
+                None => {
+                    fields.push(Field::new(name, DataType::Utf8, false));
+                    columns.push(Arc::new(arrow_array::StringArray::from(values)));
+                }
+            }
+        }
+        let batch = RecordBatch::try_new(Arc::new(arrow_schema::Schema::new(fields)), columns)
+            .map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;
+        Ok(Table { path: path.to_path_buf(), batch, metadata: BTreeMap::new() })
+    }
+
+    /// Reads Parquet, or CSV when the file name ends in `.csv`.
+    pub fn read_any(path: &Path) -> Result<Table, TableError> {
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) { Table::read_csv(path) } else { Table::read(path) }
+    }
+
+    /// Replaces a column (e.g. cell type names mapped to indices).
+    pub fn replace_column(&mut self, name: &str, column: ArrayRef) -> Result<(), TableError> {
+        let schema = self.batch.schema();
+        let index = schema.index_of(name).map_err(|source| TableError::Arrow { path: self.path.clone(), source })?;
+        let mut fields: Vec<Field> = schema.fields().iter().map(|f| f.as_ref().clone()).collect();
+        fields[index] = Field::new(name, column.data_type().clone(), false);
+        let mut columns = self.batch.columns().to_vec();
+        columns[index] = column;
+        self.batch = RecordBatch::try_new(Arc::new(arrow_schema::Schema::new(fields)), columns)
+            .map_err(|source| TableError::Arrow { path: self.path.clone(), source })?;
+        Ok(())
+    }
+
     pub fn num_rows(&self) -> usize {
         self.batch.num_rows()
     }

@@ -4,16 +4,19 @@ mod common;
 
 use common::*;
 
+/// Tasks of the SMALL pipeline: 8 simulations, their 8 diagrams, the catalog.
+const TASKS: usize = 17;
+
 #[test]
 fn second_run_executes_nothing() {
     let scratch = Scratch::new();
     scratch.write("pipeline.yaml", SMALL);
     let first = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&first), (9, 9, 0), "{first}");
+    assert_eq!(counts(&first), (TASKS, TASKS, 0), "{first}");
     let second = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&second), (9, 0, 9), "{second}");
+    assert_eq!(counts(&second), (TASKS, 0, TASKS), "{second}");
     let plan = scratch.ok(&["plan"]);
-    assert!(plan.contains("0 of 9 tasks would run"), "{plan}");
+    assert!(plan.contains(&format!("0 of {TASKS} tasks would run")), "{plan}");
 }
 
 #[test]
@@ -21,15 +24,17 @@ fn changing_one_sweep_value_reruns_exactly_its_simulations() {
     let scratch = Scratch::new();
     scratch.write("pipeline.yaml", SMALL);
     scratch.ok(&["run", "--no-progress"]);
-    // j_bb 0.25 → 0.21: its 2 J_BO values × 2 replicates = 4 simulations, plus the catalog.
+    // j_bb 0.25 → 0.21: its 2 J_BO values × 2 replicates = 4 simulations, their 4 diagrams,
+    // and the catalog.
     scratch.write("pipeline.yaml", &SMALL.replace("j_bb: [0.0, 0.25]", "j_bb: [0.0, 0.21]"));
     let plan = scratch.ok(&["plan", "--explain"]);
-    assert!(plan.contains("5 of 9 tasks would run"), "{plan}");
+    assert!(plan.contains(&format!("9 of {TASKS} tasks would run")), "{plan}");
     assert!(plan.contains("4 positions inputs changed"), "{plan}");
     assert!(plan.contains("parameter points[2].j_bb changed from 0.25 to 0.21"), "{plan}");
     assert_eq!(plan.lines().filter(|l| l.starts_with("run simulate[j_bb=0.21")).count(), 4, "{plan}");
+    assert_eq!(plan.lines().filter(|l| l.starts_with("run diagrams[j_bb=0.21")).count(), 4, "{plan}");
     let rerun = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&rerun), (9, 5, 4), "{rerun}");
+    assert_eq!(counts(&rerun), (TASKS, 9, TASKS - 9), "{rerun}");
 }
 
 #[test]
@@ -40,7 +45,7 @@ fn a_parameter_change_is_explained_field_by_field() {
     scratch.write("pipeline.yaml", &SMALL.replace("n_cells: 40", "n_cells: 41"));
     let plan = scratch.ok(&["plan", "--explain"]);
     assert!(plan.contains("run simulate[j_bb=0,j_oo=0.01,j_bo=0,rep=0]: parameter model.n_cells changed from 40 to 41"), "{plan}");
-    assert!(plan.contains("9 of 9 tasks would run"), "{plan}");
+    assert!(plan.contains(&format!("{TASKS} of {TASKS} tasks would run")), "{plan}");
 }
 
 #[test]
@@ -57,7 +62,7 @@ fn jobs_1_and_jobs_2_give_identical_stores() {
     for (path, bytes) in &a {
         assert!(b[path] == *bytes, "{path} differs between --jobs 1 and --jobs 2");
     }
-    assert!(a.len() >= 9 * 2 + 2, "expected artifacts, records, state and catalog; got {}", a.len());
+    assert_eq!(a.len(), TASKS * 2 + 2, "artifacts, records, state and catalog view");
 }
 
 #[test]
@@ -79,7 +84,7 @@ fn a_corrupt_artifact_is_detected_reported_and_recomputed() {
     let verify = scratch.celltopo(&["verify"]);
     assert!(!verify.status.success(), "verify accepted a corrupt store");
     let report = stderr(&verify);
-    assert!(report.contains("2 of 9 artifacts failed verification"), "{report}");
+    assert!(report.contains(&format!("2 of {TASKS} artifacts failed verification")), "{report}");
     assert!(report.contains("bytes differ from the record"), "{report}");
 
     let plan = scratch.ok(&["plan", "--explain"]);
@@ -109,7 +114,7 @@ fn two_concurrent_runs_both_succeed_with_identical_results() {
     let (first, second) = (first.wait_with_output().unwrap(), second.wait_with_output().unwrap());
     assert!(first.status.success() && second.status.success(), "{}\n{}", stderr(&first), stderr(&second));
     let (a, b) = (counts(&stdout(&first)), counts(&stdout(&second)));
-    assert_eq!(a.1 + b.1, 9, "each task is computed by exactly one of the runs: {a:?} {b:?}");
+    assert_eq!(a.1 + b.1, TASKS, "each task is computed by exactly one of the runs: {a:?} {b:?}");
 
     let alone = Scratch::new();
     alone.write("pipeline.yaml", SMALL);
@@ -198,14 +203,14 @@ fn gc_removes_only_unreferenced_artifacts() {
     scratch.ok(&["run", "--no-progress"]);
     scratch.write("pipeline.yaml", &SMALL.replace("replicates: 2", "replicates: 1"));
     let dry = scratch.ok(&["gc", "--dry-run"]);
-    // Four replicate-1 simulations and the old catalog are no longer referenced.
-    assert!(dry.contains("would remove 5 artifacts"), "{dry}");
+    // Four replicate-1 simulations, their diagrams and the old catalog are no longer referenced.
+    assert!(dry.contains("would remove 9 artifacts"), "{dry}");
     let plan = scratch.ok(&["plan"]);
-    assert!(plan.contains("1 of 5 tasks would run"), "only the catalog changes: {plan}");
+    assert!(plan.contains("1 of 9 tasks would run"), "only the catalog changes: {plan}");
     scratch.ok(&["gc"]);
-    assert_eq!(artifacts(&scratch.path().join("data")).len(), 4);
+    assert_eq!(artifacts(&scratch.path().join("data")).len(), 8);
     let rerun = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&rerun), (5, 1, 4), "{rerun}");
+    assert_eq!(counts(&rerun), (9, 1, 8), "{rerun}");
     scratch.ok(&["verify"]);
 }
 
@@ -217,9 +222,9 @@ fn shards_partition_the_simulations_and_the_gather_finishes() {
     for shard in ["0/3", "1/3", "2/3"] {
         ran += counts(&scratch.ok(&["run", "--no-progress", "--shard", shard])).1;
     }
-    assert_eq!(ran, 8, "each simulation runs in exactly one shard");
+    assert_eq!(ran, TASKS - 1, "each simulation's tasks run in exactly one shard");
     let gather = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&gather), (9, 1, 8), "{gather}");
+    assert_eq!(counts(&gather), (TASKS, 1, TASKS - 1), "{gather}");
     let reference = Scratch::new();
     reference.write("pipeline.yaml", SMALL);
     reference.ok(&["run", "--no-progress"]);

@@ -7,6 +7,7 @@
 //! publishes it. The same binaries also run standalone with flags (see each `--help`), which is
 //! how Snakemake or a SLURM array can call them without the driver.
 
+pub mod diagrams;
 pub mod simulate;
 
 use std::collections::BTreeMap;
@@ -32,6 +33,8 @@ pub enum StageError {
     Table(#[from] table::TableError),
     #[error(transparent)]
     Model(#[from] crate::model::ModelError),
+    #[error("{path}: {message}")]
+    Input { path: PathBuf, message: String },
     #[error("{0}")]
     Arrow(#[from] arrow_schema::ArrowError),
 }
@@ -41,6 +44,7 @@ pub enum StageError {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum StageKind {
     Simulate,
+    Diagrams,
     /// The sweep's table of contents; computed in-process by the driver.
     Catalog,
 }
@@ -49,6 +53,7 @@ impl StageKind {
     pub fn name(self) -> &'static str {
         match self {
             StageKind::Simulate => "simulate",
+            StageKind::Diagrams => "diagrams",
             StageKind::Catalog => "catalog",
         }
     }
@@ -56,6 +61,7 @@ impl StageKind {
     pub fn version(self) -> u32 {
         match self {
             StageKind::Simulate => simulate::VERSION,
+            StageKind::Diagrams => diagrams::VERSION,
             StageKind::Catalog => 1,
         }
     }
@@ -67,7 +73,7 @@ impl StageKind {
     }
 
     pub fn from_name(name: &str) -> Option<StageKind> {
-        [StageKind::Simulate, StageKind::Catalog].into_iter().find(|s| s.name() == name)
+        [StageKind::Simulate, StageKind::Diagrams, StageKind::Catalog].into_iter().find(|s| s.name() == name)
     }
 }
 
@@ -77,6 +83,7 @@ pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(
     let task = TaskSpec::read(task_path)?;
     match stage {
         StageKind::Simulate => simulate::run_task(&task, out),
+        StageKind::Diagrams => diagrams::run_task(&task, out),
         StageKind::Catalog => Err(StageError::Params { stage: stage.name().into(), message: "the catalog is computed by the driver".into() }),
     }
 }

@@ -15,6 +15,10 @@ EXPECTED = {
         "sim": pl.String, "frame": pl.UInt32, "step": pl.UInt64, "cell": pl.UInt32,
         "cell_type": pl.UInt8, "x": pl.Float64, "y": pl.Float64,
     },
+    "diagrams": {
+        "sim": pl.String, "frame": pl.UInt32, "step": pl.UInt64, "subset": pl.String,
+        "dim": pl.UInt8, "birth": pl.Float64, "death": pl.Float64,
+    },
     "catalog": {"sim": pl.String, "replicate": pl.UInt32, "seed": pl.UInt64, "label": pl.String},
 }
 MAX_COLUMNS = 64  # vectors are never spread over thousands of columns

@@ -1,0 +1,264 @@
+//! The `diagrams` stage: Vietoris–Rips persistence diagrams (H0, H1) of cell positions, for every
+//! requested subset of cell types ("all", each type alone, pairs of types, …).
+//!
+//! Input: a positions table with at least `x`, `y`, `cell_type` (and optionally `sim`, `frame`,
+//! `step`). Output columns: `sim` (Utf8), `frame` (UInt32), `step` (UInt64), `subset` (Utf8),
+//! `dim` (UInt8), `birth`, `death` (Float64; `+inf` for classes alive at the threshold,
+//! including H0's infinite bar, which the features that cannot use it drop later).
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use arrow_array::{ArrayRef, RecordBatch, StringArray, UInt8Array, UInt32Array, UInt64Array};
+use arrow_schema::{DataType, Field, Schema};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::StageError;
+use crate::table::{self, Table};
+use crate::topology::{Metric, RipsOptions, rips_persistence};
+
+/// Bump when the diagrams for the same positions and parameters change.
+pub const VERSION: u32 = 1;
+
+/// A named set of cell types whose cells are analysed together.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Subset {
+    pub name: String,
+    pub types: Vec<u8>,
+}
+
+/// The `diagrams:` section of pipeline.yaml.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DiagramsSection {
+    /// The simulation step to analyse; `null` (default) = the final frame.
+    pub frame_step: Option<u64>,
+    /// Highest homology dimension: 0 or 1.
+    pub max_dim: usize,
+    /// Largest edge length of the filtration (the analysis' `max_eps`, paper: 20).
+    pub threshold: f64,
+    /// Minimum-image (torus) distances in the simulation's periodic box instead of the paper's
+    /// Euclidean ones; the torus adds two long-lived H1 classes.
+    pub periodic: bool,
+    /// Subset names: "all", a type name ("blue"), or types joined by '+' ("blue+green").
+    /// Default: all, each type alone, and for K > 2 each pair of types.
+    pub subsets: Option<Vec<String>>,
+}
+
+impl Default for DiagramsSection {
+    fn default() -> Self {
+        DiagramsSection { frame_step: None, max_dim: 1, threshold: 20.0, periodic: false, subsets: None }
+    }
+}
+
+/// The parameters of one diagrams task (everything resolved).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiagramsParams {
+    /// `None`: every (sim, frame) of the input (standalone default); `Some(None)`: the final
+    /// frame of each sim; `Some(Some(step))`: the frame at that step.
+    pub frames: FrameSelection,
+    pub max_dim: usize,
+    pub threshold: f64,
+    /// Half-width of the periodic box when distances are minimum-image.
+    pub torus_half_width: Option<f64>,
+    pub subsets: Vec<Subset>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum FrameSelection {
+    All,
+    Final,
+    Step(u64),
+}
+
+/// Resolves subset names against the cell type names; errors name the offending entry.
+pub fn resolve_subsets(names: &[String], cell_types: &[String]) -> Result<Vec<Subset>, String> {
+    let mut subsets = Vec::with_capacity(names.len());
+    for (index, name) in names.iter().enumerate() {
+        let types = if name == "all" {
+            (0..cell_types.len() as u8).collect()
+        } else {
+            let mut types = Vec::new();
+            for part in name.split('+') {
+                match cell_types.iter().position(|t| t == part) {
+                    Some(t) if !types.contains(&(t as u8)) => types.push(t as u8),
+                    Some(_) => return Err(format!("[{index}] {name:?} names type {part:?} twice")),
+                    None => return Err(format!("[{index}] {name:?}: unknown cell type {part:?} (types: {}; or \"all\")", cell_types.join(", "))),
+                }
+            }
+            types.sort_unstable();
+            types
+        };
+        if subsets.iter().any(|s: &Subset| s.name == *name) {
+            return Err(format!("[{index}] {name:?} is listed twice"));
+        }
+        subsets.push(Subset { name: name.clone(), types });
+    }
+    Ok(subsets)
+}
+
+/// "all", each type, and for K > 2 each pair of types (the SI's blue–green, orange–green).
+pub fn default_subset_names(cell_types: &[String]) -> Vec<String> {
+    let mut names = vec!["all".to_string()];
+    names.extend(cell_types.iter().cloned());
+    if cell_types.len() > 2 {
+        for a in 0..cell_types.len() {
+            for b in a + 1..cell_types.len() {
+                names.push(format!("{}+{}", cell_types[a], cell_types[b]));
+            }
+        }
+    }
+    names
+}
+
+/// Cell positions grouped by (sim, frame), in input order of first appearance sorted by key.
+struct Cloud {
+    sim: String,
+    frame: u32,
+    step: u64,
+    points: Vec<([f64; 2], u8)>,
+}
+
+fn clouds(positions: &Table, selection: &FrameSelection) -> Result<Vec<Cloud>, StageError> {
+    let x = positions.f64_column("x")?;
+    let y = positions.f64_column("y")?;
+    let cell_type = positions.u64_column("cell_type")?;
+    let n = positions.num_rows();
+    let sim = if positions.has_column("sim") { positions.string_column("sim")? } else { vec![String::new(); n] };
+    let frame = if positions.has_column("frame") { positions.u64_column("frame")? } else { vec![0; n] };
+    let step = if positions.has_column("step") { positions.u64_column("step")? } else { frame.clone() };
+    let mut groups: BTreeMap<(String, u64), Cloud> = BTreeMap::new();
+    for row in 0..n {
+        for (column, value) in [("x", x[row]), ("y", y[row])] {
+            if !value.is_finite() {
+                return Err(table::TableError::BadValue { path: positions.path.clone(), column: column.into(), row, message: format!("{value} is not finite") }.into());
+            }
+        }
+        let t = u8::try_from(cell_type[row]).map_err(|_| table::TableError::BadValue {
+            path: positions.path.clone(),
+            column: "cell_type".into(),
+            row,
+            message: format!("{} is not a cell type index (0..=255)", cell_type[row]),
+        })?;
+        let frame_index = u32::try_from(frame[row]).map_err(|_| table::TableError::BadValue {
+            path: positions.path.clone(),
+            column: "frame".into(),
+            row,
+            message: format!("{} is too large", frame[row]),
+        })?;
+        groups
+            .entry((sim[row].clone(), frame[row]))
+            .or_insert_with(|| Cloud { sim: sim[row].clone(), frame: frame_index, step: step[row], points: Vec::new() })
+            .points
+            .push(([x[row], y[row]], t));
+    }
+    let mut all: Vec<Cloud> = groups.into_values().collect();
+    match selection {
+        FrameSelection::All => {}
+        FrameSelection::Final => {
+            let mut last: BTreeMap<String, u32> = BTreeMap::new();
+            for cloud in &all {
+                let entry = last.entry(cloud.sim.clone()).or_insert(cloud.frame);
+                *entry = (*entry).max(cloud.frame);
+            }
+            all.retain(|c| last[&c.sim] == c.frame);
+        }
+        FrameSelection::Step(wanted) => {
+            let available: Vec<u64> = all.iter().map(|c| c.step).collect();
+            all.retain(|c| c.step == *wanted);
+            if all.is_empty() {
+                return Err(StageError::Params {
+                    stage: "diagrams".into(),
+                    message: format!("no frame at step {wanted} in {} (steps present: {available:?})", positions.path.display()),
+                });
+            }
+        }
+    }
+    Ok(all)
+}
+
+/// Computes every diagram; clouds run in parallel, output order is fixed by (sim, frame, subset).
+pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, StageError> {
+    let options = RipsOptions {
+        max_dim: params.max_dim,
+        threshold: params.threshold,
+        metric: params.torus_half_width.map_or(Metric::Euclidean, |half_width| Metric::Torus { half_width }),
+    };
+    let clouds = clouds(positions, &params.frames)?;
+    let work: Vec<(&Cloud, &Subset)> = clouds.iter().flat_map(|c| params.subsets.iter().map(move |s| (c, s))).collect();
+    let results: Vec<Vec<crate::topology::PersistencePair>> = work
+        .par_iter()
+        .map(|(cloud, subset)| {
+            let points: Vec<[f64; 2]> = cloud.points.iter().filter(|(_, t)| subset.types.contains(t)).map(|(p, _)| *p).collect();
+            rips_persistence(&points, &options)
+        })
+        .collect::<Result<_, _>>()
+        .map_err(|e| StageError::Params { stage: "diagrams".into(), message: e.to_string() })?;
+    let rows: usize = results.iter().map(Vec::len).sum();
+    let (mut sim, mut frame, mut step, mut subset, mut dim, mut birth, mut death) =
+        (Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows));
+    for ((cloud, s), pairs) in work.iter().zip(&results) {
+        for pair in pairs {
+            sim.push(cloud.sim.as_str());
+            frame.push(cloud.frame);
+            step.push(cloud.step);
+            subset.push(s.name.as_str());
+            dim.push(pair.dim);
+            birth.push(pair.birth);
+            death.push(pair.death);
+        }
+    }
+    let schema = Schema::new(vec![
+        Field::new("sim", DataType::Utf8, false),
+        Field::new("frame", DataType::UInt32, false),
+        Field::new("step", DataType::UInt64, false),
+        Field::new("subset", DataType::Utf8, false),
+        Field::new("dim", DataType::UInt8, false),
+        Field::new("birth", DataType::Float64, false),
+        Field::new("death", DataType::Float64, false),
+    ]);
+    let columns: Vec<ArrayRef> = vec![
+        Arc::new(StringArray::from(sim)),
+        Arc::new(UInt32Array::from(frame)),
+        Arc::new(UInt64Array::from(step)),
+        Arc::new(StringArray::from(subset)),
+        Arc::new(UInt8Array::from(dim)),
+        table::f64_array(birth),
+        table::f64_array(death),
+    ];
+    Ok(RecordBatch::try_new(Arc::new(schema), columns)?)
+}
+
+/// Runs a task file from the driver.
+pub fn run_task(task: &super::TaskSpec, out: &std::path::Path) -> Result<(), StageError> {
+    let params: DiagramsParams = task.params(super::StageKind::Diagrams)?;
+    let positions = Table::read(&task.input("positions")?.path)?;
+    let batch = run(&positions, &params)?;
+    table::write_parquet(out, &batch, &task.footer())?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(list: &[&str]) -> Vec<String> {
+        list.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn subsets_resolve_against_type_names() {
+        let types = names(&["blue", "orange", "green"]);
+        assert_eq!(default_subset_names(&types), names(&["all", "blue", "orange", "green", "blue+orange", "blue+green", "orange+green"]));
+        let resolved = resolve_subsets(&names(&["all", "green+blue"]), &types).unwrap();
+        assert_eq!(resolved[0].types, vec![0, 1, 2]);
+        assert_eq!(resolved[1].types, vec![0, 2]);
+        assert!(resolve_subsets(&names(&["purple"]), &types).unwrap_err().contains("unknown cell type \"purple\""));
+        assert!(resolve_subsets(&names(&["blue", "blue"]), &types).unwrap_err().contains("listed twice"));
+        assert_eq!(default_subset_names(&names(&["blue", "orange"])), names(&["all", "blue", "orange"]));
+    }
+}

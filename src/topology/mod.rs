@@ -1,0 +1,113 @@
+//! Exact Vietoris–Rips persistent homology (H0, H1) of 2D point clouds.
+//!
+//! The result is the persistence diagram ripser.py gives for the same cloud, metric and
+//! threshold: the multiset of `(birth, death)` pairs per dimension, with zero-persistence pairs
+//! dropped and classes still alive at the threshold reported with `death = +inf` (including
+//! one H0 bar per connected component).
+//!
+//! # Numerics
+//! Distances are computed in **f64** (ripser.py computes in f32), so values agree with
+//! ripser.py up to f32 rounding. The filtration includes every edge of length `<= threshold`.
+//! Equal lengths are ordered by vertex indices; the diagram does not depend on that choice.
+//!
+//! # Algorithm
+//! * Edges within the threshold come from a uniform grid (cells at least one threshold wide),
+//!   are sorted by (length, endpoints), and each gets its rank in that order.
+//! * H0: union-find over the sorted edges ([`h0`]).
+//! * H1: persistent cohomology with clearing, apparent pairs found geometrically, and a lazy
+//!   implicit coboundary ([`cohomology`] explains the details).
+//!
+//! Each call is single-threaded and deterministic; run many clouds in parallel from outside.
+//! Memory: the sorted edge list (16 bytes per edge), neighbour lists (16 bytes per edge) and,
+//! for H1, a dense edge-rank table of 4 bytes per point pair (36 MB at 3000 points).
+
+mod cohomology;
+mod error;
+mod graph;
+mod grid;
+mod h0;
+mod metric;
+
+use serde::{Deserialize, Serialize};
+
+pub use error::TopologyError;
+pub use metric::Metric;
+
+/// Largest cloud accepted with `max_dim >= 1`: the dense edge-rank table then takes 1.6 GB.
+pub const MAX_POINTS_FOR_H1: usize = 20_000;
+
+/// Options of [`rips_persistence`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RipsOptions {
+    /// Highest homology dimension computed: 0 (components only) or 1 (components and loops).
+    pub max_dim: usize,
+    /// Largest edge length in the filtration (`>= 0`; `f64::INFINITY` for the full
+    /// filtration). Default 20, the analysis' `max_eps`.
+    pub threshold: f64,
+    /// Distance between points. Default Euclidean.
+    pub metric: Metric,
+}
+
+impl Default for RipsOptions {
+    fn default() -> Self {
+        RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean }
+    }
+}
+
+/// One bar of a persistence diagram.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PersistencePair {
+    /// Homology dimension (0 or 1).
+    pub dim: u8,
+    /// Filtration value (edge length) at which the class appears.
+    pub birth: f64,
+    /// Filtration value at which it dies; `f64::INFINITY` for classes alive at the threshold.
+    pub death: f64,
+}
+
+/// Persistence diagram of the Vietoris–Rips filtration of `points` up to `opts.threshold`.
+///
+/// Returns the pairs of dimensions `0..=opts.max_dim`, sorted by `(dim, birth, death)` with
+/// `total_cmp` (a deterministic order). Pairs with `birth == death` are omitted.
+///
+/// # Errors
+/// A non-finite coordinate, a NaN or negative threshold, `max_dim > 1`, a torus half-width
+/// that is not finite and positive, or more than [`MAX_POINTS_FOR_H1`] points when H1 is asked.
+pub fn rips_persistence(points: &[[f64; 2]], opts: &RipsOptions) -> Result<Vec<PersistencePair>, TopologyError> {
+    validate(points, opts)?;
+    let edges = graph::thresholded_edges(points, &opts.metric, opts.threshold);
+    let (mut pairs, merges) = h0::zero_dimensional(points.len(), &edges);
+    if opts.max_dim >= 1 {
+        pairs.extend(cohomology::one_dimensional(points, &opts.metric, &edges, &merges));
+    }
+    pairs.sort_by(|x, y| {
+        x.dim.cmp(&y.dim).then(x.birth.total_cmp(&y.birth)).then(x.death.total_cmp(&y.death))
+    });
+    Ok(pairs)
+}
+
+fn validate(points: &[[f64; 2]], opts: &RipsOptions) -> Result<(), TopologyError> {
+    if opts.max_dim > 1 {
+        return Err(TopologyError::UnsupportedMaxDim { value: opts.max_dim });
+    }
+    if opts.threshold.is_nan() || opts.threshold < 0.0 {
+        return Err(TopologyError::InvalidThreshold { value: opts.threshold });
+    }
+    if let Metric::Torus { half_width } = opts.metric
+        && !(half_width.is_finite() && half_width > 0.0)
+    {
+        return Err(TopologyError::InvalidHalfWidth { value: half_width });
+    }
+    for (index, point) in points.iter().enumerate() {
+        for (axis, &value) in point.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(TopologyError::NonFiniteCoordinate { index, axis, value });
+            }
+        }
+    }
+    if opts.max_dim >= 1 && points.len() > MAX_POINTS_FOR_H1 {
+        return Err(TopologyError::TooManyPoints { count: points.len(), max: MAX_POINTS_FOR_H1 });
+    }
+    Ok(())
+}

@@ -1,0 +1,107 @@
+//! `diagrams`: Vietoris–Rips persistence diagrams of cell positions, per cell-type subset.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use anyhow::{Context, Result, bail};
+use clap::Parser;
+
+use celltopo::config::default_type_names;
+use celltopo::stage::diagrams::{DiagramsParams, FrameSelection, default_subset_names, resolve_subsets, run};
+use celltopo::stage::{StageKind, run_task_file, standalone_preimage};
+use celltopo::store::{InputRef, hash_file};
+use celltopo::table::{Table, write_parquet_atomically};
+
+/// Persistence diagrams (H0, H1) of the Vietoris–Rips filtration of cell positions: for all
+/// cells, each type alone, and (K > 2) each pair of types.
+///
+/// The input (Parquet, or CSV such as positions segmented from microscopy) needs columns `x`, `y`
+/// and `cell_type` (an index 0, 1, … or a name from --cell-types); optional `sim` and `frame`
+/// give one diagram set per (sim, frame). Output: `sim, frame, step, subset, dim, birth, death`
+/// (death = inf for classes alive at the threshold). Example:
+///   diagrams --input positions.parquet --out diagrams.parquet --frame final
+#[derive(Parser)]
+#[command(name = "diagrams", version, about, long_about, verbatim_doc_comment)]
+struct Args {
+    /// Output Parquet file (written atomically).
+    #[arg(long)]
+    out: PathBuf,
+    /// A task file from the driver.
+    #[arg(long, conflicts_with = "input")]
+    task: Option<PathBuf>,
+    /// Positions: Parquet, or CSV (`x,y,cell_type`).
+    #[arg(long, required_unless_present = "task")]
+    input: Option<PathBuf>,
+    /// Which frames: `all`, `final` (the last of each sim), or a step number.
+    #[arg(long, default_value = "all")]
+    frame: String,
+    /// Largest edge length of the filtration (the analysis' max_eps).
+    #[arg(long, default_value_t = 20.0)]
+    threshold: f64,
+    /// Highest homology dimension (0 or 1).
+    #[arg(long, default_value_t = 1)]
+    max_dim: usize,
+    /// Use minimum-image distances in the periodic box [-L, L)^2 of this half-width L.
+    #[arg(long, value_name = "L")]
+    torus_half_width: Option<f64>,
+    /// Cell type names in index order.
+    #[arg(long, value_delimiter = ',', default_value = "blue,orange")]
+    cell_types: Vec<String>,
+    /// Subsets to analyse (default: all, each type, and pairs when there are more than 2 types).
+    #[arg(long, value_delimiter = ',')]
+    subsets: Option<Vec<String>>,
+}
+
+fn main() -> ExitCode {
+    celltopo::cli::exit_status(diagrams(Args::parse()))
+}
+
+fn diagrams(args: Args) -> Result<ExitCode> {
+    if let Some(task) = &args.task {
+        run_task_file(StageKind::Diagrams, task, &args.out)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let input = args.input.as_ref().expect("clap requires --input without --task");
+    let mut positions = Table::read_any(input)?;
+    let mut cell_types = args.cell_types.clone();
+    if positions.column("cell_type")?.data_type() == &arrow_schema::DataType::Utf8 {
+        // Names: map them to indices with --cell-types, refusing any other name.
+        let names = positions.string_column("cell_type")?;
+        let indices = names
+            .iter()
+            .enumerate()
+            .map(|(row, name)| {
+                cell_types.iter().position(|t| t == name).map(|i| i as u8).with_context(|| {
+                    format!("{}: column `cell_type`, row {row}: unknown cell type {name:?} (known: {}; set --cell-types)", input.display(), cell_types.join(", "))
+                })
+            })
+            .collect::<Result<Vec<u8>>>()?;
+        positions.replace_column("cell_type", Arc::new(arrow_array::UInt8Array::from(indices)))?;
+    } else {
+        let largest = positions.u64_column("cell_type")?.into_iter().max().unwrap_or(0) as usize;
+        if largest >= cell_types.len() {
+            if args.cell_types != ["blue", "orange"] {
+                bail!("{}: cell_type {largest} has no name in --cell-types {}", input.display(), cell_types.join(","));
+            }
+            cell_types = default_type_names(largest + 1);
+        }
+    }
+    let frames = match args.frame.as_str() {
+        "all" => FrameSelection::All,
+        "final" => FrameSelection::Final,
+        step => FrameSelection::Step(step.parse().with_context(|| format!("--frame {step:?}: expected all, final or a step number"))?),
+    };
+    if !args.threshold.is_finite() || args.threshold <= 0.0 {
+        bail!("--threshold {}: allowed a finite value > 0", args.threshold);
+    }
+    let subset_names = args.subsets.clone().unwrap_or_else(|| default_subset_names(&cell_types));
+    let subsets = resolve_subsets(&subset_names, &cell_types).map_err(|e| anyhow::anyhow!("--subsets{e}"))?;
+    let params = DiagramsParams { frames, max_dim: args.max_dim, threshold: args.threshold, torus_half_width: args.torus_half_width, subsets };
+    let batch = run(&positions, &params)?;
+    let input_key = hash_file(input)?.0.blake3;
+    let preimage = standalone_preimage(StageKind::Diagrams, serde_json::to_value(&params)?, vec![InputRef { role: "positions".into(), key: input_key }]);
+    write_parquet_atomically(&args.out, &batch, &celltopo::stage::footer(&preimage, None))?;
+    eprintln!("wrote {} ({} pairs)", args.out.display(), batch.num_rows());
+    Ok(ExitCode::SUCCESS)
+}
