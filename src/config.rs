@@ -13,7 +13,12 @@ use serde::Deserialize;
 use serde_saphyr::Spanned;
 
 use crate::model::{ModelError, ModelParams, Proliferation};
+use crate::features::FeatureError;
+use crate::features::curves::{CurveParams, curve_grid};
+use crate::features::images::{ImageParams, image_shape};
+use crate::features::orderparams::{OrderParams, radial_grid};
 use crate::stage::diagrams::{DiagramsSection, Subset, default_subset_names, resolve_subsets};
+use crate::stage::features::FeaturesSection;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -183,6 +188,14 @@ struct RawPipeline {
     simulate: ModelParams,
     #[serde(default)]
     diagrams: DiagramsSection,
+    #[serde(default)]
+    features: FeaturesSection,
+    #[serde(default)]
+    images: ImageParams,
+    #[serde(default)]
+    curves: CurveParams,
+    #[serde(default)]
+    orderparams: OrderParams,
 }
 
 /// A validated pipeline.
@@ -199,6 +212,10 @@ pub struct Pipeline {
     pub diagrams: DiagramsSection,
     /// The diagrams' subsets, resolved against `cell_types`.
     pub subsets: Vec<Subset>,
+    pub features: FeaturesSection,
+    pub images: ImageParams,
+    pub curves: CurveParams,
+    pub orderparams: OrderParams,
 }
 
 /// The swept coordinates of one simulation (only the axes the sweep declares).
@@ -304,8 +321,49 @@ impl Pipeline {
             let (index, rest) = message.split_once("] ").unwrap_or(("", &message));
             map.invalid(format!("diagrams.subsets{index}]"), rest, "\"all\", a cell type name, or cell type names joined by '+'")
         })?;
-        Ok(Pipeline { name, seed: raw.seed, sweep: raw.sweep, cell_types, simulate: raw.simulate, points, diagrams: raw.diagrams, subsets })
+        validate_features(&raw, &map)?;
+        Ok(Pipeline {
+            name,
+            seed: raw.seed,
+            sweep: raw.sweep,
+            cell_types,
+            simulate: raw.simulate,
+            points,
+            diagrams: raw.diagrams,
+            subsets,
+            features: raw.features,
+            images: raw.images,
+            curves: raw.curves,
+            orderparams: raw.orderparams,
+        })
     }
+}
+
+/// Points a feature module's parameter error at `section.field`.
+fn feature_error(map: &SourceMap, section: &str, error: FeatureError) -> ConfigError {
+    match error {
+        FeatureError::InvalidParameter { field, value, allowed } => map.invalid(format!("{section}.{field}"), value, allowed),
+        other => map.invalid(section, "these parameters", other.to_string()),
+    }
+}
+
+fn validate_features(raw: &RawPipeline, map: &SourceMap) -> Result<(), ConfigError> {
+    let dims = &raw.features.dims;
+    if dims.is_empty() {
+        return Err(map.invalid("features.dims", "[]", "a non-empty list of homology dimensions (0, 1)"));
+    }
+    for (index, &dim) in dims.iter().enumerate() {
+        if dim as usize > raw.diagrams.max_dim || dims[..index].contains(&dim) {
+            return Err(map.invalid(format!("features.dims[{index}]"), dim, format!("distinct dimensions from 0 to diagrams.max_dim = {}", raw.diagrams.max_dim)));
+        }
+    }
+    image_shape(1, &raw.images).map_err(|e| feature_error(map, "images", e))?;
+    curve_grid(&raw.curves).map_err(|e| feature_error(map, "curves", e))?;
+    if raw.orderparams.periodic.is_some() {
+        return Err(map.invalid("orderparams.periodic", "a half-width", "unset: `features.periodic: true` uses each simulation's own box"));
+    }
+    radial_grid(&raw.orderparams).map_err(|e| feature_error(map, "orderparams", e))?;
+    Ok(())
 }
 
 fn valid_identifier(text: &str) -> bool {
@@ -552,6 +610,20 @@ mod tests {
         assert!(error.starts_with("p.yaml:4:18: `diagrams.subsets[1]` = \"purple\": unknown cell type"), "{error}");
         let error = parse("seed: 1\nsweep: {}\ndiagrams:\n  threshold: -1\n").unwrap_err().to_string();
         assert!(error.contains("`diagrams.threshold` = -1"), "{error}");
+    }
+
+    #[test]
+    fn feature_parameters_are_validated_with_locations() {
+        let error = parse("seed: 1\nsweep: {}\nimages:\n  pixel_size: 0.3\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:4:15: `images.pixel_size` = 0.3"), "{error}");
+        let error = parse("seed: 1\nsweep: {}\ncurves:\n  sigma: -1\n  step: 0\n").unwrap_err().to_string();
+        assert!(error.contains("`curves.step` = 0"), "{error}");
+        let error = parse("seed: 1\nsweep: {}\nfeatures:\n  dims: [0, 2]\n").unwrap_err().to_string();
+        assert!(error.contains("`features.dims[1]` = 2"), "{error}");
+        let error = parse("seed: 1\nsweep: {}\norderparams:\n  n_r: 1\n").unwrap_err().to_string();
+        assert!(error.contains("`orderparams.n_r` = 1"), "{error}");
+        let error = parse("seed: 1\nsweep: {}\nimages:\n  kernel_sigma: 1\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:4:3: unknown field `kernel_sigma`"), "{error}");
     }
 
     #[test]

@@ -7,6 +7,7 @@ pub mod catalog;
 pub mod cli;
 pub mod config;
 pub mod exec;
+pub mod features;
 pub mod gc;
 pub mod model;
 pub mod pipeline;

@@ -15,6 +15,7 @@ use crate::canonical::Key;
 use crate::config::{Pipeline, SweepPoint};
 use crate::stage::StageKind;
 use crate::stage::diagrams::{DiagramsParams, FrameSelection};
+use crate::stage::features::{CurvesParams, ImagesParams, OrderparamsParams};
 use crate::stage::simulate::{SimulateParams, derive_seed};
 use crate::store::{InputRef, Lookup, Preimage, Store, StoreError};
 
@@ -72,6 +73,23 @@ impl Graph {
             let params = serde_json::to_value(&params).expect("parameters serialise");
             let diagrams = graph.push(format!("diagrams[{label}]"), StageKind::Diagrams, params, vec![("positions".into(), simulation)], Some(index))?;
             per_simulation.push(("diagrams".to_string(), diagrams));
+            let subset_names: Vec<String> = pipeline.subsets.iter().map(|s| s.name.clone()).collect();
+            let dims = pipeline.features.dims.clone();
+            let images = ImagesParams { dims: dims.clone(), subsets: Some(subset_names.clone()), image: pipeline.images.clone() };
+            let images = graph.push(format!("images[{label}]"), StageKind::Images, to_value(&images), vec![("diagrams".into(), diagrams)], Some(index))?;
+            per_simulation.push(("images".to_string(), images));
+            let curves = CurvesParams { dims, subsets: Some(subset_names), curve: pipeline.curves.clone() };
+            let curves = graph.push(format!("curves[{label}]"), StageKind::Curves, to_value(&curves), vec![("diagrams".into(), diagrams)], Some(index))?;
+            per_simulation.push(("curves".to_string(), curves));
+            let mut order = pipeline.orderparams.clone();
+            order.periodic = pipeline.features.periodic.then_some(point.model.half_width);
+            let orderparams = OrderparamsParams {
+                frames: section.frame_step.map_or(FrameSelection::Final, FrameSelection::Step),
+                subsets: pipeline.subsets.iter().filter(|s| s.name == "all" || s.types.len() == 1).cloned().collect(),
+                order,
+            };
+            let orderparams = graph.push(format!("orderparams[{label}]"), StageKind::Orderparams, to_value(&orderparams), vec![("positions".into(), simulation)], Some(index))?;
+            per_simulation.push(("orderparams".to_string(), orderparams));
         }
         let catalog_params = json!({
             "pipeline": pipeline.name,
@@ -102,6 +120,10 @@ impl Graph {
     pub fn catalog(&self) -> &Task {
         self.tasks.last().expect("a graph always ends with its catalog")
     }
+}
+
+fn to_value<T: serde::Serialize>(params: &T) -> Value {
+    serde_json::to_value(params).expect("parameters serialise")
 }
 
 /// A sweep point's coordinates as JSON, for the catalog.

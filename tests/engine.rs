@@ -4,8 +4,11 @@ mod common;
 
 use common::*;
 
-/// Tasks of the SMALL pipeline: 8 simulations, their 8 diagrams, the catalog.
-const TASKS: usize = 17;
+/// Tasks of the SMALL pipeline: 8 simulations × (simulate, diagrams, images, curves,
+/// orderparams), and the catalog.
+const TASKS: usize = 41;
+/// Tasks per simulation.
+const PER_SIM: usize = 5;
 
 #[test]
 fn second_run_executes_nothing() {
@@ -24,17 +27,17 @@ fn changing_one_sweep_value_reruns_exactly_its_simulations() {
     let scratch = Scratch::new();
     scratch.write("pipeline.yaml", SMALL);
     scratch.ok(&["run", "--no-progress"]);
-    // j_bb 0.25 → 0.21: its 2 J_BO values × 2 replicates = 4 simulations, their 4 diagrams,
-    // and the catalog.
+    // j_bb 0.25 → 0.21: its 2 J_BO values × 2 replicates = 4 simulations, everything computed
+    // from them, and the catalog.
     scratch.write("pipeline.yaml", &SMALL.replace("j_bb: [0.0, 0.25]", "j_bb: [0.0, 0.21]"));
     let plan = scratch.ok(&["plan", "--explain"]);
-    assert!(plan.contains(&format!("9 of {TASKS} tasks would run")), "{plan}");
-    assert!(plan.contains("4 positions inputs changed"), "{plan}");
+    assert!(plan.contains(&format!("{} of {TASKS} tasks would run", 4 * PER_SIM + 1)), "{plan}");
+    assert!(plan.contains("4 diagrams inputs changed; 4 images inputs changed; 4 orderparams inputs changed; 4 positions inputs changed"), "{plan}");
     assert!(plan.contains("parameter points[2].j_bb changed from 0.25 to 0.21"), "{plan}");
     assert_eq!(plan.lines().filter(|l| l.starts_with("run simulate[j_bb=0.21")).count(), 4, "{plan}");
     assert_eq!(plan.lines().filter(|l| l.starts_with("run diagrams[j_bb=0.21")).count(), 4, "{plan}");
     let rerun = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&rerun), (TASKS, 9, TASKS - 9), "{rerun}");
+    assert_eq!(counts(&rerun), (TASKS, 4 * PER_SIM + 1, TASKS - 4 * PER_SIM - 1), "{rerun}");
 }
 
 #[test]
@@ -203,14 +206,15 @@ fn gc_removes_only_unreferenced_artifacts() {
     scratch.ok(&["run", "--no-progress"]);
     scratch.write("pipeline.yaml", &SMALL.replace("replicates: 2", "replicates: 1"));
     let dry = scratch.ok(&["gc", "--dry-run"]);
-    // Four replicate-1 simulations, their diagrams and the old catalog are no longer referenced.
-    assert!(dry.contains("would remove 9 artifacts"), "{dry}");
+    // Four replicate-1 simulations, what was computed from them and the old catalog are no
+    // longer referenced.
+    assert!(dry.contains(&format!("would remove {} artifacts", 4 * PER_SIM + 1)), "{dry}");
     let plan = scratch.ok(&["plan"]);
-    assert!(plan.contains("1 of 9 tasks would run"), "only the catalog changes: {plan}");
+    assert!(plan.contains(&format!("1 of {} tasks would run", 4 * PER_SIM + 1)), "only the catalog changes: {plan}");
     scratch.ok(&["gc"]);
-    assert_eq!(artifacts(&scratch.path().join("data")).len(), 8);
+    assert_eq!(artifacts(&scratch.path().join("data")).len(), 4 * PER_SIM);
     let rerun = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&rerun), (9, 1, 8), "{rerun}");
+    assert_eq!(counts(&rerun), (4 * PER_SIM + 1, 1, 4 * PER_SIM), "{rerun}");
     scratch.ok(&["verify"]);
 }
 

@@ -115,15 +115,16 @@ pub fn default_subset_names(cell_types: &[String]) -> Vec<String> {
     names
 }
 
-/// Cell positions grouped by (sim, frame), in input order of first appearance sorted by key.
-struct Cloud {
-    sim: String,
-    frame: u32,
-    step: u64,
-    points: Vec<([f64; 2], u8)>,
+/// The cells of one (sim, frame).
+pub struct Cloud {
+    pub sim: String,
+    pub frame: u32,
+    pub step: u64,
+    pub points: Vec<([f64; 2], u8)>,
 }
 
-fn clouds(positions: &Table, selection: &FrameSelection) -> Result<Vec<Cloud>, StageError> {
+/// Groups a positions table by (sim, frame), sorted by (sim, frame), keeping the selected frames.
+pub fn frames(positions: &Table, selection: &FrameSelection) -> Result<Vec<Cloud>, StageError> {
     let x = positions.f64_column("x")?;
     let y = positions.f64_column("y")?;
     let cell_type = positions.u64_column("cell_type")?;
@@ -188,7 +189,7 @@ pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, St
         threshold: params.threshold,
         metric: params.torus_half_width.map_or(Metric::Euclidean, |half_width| Metric::Torus { half_width }),
     };
-    let clouds = clouds(positions, &params.frames)?;
+    let clouds = frames(positions, &params.frames)?;
     let work: Vec<(&Cloud, &Subset)> = clouds.iter().flat_map(|c| params.subsets.iter().map(move |s| (c, s))).collect();
     let results: Vec<Vec<crate::topology::PersistencePair>> = work
         .par_iter()

@@ -8,6 +8,7 @@
 //! how Snakemake or a SLURM array can call them without the driver.
 
 pub mod diagrams;
+pub mod features;
 pub mod simulate;
 
 use std::collections::BTreeMap;
@@ -45,6 +46,9 @@ pub enum StageError {
 pub enum StageKind {
     Simulate,
     Diagrams,
+    Images,
+    Curves,
+    Orderparams,
     /// The sweep's table of contents; computed in-process by the driver.
     Catalog,
 }
@@ -54,6 +58,9 @@ impl StageKind {
         match self {
             StageKind::Simulate => "simulate",
             StageKind::Diagrams => "diagrams",
+            StageKind::Images => "images",
+            StageKind::Curves => "curves",
+            StageKind::Orderparams => "orderparams",
             StageKind::Catalog => "catalog",
         }
     }
@@ -62,6 +69,9 @@ impl StageKind {
         match self {
             StageKind::Simulate => simulate::VERSION,
             StageKind::Diagrams => diagrams::VERSION,
+            StageKind::Images => features::IMAGES_VERSION,
+            StageKind::Curves => features::CURVES_VERSION,
+            StageKind::Orderparams => features::ORDERPARAMS_VERSION,
             StageKind::Catalog => 1,
         }
     }
@@ -73,7 +83,7 @@ impl StageKind {
     }
 
     pub fn from_name(name: &str) -> Option<StageKind> {
-        [StageKind::Simulate, StageKind::Diagrams, StageKind::Catalog].into_iter().find(|s| s.name() == name)
+        [StageKind::Simulate, StageKind::Diagrams, StageKind::Images, StageKind::Curves, StageKind::Orderparams, StageKind::Catalog].into_iter().find(|s| s.name() == name)
     }
 }
 
@@ -84,6 +94,7 @@ pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(
     match stage {
         StageKind::Simulate => simulate::run_task(&task, out),
         StageKind::Diagrams => diagrams::run_task(&task, out),
+        StageKind::Images | StageKind::Curves | StageKind::Orderparams => features::run_task(stage, &task, out),
         StageKind::Catalog => Err(StageError::Params { stage: stage.name().into(), message: "the catalog is computed by the driver".into() }),
     }
 }

@@ -19,6 +19,12 @@ EXPECTED = {
         "sim": pl.String, "frame": pl.UInt32, "step": pl.UInt64, "subset": pl.String,
         "dim": pl.UInt8, "birth": pl.Float64, "death": pl.Float64,
     },
+    "images": {
+        "sim": pl.String, "subset": pl.String,
+        "h0": pl.Array(pl.Float32, 200), "h1": pl.Array(pl.Float32, 20000),
+    },
+    "curves": {"sim": pl.String, "subset": pl.String, "h0": pl.Array(pl.Float32, 200), "h1": pl.Array(pl.Float32, 200)},
+    "orderparams": {"sim": pl.String, "subset": pl.String, "rdf": pl.Array(pl.Float32, 200), "adf": pl.Array(pl.Float32, 100)},
     "catalog": {"sim": pl.String, "replicate": pl.UInt32, "seed": pl.UInt64, "label": pl.String},
 }
 MAX_COLUMNS = 64  # vectors are never spread over thousands of columns
@@ -54,7 +60,7 @@ def main(store: pathlib.Path) -> int:
                 print(f"{path}: {stage}.{column} is {frame.schema.get(column)}, expected {dtype}", file=sys.stderr)
                 return 1
         for column, dtype in frame.schema.items():
-            if column == "vector" or column.endswith("_vector") or column == "embedding":
+            if column in ("h0", "h1", "rdf", "adf", "embedding"):
                 if not isinstance(dtype, pl.Array):
                     print(f"{path}: {column} is {dtype}, expected Array", file=sys.stderr)
                     return 1

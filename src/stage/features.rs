@@ -1,0 +1,246 @@
+//! The three feature stages — `images`, `curves` (from diagrams) and `orderparams` (from
+//! positions) — and the table layout they share.
+//!
+//! Output: one row per (sim, frame, subset), columns `sim` (Utf8), `frame` (UInt32), `step`
+//! (UInt64), `subset` (Utf8), then one `FixedSizeList<Float32>` column per block: `h0`, `h1`
+//! (images, curves) or `rdf`, `adf` (order parameters). A fixed-size list has one width per
+//! column, so blocks of different widths (an H0 image has 200 values, an H1 image 200 × 100) are
+//! columns, not rows. 2-D blocks are flattened row-major; the footer key `celltopo.shapes`
+//! gives each block's shape, e.g. `{"h0":[200],"h1":[200,100]}`.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use arrow_array::{Array, ArrayRef, RecordBatch, StringArray, UInt32Array, UInt64Array};
+use arrow_schema::{DataType, Field, Schema};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::StageError;
+use crate::features::curves::{CurveParams, curve, curve_grid};
+use crate::features::images::{ImageParams, image, image_shape};
+use crate::features::orderparams::{OrderParams, Subset as OpSubset, angular_blocks, radial_blocks};
+use crate::features::FeatureError;
+use crate::stage::diagrams::{FrameSelection, Subset};
+use crate::table::{self, Table};
+
+/// Bump when the images for the same diagrams and parameters change.
+pub const IMAGES_VERSION: u32 = 1;
+/// Bump when the curves for the same diagrams and parameters change.
+pub const CURVES_VERSION: u32 = 1;
+/// Bump when the order parameters for the same positions and parameters change.
+pub const ORDERPARAMS_VERSION: u32 = 1;
+
+/// The footer key holding each block's shape.
+pub const META_SHAPES: &str = "celltopo.shapes";
+
+/// The `features:` section of pipeline.yaml: choices shared by the feature stages.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FeaturesSection {
+    /// Homology dimensions turned into images and curves.
+    pub dims: Vec<u8>,
+    /// Minimum-image displacements (each simulation's box) for the order parameters; off by
+    /// default, as the authors.
+    pub periodic: bool,
+}
+
+impl Default for FeaturesSection {
+    fn default() -> Self {
+        FeaturesSection { dims: vec![0, 1], periodic: false }
+    }
+}
+
+/// Parameters of an `images` task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImagesParams {
+    pub dims: Vec<u8>,
+    /// Subsets to produce (a subset without any pair gets an all-zero image); `None`: every
+    /// subset present in the input.
+    pub subsets: Option<Vec<String>>,
+    pub image: ImageParams,
+}
+
+/// Parameters of a `curves` task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurvesParams {
+    pub dims: Vec<u8>,
+    pub subsets: Option<Vec<String>>,
+    pub curve: CurveParams,
+}
+
+/// Parameters of an `orderparams` task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrderparamsParams {
+    pub frames: FrameSelection,
+    /// "all" and single-type subsets (order parameters are defined per type).
+    pub subsets: Vec<Subset>,
+    pub order: OrderParams,
+}
+
+/// The (sim, frame, subset) a feature row describes.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct RowId {
+    sim: String,
+    frame: u32,
+    step: u64,
+    subset: String,
+}
+
+/// A diagrams table grouped by (sim, frame) → subset → dim → (birth, death) pairs.
+type Grouped = BTreeMap<(String, u32, u64), BTreeMap<String, BTreeMap<u8, Vec<(f64, f64)>>>>;
+
+fn group_diagrams(diagrams: &Table) -> Result<Grouped, StageError> {
+    let sim = diagrams.string_column("sim")?;
+    let frame = diagrams.u64_column("frame")?;
+    let step = diagrams.u64_column("step")?;
+    let subset = diagrams.string_column("subset")?;
+    let dim = diagrams.u64_column("dim")?;
+    let birth = diagrams.f64_column("birth")?;
+    let death = diagrams.f64_column("death")?;
+    let mut grouped: Grouped = BTreeMap::new();
+    for row in 0..diagrams.num_rows() {
+        let bad = |column: &str, message: String| table::TableError::BadValue { path: diagrams.path.clone(), column: column.into(), row, message };
+        let frame_index = u32::try_from(frame[row]).map_err(|_| bad("frame", format!("{} is too large", frame[row])))?;
+        let dim_index = u8::try_from(dim[row]).map_err(|_| bad("dim", format!("{} is not a homology dimension", dim[row])))?;
+        grouped
+            .entry((sim[row].clone(), frame_index, step[row]))
+            .or_default()
+            .entry(subset[row].clone())
+            .or_default()
+            .entry(dim_index)
+            .or_default()
+            .push((birth[row], death[row]));
+    }
+    Ok(grouped)
+}
+
+/// Turns each (sim, frame, subset) diagram into one vector per dimension with `vectorise`.
+fn diagram_features(
+    diagrams: &Table,
+    dims: &[u8],
+    subsets: Option<&[String]>,
+    vectorise: &(dyn Fn(u8, &[(f64, f64)]) -> Result<Vec<f32>, FeatureError> + Sync),
+) -> Result<(Vec<RowId>, Vec<Vec<Vec<f32>>>), StageError> {
+    let grouped = group_diagrams(diagrams)?;
+    let mut rows = Vec::new();
+    let empty = BTreeMap::new();
+    let mut work = Vec::new();
+    for ((sim, frame, step), by_subset) in &grouped {
+        let names: Vec<String> = match subsets {
+            Some(names) => names.to_vec(),
+            None => by_subset.keys().cloned().collect(),
+        };
+        for name in names {
+            rows.push(RowId { sim: sim.clone(), frame: *frame, step: *step, subset: name.clone() });
+            work.push(by_subset.get(&name).unwrap_or(&empty));
+        }
+    }
+    let vectors = work
+        .par_iter()
+        .map(|by_dim| dims.iter().map(|&d| vectorise(d, by_dim.get(&d).map_or(&[][..], Vec::as_slice))).collect::<Result<Vec<_>, _>>())
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| StageError::Params { stage: "features".into(), message: e.to_string() })?;
+    Ok((rows, vectors))
+}
+
+/// Builds the shared layout from rows and their blocks (`names[b]`, `widths[b]`).
+fn feature_batch(rows: &[RowId], blocks: Vec<Vec<Vec<f32>>>, names: &[String], widths: &[usize]) -> Result<RecordBatch, StageError> {
+    let mut fields = vec![
+        Field::new("sim", DataType::Utf8, false),
+        Field::new("frame", DataType::UInt32, false),
+        Field::new("step", DataType::UInt64, false),
+        Field::new("subset", DataType::Utf8, false),
+    ];
+    let mut columns: Vec<ArrayRef> = vec![
+        Arc::new(StringArray::from(rows.iter().map(|r| r.sim.as_str()).collect::<Vec<_>>())),
+        Arc::new(UInt32Array::from(rows.iter().map(|r| r.frame).collect::<Vec<_>>())),
+        Arc::new(UInt64Array::from(rows.iter().map(|r| r.step).collect::<Vec<_>>())),
+        Arc::new(StringArray::from(rows.iter().map(|r| r.subset.as_str()).collect::<Vec<_>>())),
+    ];
+    for (b, (name, &width)) in names.iter().zip(widths).enumerate() {
+        let mut flat = Vec::with_capacity(rows.len() * width);
+        for row in &blocks {
+            flat.extend_from_slice(&row[b]);
+        }
+        let array = table::vector_array(width, flat)?;
+        fields.push(Field::new(name, array.data_type().clone(), false));
+        columns.push(Arc::new(array));
+    }
+    Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
+}
+
+fn shapes_json(names: &[String], shapes: &[Vec<usize>]) -> String {
+    let map: BTreeMap<&String, &Vec<usize>> = names.iter().zip(shapes).collect();
+    serde_json::to_string(&map).expect("shapes serialise")
+}
+
+/// Persistence images of every diagram; returns the table and the block shapes (for the footer).
+pub fn images(diagrams: &Table, params: &ImagesParams) -> Result<(RecordBatch, String), StageError> {
+    let shapes: Vec<Vec<usize>> = params.dims.iter().map(|&d| image_shape(d, &params.image)).collect::<Result<_, _>>()
+        .map_err(|e| StageError::Params { stage: "images".into(), message: e.to_string() })?;
+    let (rows, vectors) = diagram_features(diagrams, &params.dims, params.subsets.as_deref(), &|dim, pairs| image(dim, pairs, &params.image))?;
+    let names: Vec<String> = params.dims.iter().map(|d| format!("h{d}")).collect();
+    let widths: Vec<usize> = shapes.iter().map(|s| s.iter().product()).collect();
+    Ok((feature_batch(&rows, vectors, &names, &widths)?, shapes_json(&names, &shapes)))
+}
+
+/// Persistence curves of every diagram.
+pub fn curves(diagrams: &Table, params: &CurvesParams) -> Result<(RecordBatch, String), StageError> {
+    let width = curve_grid(&params.curve).map_err(|e| StageError::Params { stage: "curves".into(), message: e.to_string() })?.len();
+    let (rows, vectors) = diagram_features(diagrams, &params.dims, params.subsets.as_deref(), &|_, pairs| curve(pairs, &params.curve))?;
+    let names: Vec<String> = params.dims.iter().map(|d| format!("h{d}")).collect();
+    let shapes = vec![vec![width]; names.len()];
+    Ok((feature_batch(&rows, vectors, &names, &vec![width; names.len()])?, shapes_json(&names, &shapes)))
+}
+
+/// Radial (homotypic + heterotypic) and angular distribution functions of every frame selected.
+pub fn orderparams(positions: &Table, params: &OrderparamsParams) -> Result<(RecordBatch, String), StageError> {
+    let op_subsets: Vec<OpSubset> = params
+        .subsets
+        .iter()
+        .map(|s| match s.types.as_slice() {
+            [single] if s.name != "all" => Ok(OpSubset::Type(*single)),
+            _ if s.name == "all" => Ok(OpSubset::All),
+            _ => Err(StageError::Params { stage: "orderparams".into(), message: format!("subset {:?}: order parameters are defined for \"all\" or one cell type", s.name) }),
+        })
+        .collect::<Result<_, _>>()?;
+    let frames = super::diagrams::frames(positions, &params.frames)?;
+    let blocks: Vec<(Vec<Vec<f32>>, Vec<Vec<f32>>)> = frames
+        .par_iter()
+        .map(|frame| {
+            let x: Vec<f64> = frame.points.iter().map(|(p, _)| p[0]).collect();
+            let y: Vec<f64> = frame.points.iter().map(|(p, _)| p[1]).collect();
+            let t: Vec<u8> = frame.points.iter().map(|(_, t)| *t).collect();
+            Ok((radial_blocks(&x, &y, &t, &op_subsets, &params.order)?, angular_blocks(&x, &y, &t, &op_subsets, &params.order)?))
+        })
+        .collect::<Result<_, FeatureError>>()
+        .map_err(|e| StageError::Params { stage: "orderparams".into(), message: e.to_string() })?;
+    let mut rows = Vec::new();
+    let mut vectors = Vec::new();
+    for (frame, (radial, angular)) in frames.iter().zip(blocks) {
+        for ((subset, r), a) in params.subsets.iter().zip(radial).zip(angular) {
+            rows.push(RowId { sim: frame.sim.clone(), frame: frame.frame, step: frame.step, subset: subset.name.clone() });
+            vectors.push(vec![r, a]);
+        }
+    }
+    let names = vec!["rdf".to_string(), "adf".to_string()];
+    let shapes = vec![vec![2, params.order.n_r], vec![params.order.n_theta]];
+    Ok((feature_batch(&rows, vectors, &names, &[2 * params.order.n_r, params.order.n_theta])?, shapes_json(&names, &shapes)))
+}
+
+/// Runs an images, curves or orderparams task file from the driver.
+pub fn run_task(stage: super::StageKind, task: &super::TaskSpec, out: &std::path::Path) -> Result<(), StageError> {
+    let (batch, shapes) = match stage {
+        super::StageKind::Images => images(&Table::read(&task.input("diagrams")?.path)?, &task.params(stage)?)?,
+        super::StageKind::Curves => curves(&Table::read(&task.input("diagrams")?.path)?, &task.params(stage)?)?,
+        _ => orderparams(&Table::read(&task.input("positions")?.path)?, &task.params(stage)?)?,
+    };
+    let mut footer = task.footer();
+    footer.insert(META_SHAPES.into(), shapes);
+    table::write_parquet(out, &batch, &footer)?;
+    Ok(())
+}
