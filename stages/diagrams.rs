@@ -9,9 +9,8 @@ use clap::Parser;
 
 use celltopo::config::default_type_names;
 use celltopo::stage::diagrams::{DiagramsParams, FrameSelection, default_subset_names, resolve_subsets, run};
-use celltopo::stage::{StageKind, run_task_file, standalone_preimage};
-use celltopo::store::{InputRef, hash_file};
-use celltopo::table::{Table, write_parquet_atomically};
+use celltopo::stage::{StageKind, run_task_file, write_standalone};
+use celltopo::table::Table;
 
 /// Persistence diagrams (H0, H1) of the Vietoris–Rips filtration of cell positions: for all
 /// cells, each type alone, and (K > 2) each pair of types.
@@ -99,9 +98,7 @@ fn diagrams(args: Args) -> Result<ExitCode> {
     let subsets = resolve_subsets(&subset_names, &cell_types).map_err(|e| anyhow::anyhow!("--subsets{e}"))?;
     let params = DiagramsParams { frames, max_dim: args.max_dim, threshold: args.threshold, torus_half_width: args.torus_half_width, subsets };
     let batch = run(&positions, &params)?;
-    let input_key = hash_file(input)?.0.blake3;
-    let preimage = standalone_preimage(StageKind::Diagrams, serde_json::to_value(&params)?, vec![InputRef { role: "positions".into(), key: input_key }]);
-    write_parquet_atomically(&args.out, &batch, &celltopo::stage::footer(&preimage, None))?;
+    write_standalone(StageKind::Diagrams, &params, &[("positions", input)], &batch, &[], &args.out)?;
     eprintln!("wrote {} ({} pairs)", args.out.display(), batch.num_rows());
     Ok(ExitCode::SUCCESS)
 }

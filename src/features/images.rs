@@ -9,6 +9,8 @@
 //! the pixel). A pixel holds the Gaussian's mass over that pixel — products of differences of
 //! normal CDFs, because an isotropic Gaussian separates into birth-axis × persistence-axis
 //! factors — summed over points. Mass falling outside the grid is lost, not renormalised.
+//! (The Methods text weights by the distance to the diagonal, (d − b)/√2: a constant factor
+//! 1/√2 away; persim, and so the authors' results, use d − b.)
 //!
 //! # Grids (pixel edges)
 //!
@@ -32,10 +34,10 @@
 //! is 0, a point's birth-axis mass over [0, 1] is Φ(1/std) − Φ(0): half of the Gaussian is
 //! below birth 0 and lost. Their 1-D image is therefore ours times the constant
 //! (Φ(1/std) − 1/2)/10 ≈ 0.0499996 at variance 0.05 — the same for every diagram. It does
-//! not change anything that is invariant to a per-block scale (max-normalisation,
-//! standardised features, the classifier's per-block results) but it does set the weight of
-//! the H0 block relative to the H1 block in an unscaled H0+H1 concatenation, so
-//! [`H0Variant::AuthorsBirthAveraged`] reproduces it exactly.
+//! not change anything invariant to a per-block scale (max-normalised images, standardised
+//! features, H0-only feature sets), but it does set the weight of the H0 block against the H1
+//! block in an unscaled H0+H1 concatenation, so [`H0Variant::AuthorsBirthAveraged`]
+//! reproduces it exactly.
 //!
 //! # Accuracy and speed
 //!
@@ -109,6 +111,9 @@ impl Default for ImageParams {
     }
 }
 
+/// Largest H1 image accepted (800 MB of f64 while it is accumulated).
+const MAX_PIXELS: usize = 100_000_000;
+
 /// The validated grid and kernel derived from [`ImageParams`].
 struct Grid {
     n_birth: usize,
@@ -134,6 +139,17 @@ impl Grid {
         }
         let n_birth = whole_steps("pixel_size", p.max_eps, p.pixel_size)?;
         let n_pers_h1 = whole_steps("pixel_size", p.max_eps / 2.0, p.pixel_size)?;
+        // Refuse grids whose image would not fit in memory rather than abort allocating it.
+        if n_birth.saturating_mul(n_pers_h1) > MAX_PIXELS {
+            return Err(FeatureError::InvalidParameter {
+                field: "pixel_size",
+                value: p.pixel_size.to_string(),
+                allowed: format!(
+                    "a pixel size giving at most {MAX_PIXELS} pixels for max_eps {}",
+                    p.max_eps
+                ),
+            });
+        }
         Ok(Self {
             n_birth,
             n_pers_h1,

@@ -216,6 +216,9 @@ impl Kinds {
     }
 }
 
+/// Largest radial (per type pair) or angular (per type) histogram accepted (800 MB of counts).
+const MAX_HISTOGRAM: usize = 100_000_000;
+
 /// The radial block of `subset`: `n_r` homotypic values then `n_r` heterotypic values
 /// (2 × 100 = the paper's 200 per subset), on [`radial_grid`].
 pub fn radial(
@@ -243,10 +246,20 @@ pub fn radial_blocks(
     let n_r = r_grid.len();
     let kinds = Kinds::new(cell_type);
     let n_kinds = kinds.n_kinds();
-    // first_index[(a * n_kinds + b) * (n_r + 1) + k]: ordered pairs (i, j) with dense types (a, b)
-    // whose distance first satisfies d <= r_k at grid index k.
+    // Refuse histograms that would not fit in memory rather than abort allocating them.
+    if n_kinds * n_kinds * (n_r + 1) > MAX_HISTOGRAM {
+        return Err(FeatureError::InvalidParameter {
+            field: "n_r",
+            value: n_r.to_string(),
+            allowed: format!(
+                "(n_r + 1) × (number of cell types)² ≤ {MAX_HISTOGRAM}; there are {n_kinds} types"
+            ),
+        });
+    }
+    // first_index[(a * n_kinds + b) * (n_r + 1) + k]: ordered pairs (i, j) with dense types
+    // (a, b) whose distance first satisfies d <= r_k at grid index k; slot k = n_r holds the
+    // pairs beyond r_max, which no curve counts.
     let first_index = pair_distance_histogram(x, y, &kinds.dense, n_kinds, &r_grid, p);
-    // (slot n_r of each holds the pairs beyond r_max, which no curve counts)
     let histogram = |a: usize, b: usize| &first_index[(a * n_kinds + b) * (n_r + 1)..][..n_r];
 
     let n = x.len() as f64;
@@ -425,34 +438,62 @@ pub fn angular_blocks(
     let bins = AngleBins::new(p)?;
     let kinds = Kinds::new(cell_type);
     let n_theta = p.n_theta;
+    if kinds.n_kinds() * n_theta > MAX_HISTOGRAM {
+        return Err(FeatureError::InvalidParameter {
+            field: "n_theta",
+            value: n_theta.to_string(),
+            allowed: format!(
+                "n_theta × (number of cell types) ≤ {MAX_HISTOGRAM}; there are {} types",
+                kinds.n_kinds()
+            ),
+        });
+    }
     let period = p.periodic.map(|half_width| 2.0 * half_width);
     let n = x.len();
     // by_target[b * n_theta + bin]: ordered pairs (i, j) with j of dense type b.
     let mut by_target = vec![0_u64; kinds.n_kinds() * n_theta];
     let t = &kinds.dense;
+    // Scratch row: approximate angles of x_j − x_i for j > i, filled by a branch-free loop
+    // that the compiler vectorises, then binned by a scalar loop.
+    let mut approx_row = vec![0.0_f64; n];
     for i in 0..n {
+        let (xi, yi) = (x[i], y[i]);
+        for ((angle, &xj), &yj) in approx_row[i + 1..]
+            .iter_mut()
+            .zip(&x[i + 1..])
+            .zip(&y[i + 1..])
+        {
+            *angle = approx_atan2(displacement(yj - yi, period), displacement(xj - xi, period));
+        }
         for j in i + 1..n {
-            let dx = displacement(x[j] - x[i], period);
-            let dy = displacement(y[j] - y[i], period);
-            // Bins come from a fast approximation of atan2 wherever it is farther than
-            // ANGLE_MARGIN from every bin edge (and from the 0 / 2π seam): there its bin is the
-            // exact atan2's. Near an edge — a fraction ~2·ANGLE_MARGIN·n_theta/2π ≈ 0.3 % of
-            // pairs at the defaults — atan2 itself decides. The reverse displacement's angle
-            // is the forward one ± π.
-            let (forward, reverse) = if dx == 0.0 && dy == 0.0 {
-                (None, None) // coincident cells: atan2's signed-zero conventions decide
+            // Bins come from the approximate atan2 wherever it is farther than ANGLE_MARGIN
+            // from every bin edge (and from the 0 / 2π seam): there its bin is the exact
+            // atan2's. Near an edge — a fraction ~2·ANGLE_MARGIN·n_theta/2π ≈ 0.3 % of pairs
+            // at the defaults — atan2 itself decides. The reverse displacement's angle is the
+            // forward one ± π. Coincident cells (approximation NaN) always go to atan2, whose
+            // signed-zero conventions decide.
+            let approx = approx_row[j];
+            let opposite = if approx > 0.0 {
+                approx - PI
             } else {
-                let approx = approx_atan2(dy, dx);
-                let opposite = if approx > 0.0 {
-                    approx - PI
-                } else {
-                    approx + PI
-                };
-                (bins.clear_index(approx), bins.clear_index(opposite))
+                approx + PI
             };
-            by_target[t[j] * n_theta + forward.unwrap_or_else(|| bins.index(dy.atan2(dx)))] += 1;
-            let bin = reverse.unwrap_or_else(|| bins.index((-dy).atan2(-dx)));
-            by_target[t[i] * n_theta + bin] += 1;
+            let (forward, reverse) = match (bins.clear_index(approx), bins.clear_index(opposite)) {
+                (Some(forward), Some(reverse)) => (forward, reverse),
+                (forward, reverse) => {
+                    // Each direction's displacement computed as the definitions do: x_i − x_j
+                    // is −(x_j − x_i) exactly, except that both are +0 for equal coordinates.
+                    let exact = |dy: f64, dx: f64| {
+                        bins.index(displacement(dy, period).atan2(displacement(dx, period)))
+                    };
+                    (
+                        forward.unwrap_or_else(|| exact(y[j] - yi, x[j] - xi)),
+                        reverse.unwrap_or_else(|| exact(yi - y[j], xi - x[j])),
+                    )
+                }
+            };
+            by_target[t[j] * n_theta + forward] += 1;
+            by_target[t[i] * n_theta + reverse] += 1;
         }
     }
     let norm = (n * n) as f64;
@@ -487,17 +528,15 @@ const ANGLE_MARGIN: f64 = 1e-4;
 /// printed 7-digit coefficients the measured maximum is 1.15e-5 at t ≈ 0.396 — a test checks
 /// 2e-5 on a dense sweep against libm).
 fn approx_atan2(dy: f64, dx: f64) -> f64 {
+    // Branch-free (selects only) so that loops over it vectorise. For dx = dy = 0 the ratio is
+    // NaN and so is the result, which `AngleBins::clear_index` rejects.
     let (ax, ay) = (dx.abs(), dy.abs());
-    let (ratio, steep) = if ax >= ay {
-        (ay / ax, false)
-    } else {
-        (ax / ay, true)
-    };
+    let ratio = ax.min(ay) / ax.max(ay);
     let r2 = ratio * ratio;
     let atan_ratio = ratio
         * (0.999_866
             + r2 * (-0.330_299_5 + r2 * (0.180_141 + r2 * (-0.085_133 + r2 * 0.020_835_1))));
-    let first_quadrant = if steep {
+    let first_quadrant = if ay > ax {
         FRAC_PI_2 - atan_ratio
     } else {
         atan_ratio

@@ -162,6 +162,31 @@ pub fn footer(preimage: &Preimage, key: Option<Key>) -> BTreeMap<String, String>
     meta
 }
 
+/// Writes the artifact of a standalone run (no store): the footer records the parameters and
+/// each input by the blake3 of its bytes, plus `extra` footer entries; the file is written
+/// atomically.
+pub fn write_standalone<P: Serialize>(
+    stage: StageKind,
+    params: &P,
+    inputs: &[(&str, &Path)],
+    batch: &arrow_array::RecordBatch,
+    extra: &[(&str, String)],
+    out: &Path,
+) -> Result<(), StageError> {
+    let mut refs = Vec::with_capacity(inputs.len());
+    for (role, path) in inputs {
+        let digest = crate::store::hash_file(path).map_err(|e| StageError::Input { path: path.to_path_buf(), message: e.to_string() })?.0;
+        refs.push(InputRef { role: role.to_string(), key: digest.blake3 });
+    }
+    let params = serde_json::to_value(params).map_err(|e| StageError::Params { stage: stage.name().into(), message: e.to_string() })?;
+    let mut meta = footer(&standalone_preimage(stage, params, refs), None);
+    for (key, value) in extra {
+        meta.insert(key.to_string(), value.clone());
+    }
+    table::write_parquet_atomically(out, batch, &meta)?;
+    Ok(())
+}
+
 /// The preimage of a standalone run: the same as the driver's except that inputs are keyed by
 /// the blake3 of their bytes (there is no store to know them by).
 pub fn standalone_preimage(stage: StageKind, params: serde_json::Value, inputs: Vec<InputRef>) -> Preimage {

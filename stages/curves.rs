@@ -1,0 +1,73 @@
+//! `curves`: persistence curves of diagrams.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Parser;
+
+use celltopo::features::curves::{CurveKind, CurveParams};
+use celltopo::stage::features::{CurvesParams, META_SHAPES, curves};
+use celltopo::stage::{StageKind, run_task_file, write_standalone};
+use celltopo::table::Table;
+
+/// Persistence curves of every (sim, frame, subset) diagram of a `diagrams` table: the
+/// Gaussian persistence curve PC(t) = Σ (d − b) G_b(t) (1 − G_d(t)) / #bars (σ a standard
+/// deviation), or the Betti or life curve, on t = 0, step, …, max_eps − step.
+/// Output: `sim, frame, step, subset, h0, h1`. Example:
+///   curves --input diagrams.parquet --out curves.parquet --kind betti
+#[derive(Parser)]
+#[command(name = "curves", version, about, long_about, verbatim_doc_comment)]
+struct Args {
+    /// Output Parquet file (written atomically).
+    #[arg(long)]
+    out: PathBuf,
+    /// A task file from the driver.
+    #[arg(long, conflicts_with = "input")]
+    task: Option<PathBuf>,
+    /// A diagrams table (`sim, frame, step, subset, dim, birth, death`).
+    #[arg(long, required_unless_present = "task")]
+    input: Option<PathBuf>,
+    /// Homology dimensions.
+    #[arg(long, value_delimiter = ',', default_value = "0,1")]
+    dims: Vec<u8>,
+    /// End of the t grid (excluded).
+    #[arg(long, default_value_t = 20.0)]
+    max_eps: f64,
+    /// Grid step.
+    #[arg(long, default_value_t = 0.1)]
+    step: f64,
+    /// Standard deviation of the Gaussian (Gaussian curve only).
+    #[arg(long, default_value_t = 0.05)]
+    sigma: f64,
+    /// gaussian, betti or life.
+    #[arg(long, default_value = "gaussian")]
+    kind: String,
+    /// Do not divide by the number of bars (or the total life).
+    #[arg(long)]
+    no_normalise: bool,
+}
+
+fn main() -> ExitCode {
+    celltopo::cli::exit_status(run(Args::parse()))
+}
+
+fn run(args: Args) -> Result<ExitCode> {
+    if let Some(task) = &args.task {
+        run_task_file(StageKind::Curves, task, &args.out)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let kind = match args.kind.as_str() {
+        "gaussian" => CurveKind::GaussianPersistence,
+        "betti" => CurveKind::Betti,
+        "life" => CurveKind::Life,
+        other => anyhow::bail!("--kind {other:?}: allowed gaussian, betti or life"),
+    };
+    let curve = CurveParams { max_eps: args.max_eps, step: args.step, sigma: args.sigma, kind, normalise: !args.no_normalise };
+    let input = args.input.as_ref().expect("clap requires --input without --task");
+    let params = CurvesParams { dims: args.dims.clone(), subsets: None, curve };
+    let (batch, shapes) = curves(&Table::read(input)?, &params)?;
+    write_standalone(StageKind::Curves, &params, &[("diagrams", input)], &batch, &[(META_SHAPES, shapes)], &args.out)?;
+    eprintln!("wrote {} ({} rows)", args.out.display(), batch.num_rows());
+    Ok(ExitCode::SUCCESS)
+}

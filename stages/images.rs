@@ -1,0 +1,87 @@
+//! `images`: persistence images of diagrams.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Parser;
+
+use celltopo::features::images::{H0Variant, ImageParams, InfiniteDeaths};
+use celltopo::stage::features::{ImagesParams, META_SHAPES, images};
+use celltopo::stage::{StageKind, run_task_file, write_standalone};
+use celltopo::table::Table;
+
+/// Persistence images (persim's semantics) of every (sim, frame, subset) diagram of a
+/// `diagrams` table: H1 over birth ∈ [0, max_eps] × persistence ∈ [0, max_eps/2] (200 × 100 at
+/// the defaults, flattened row-major [birth][persistence]), H0 over persistence ∈ [0, max_eps]
+/// (200). Output: `sim, frame, step, subset, h0, h1` with the vectors as fixed-size lists.
+/// Example:
+///   images --input diagrams.parquet --out images.parquet
+#[derive(Parser)]
+#[command(name = "images", version, about, long_about, verbatim_doc_comment)]
+struct Args {
+    /// Output Parquet file (written atomically).
+    #[arg(long)]
+    out: PathBuf,
+    /// A task file from the driver.
+    #[arg(long, conflicts_with = "input")]
+    task: Option<PathBuf>,
+    /// A diagrams table (`sim, frame, step, subset, dim, birth, death`).
+    #[arg(long, required_unless_present = "task")]
+    input: Option<PathBuf>,
+    /// Homology dimensions to image.
+    #[arg(long, value_delimiter = ',', default_value = "0,1")]
+    dims: Vec<u8>,
+    /// Upper end of the birth (H1) and persistence (H0) axes.
+    #[arg(long, default_value_t = 20.0)]
+    max_eps: f64,
+    /// Pixel width.
+    #[arg(long, default_value_t = 0.1)]
+    pixel_size: f64,
+    /// The Gaussian's variance (persim's `sigma`; std = its square root).
+    #[arg(long, default_value_t = 0.05)]
+    kernel_variance: f64,
+    /// Exponent of the persistence weight.
+    #[arg(long, default_value_t = 1.0)]
+    weight_power: f64,
+    /// What to do with infinite deaths: drop or clip (to max_eps).
+    #[arg(long, default_value = "drop")]
+    infinite_deaths: String,
+    /// Divide each image by its maximum (the paper's fix for proliferating runs).
+    #[arg(long)]
+    normalise_max: bool,
+    /// Use the authors' H0 construction (a 2-D image over birth ∈ [0, 1], averaged over birth).
+    #[arg(long)]
+    authors_h0: bool,
+}
+
+fn main() -> ExitCode {
+    celltopo::cli::exit_status(run(Args::parse()))
+}
+
+fn run(args: Args) -> Result<ExitCode> {
+    if let Some(task) = &args.task {
+        run_task_file(StageKind::Images, task, &args.out)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let infinite_deaths = match args.infinite_deaths.as_str() {
+        "drop" => InfiniteDeaths::Drop,
+        "clip" => InfiniteDeaths::Clip,
+        other => anyhow::bail!("--infinite-deaths {other:?}: allowed drop or clip"),
+    };
+    let image = ImageParams {
+        max_eps: args.max_eps,
+        pixel_size: args.pixel_size,
+        kernel_variance: args.kernel_variance,
+        weight_power: args.weight_power,
+        infinite_deaths,
+        normalise_max: args.normalise_max,
+        h0_variant: if args.authors_h0 { H0Variant::AuthorsBirthAveraged } else { H0Variant::PersistenceMass },
+    };
+    let input = args.input.as_ref().expect("clap requires --input without --task");
+    let params = ImagesParams { dims: args.dims.clone(), subsets: None, image };
+    let (batch, shapes) = images(&Table::read(input)?, &params)?;
+    write_standalone(StageKind::Images, &params, &[("diagrams", input)], &batch, &[(META_SHAPES, shapes)], &args.out)?;
+    eprintln!("wrote {} ({} rows)", args.out.display(), batch.num_rows());
+    Ok(ExitCode::SUCCESS)
+}
