@@ -1,0 +1,42 @@
+//! Ward agglomerative clustering with scipy's exact semantics, and the flat
+//! `maxclust` cut of `scipy.cluster.hierarchy.fcluster`.
+//!
+//! * [`ward_linkage`] reproduces `scipy.cluster.hierarchy.linkage(X, method="ward")`
+//!   (scipy 1.17): Euclidean `pdist`, the nearest-neighbour-chain algorithm with the
+//!   Lance–Williams Ward update, a stable sort of the merges by height and scipy's
+//!   union-find relabelling. Merge order and heights, ties included, are the same as
+//!   scipy's (bit for bit on the test fixtures).
+//! * [`cut_maxclust`] reproduces `fcluster(Z, k, criterion="maxclust")`, including
+//!   its cluster numbering (depth-first order of the dendrogram, starting at 1) and
+//!   its behaviour with tied heights: the cut is a height threshold, so when several
+//!   merges share the height at which the k-th cluster would appear, all of them are
+//!   applied and **fewer than k clusters** come out (scipy does the same).
+
+mod cut;
+mod ward;
+
+pub use cut::cut_maxclust;
+pub use ward::{Linkage, ward_linkage};
+
+/// Errors of the `cluster` module.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ClusterError {
+    /// Fewer than two points were given.
+    #[error("points: {count} rows given, Ward clustering needs at least 2")]
+    TooFewPoints { count: usize },
+    /// The first point has no coordinates.
+    #[error("points: row 0 has 0 coordinates, at least 1 is needed")]
+    ZeroDimension,
+    /// A row does not have the dimension of row 0.
+    #[error("points: row {row} has {found} coordinates, row 0 has {expected}")]
+    RaggedRows { row: usize, expected: usize, found: usize },
+    /// A coordinate is NaN or infinite.
+    #[error("points: row {row}, column {column} is {value}, only finite values are allowed")]
+    NonFinite { row: usize, column: usize, value: f64 },
+    /// The number of clusters asked for is 0.
+    #[error("k: 0 clusters requested, k must be at least 1")]
+    ZeroClusters,
+    /// A linkage matrix that does not describe a valid dendrogram.
+    #[error("linkage: merge {merge} is invalid: {reason}")]
+    InvalidLinkage { merge: usize, reason: String },
+}

@@ -1,0 +1,564 @@
+//! RBF soft-margin SVM (C-SVC), one-vs-one, written here because no pure-Rust
+//! crate reproduces libsvm (which scikit-learn's `SVC` wraps) closely enough to
+//! compare predictions and dual coefficients.
+//!
+//! What follows libsvm 3.x as bundled in scikit-learn 1.9:
+//! * the dual `min ½αᵀQα − eᵀα, 0 ≤ α ≤ C, yᵀα = 0` solved by SMO with the
+//!   second-order working-set selection (WSS2, Fan, Chen & Lin 2005), `TAU = 1e-12`,
+//!   libsvm's clipping of the two-variable update and its stopping rule
+//!   `max violation gap < tol`;
+//! * kernel values of the training Gram matrix computed as libsvm does,
+//!   `exp(−γ(‖xᵢ‖² + ‖xⱼ‖² − 2xᵢ·xⱼ))`, and stored in single precision (libsvm's
+//!   `Qfloat` is `float`), the diagonal kept in double; prediction kernels are
+//!   `exp(−γ‖x − s‖²)` in double;
+//! * the intercept `b = −ρ`, ρ the mean of `yᵢ∇ᵢ` over free α, or the midpoint of
+//!   the feasible interval when no α is free;
+//! * one-vs-one over sorted class labels, pair (i, j), i < j, trained on the
+//!   samples of class i (+1) then class j (−1) in input order; prediction by votes
+//!   (decision > 0 votes for i), ties going to the lowest class index.
+//!
+//! Deliberate difference: no shrinking heuristic. Shrinking changes only the path,
+//! not the optimality condition; tests compare against `SVC(shrinking=False)`
+//! (near bit-identical path) and `SVC(shrinking=True)` (sklearn's default: same
+//! predictions, dual coefficients within the tolerance).
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::ScoreError;
+
+const TAU: f64 = 1e-12;
+
+/// Kernel width of the RBF kernel `exp(−γ‖x − x'‖²)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Gamma {
+    /// sklearn's default `gamma="scale"`: `1 / (n_features · Var(X))`, the variance
+    /// of all entries of the training matrix (1 if that variance is 0).
+    Scale,
+    /// A fixed positive γ.
+    Value(f64),
+}
+
+/// Parameters of the soft-margin RBF SVM.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SvmParams {
+    /// Soft-margin penalty C > 0 (the paper uses 0.5, 1 and 2).
+    pub c: f64,
+    /// RBF kernel width.
+    pub gamma: Gamma,
+    /// Stopping tolerance on the maximal KKT violation (sklearn's `tol`, 1e-3).
+    pub tol: f64,
+}
+
+impl Default for SvmParams {
+    fn default() -> Self {
+        Self { c: 1.0, gamma: Gamma::Scale, tol: 1e-3 }
+    }
+}
+
+impl SvmParams {
+    fn validate(&self) -> Result<(), ScoreError> {
+        if !(self.c.is_finite() && self.c > 0.0) {
+            return Err(ScoreError::InvalidParameter { name: "c", value: self.c, allowed: "a finite number > 0" });
+        }
+        if !(self.tol.is_finite() && self.tol > 0.0) {
+            return Err(ScoreError::InvalidParameter { name: "tol", value: self.tol, allowed: "a finite number > 0" });
+        }
+        if let Gamma::Value(gamma) = self.gamma
+            && !(gamma.is_finite() && gamma > 0.0)
+        {
+            return Err(ScoreError::InvalidParameter { name: "gamma", value: gamma, allowed: "a finite number > 0" });
+        }
+        Ok(())
+    }
+}
+
+/// One binary sub-model of the one-vs-one scheme.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PairModel {
+    /// Index into [`SvmModel::classes`] of the positive class (the lower one).
+    pub positive: usize,
+    /// Index of the negative class.
+    pub negative: usize,
+    /// Support vectors as (training-row index, αᵢyᵢ), positive class first, each
+    /// class in input order: libsvm's dual coefficients for this pair.
+    pub dual_coefficients: Vec<(usize, f64)>,
+    /// libsvm's ρ; the decision function is `Σ αᵢyᵢK(xᵢ, x) − ρ` (sklearn's
+    /// `intercept_` for this pair is −ρ).
+    pub rho: f64,
+}
+
+/// A trained multi-class RBF SVM.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SvmModel {
+    /// Sorted distinct training labels.
+    pub classes: Vec<u32>,
+    /// The γ used (resolved from [`Gamma::Scale`] on the training data).
+    pub gamma: f64,
+    /// One sub-model per class pair (i, j), i < j, in the order (0,1), (0,2), …, (1,2), …
+    pub pairs: Vec<PairModel>,
+    dimension: usize,
+    training_rows: LanePacked,
+    /// Blocks of `training_rows` holding at least one support vector.
+    support_blocks: Vec<usize>,
+}
+
+/// Checks a row-major sample matrix: at least one row, equal non-zero dimension,
+/// finite values. Returns the dimension.
+pub(super) fn validate_matrix(x: &[Vec<f64>]) -> Result<usize, ScoreError> {
+    let first = x.first().ok_or(ScoreError::Empty { field: "x" })?;
+    let dimension = first.len();
+    if dimension == 0 {
+        return Err(ScoreError::ZeroDimension);
+    }
+    for (row, values) in x.iter().enumerate() {
+        if values.len() != dimension {
+            return Err(ScoreError::RaggedRows { row, expected: dimension, found: values.len() });
+        }
+        if let Some(column) = values.iter().position(|v| !v.is_finite()) {
+            return Err(ScoreError::NonFinite { row, column, value: values[column] });
+        }
+    }
+    Ok(dimension)
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |sum, (u, v)| sum + u * v)
+}
+
+/// Number of dot products computed side by side in the Gram matrix.
+const LANES: usize = 8;
+
+/// Rows (or test points) sharing one pass over the packed training rows.
+const TILE: usize = 16;
+
+/// Rows in blocks of [`LANES`], coordinate-major inside a block
+/// (`values[(block * dimension + k) * LANES + lane]`), the last block padded with 0,
+/// so that [`LANES`] dot products or distances run side by side and vectorise.
+#[derive(Debug, Clone, PartialEq)]
+struct LanePacked {
+    blocks: usize,
+    dimension: usize,
+    values: Vec<f64>,
+}
+
+impl LanePacked {
+    fn new(rows: &[Vec<f64>]) -> Self {
+        let dimension = rows[0].len();
+        let blocks = rows.len().div_ceil(LANES);
+        let mut values = vec![0.0; blocks * dimension * LANES];
+        for (j, row) in rows.iter().enumerate() {
+            let (block, lane) = (j / LANES, j % LANES);
+            for (k, &value) in row.iter().enumerate() {
+                values[(block * dimension + k) * LANES + lane] = value;
+            }
+        }
+        Self { blocks, dimension, values }
+    }
+
+    /// `dot(anchor, row)` for the rows of `block`, each summed sequentially
+    /// (bit-identical to [`dot`], libsvm's order).
+    #[inline]
+    fn dots(&self, anchor: &[f64], block: usize) -> [f64; LANES] {
+        let start = block * self.dimension * LANES;
+        let (columns, _) = self.values[start..start + self.dimension * LANES].as_chunks::<LANES>();
+        let mut sums = [0.0; LANES];
+        for (column, &a) in columns.iter().zip(anchor) {
+            for lane in 0..LANES {
+                sums[lane] += a * column[lane];
+            }
+        }
+        sums
+    }
+
+    /// `Σₖ (anchor[k] − row[k])²` for the rows of `block`, each summed sequentially.
+    #[inline]
+    fn squared_distances(&self, anchor: &[f64], block: usize) -> [f64; LANES] {
+        let start = block * self.dimension * LANES;
+        let (columns, _) = self.values[start..start + self.dimension * LANES].as_chunks::<LANES>();
+        let mut sums = [0.0; LANES];
+        for (column, &a) in columns.iter().zip(anchor) {
+            for lane in 0..LANES {
+                let difference = a - column[lane];
+                sums[lane] += difference * difference;
+            }
+        }
+        sums
+    }
+}
+
+/// `X.var()` over all entries (population variance, mean first).
+fn scale_gamma(x: &[Vec<f64>], dimension: usize) -> f64 {
+    let count = (x.len() * dimension) as f64;
+    let mean = x.iter().flatten().sum::<f64>() / count;
+    let variance = x.iter().flatten().map(|v| (v - mean) * (v - mean)).sum::<f64>() / count;
+    if variance == 0.0 { 1.0 } else { 1.0 / (dimension as f64 * variance) }
+}
+
+impl SvmModel {
+    /// Trains the one-vs-one RBF C-SVC on rows `x` with labels `y` (at least two
+    /// distinct labels).
+    pub fn fit(x: &[Vec<f64>], y: &[u32], params: &SvmParams) -> Result<Self, ScoreError> {
+        params.validate()?;
+        let dimension = validate_matrix(x)?;
+        if y.len() != x.len() {
+            return Err(ScoreError::LengthMismatch { field: "y", expected: x.len(), found: y.len() });
+        }
+        let mut classes = y.to_vec();
+        classes.sort_unstable();
+        classes.dedup();
+        if classes.len() < 2 {
+            return Err(ScoreError::SingleClass { class: classes[0] });
+        }
+        let gamma = match params.gamma {
+            Gamma::Scale => scale_gamma(x, dimension),
+            Gamma::Value(value) => value,
+        };
+        let gram = Gram::new(x, gamma);
+        let members: Vec<Vec<usize>> =
+            classes.iter().map(|&c| (0..y.len()).filter(|&i| y[i] == c).collect()).collect();
+
+        let class_pairs: Vec<(usize, usize)> =
+            (0..classes.len()).flat_map(|i| (i + 1..classes.len()).map(move |j| (i, j))).collect();
+        let pairs = class_pairs
+            .par_iter()
+            .map(|&(positive, negative)| {
+                let rows: Vec<usize> = members[positive].iter().chain(&members[negative]).copied().collect();
+                let labels: Vec<f64> = (0..rows.len())
+                    .map(|k| if k < members[positive].len() { 1.0 } else { -1.0 })
+                    .collect();
+                let solution = solve_c_svc(&gram, &rows, &labels, params.c, params.tol)?;
+                let dual_coefficients = rows
+                    .iter()
+                    .zip(&solution.alpha)
+                    .zip(&labels)
+                    .filter(|&((_, &alpha), _)| alpha > 0.0)
+                    .map(|((&row, &alpha), &label)| (row, alpha * label))
+                    .collect();
+                Ok(PairModel { positive, negative, dual_coefficients, rho: solution.rho })
+            })
+            .collect::<Result<Vec<_>, ScoreError>>()?;
+        let mut support_blocks: Vec<usize> =
+            pairs.iter().flat_map(|p| p.dual_coefficients.iter().map(|&(row, _)| row / LANES)).collect();
+        support_blocks.sort_unstable();
+        support_blocks.dedup();
+        Ok(Self { classes, gamma, pairs, dimension, training_rows: LanePacked::new(x), support_blocks })
+    }
+
+    fn check_point(&self, point: &[f64]) -> Result<(), ScoreError> {
+        let expected = self.dimension;
+        if point.len() != expected {
+            return Err(ScoreError::RaggedRows { row: 0, expected, found: point.len() });
+        }
+        if let Some(column) = point.iter().position(|v| !v.is_finite()) {
+            return Err(ScoreError::NonFinite { row: 0, column, value: point[column] });
+        }
+        Ok(())
+    }
+
+    /// One-vs-one decision values of `point`, one per entry of `pairs` (libsvm's
+    /// sign: positive favours the pair's lower class; sklearn's
+    /// `decision_function_shape="ovo"` for more than two classes).
+    pub fn decision_values(&self, point: &[f64]) -> Result<Vec<f64>, ScoreError> {
+        Ok(self.decision_values_many(std::slice::from_ref(&point.to_vec()))?.remove(0))
+    }
+
+    /// [`decision_values`](Self::decision_values) of many points (parallel over
+    /// tiles of points; each tile streams the support vectors once).
+    pub fn decision_values_many(&self, points: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, ScoreError> {
+        for (row, point) in points.iter().enumerate() {
+            self.check_point(point).map_err(|error| match error {
+                ScoreError::RaggedRows { expected, found, .. } => ScoreError::RaggedRows { row, expected, found },
+                ScoreError::NonFinite { column, value, .. } => ScoreError::NonFinite { row, column, value },
+                other => other,
+            })?;
+        }
+        let width = self.training_rows.blocks * LANES;
+        let tiles: Vec<Vec<Vec<f64>>> = points
+            .par_chunks(TILE)
+            .map(|tile| {
+                // Kernel values to the support vectors, exp(−γ‖x − s‖²) with each
+                // squared distance summed in coordinate order (libsvm's `k_function`).
+                let mut kernel = vec![0.0; tile.len() * width];
+                for &block in &self.support_blocks {
+                    for (p, point) in tile.iter().enumerate() {
+                        let sums = self.training_rows.squared_distances(point, block);
+                        for (lane, sum) in sums.iter().enumerate() {
+                            kernel[p * width + block * LANES + lane] = (-self.gamma * sum).exp();
+                        }
+                    }
+                }
+                kernel.chunks(width).map(|kernel_row| self.decisions_from_kernel(kernel_row)).collect()
+            })
+            .collect();
+        Ok(tiles.into_iter().flatten().collect())
+    }
+
+    /// Σ αᵢyᵢK(xᵢ, x) − ρ per pair, summed in libsvm's support-vector order.
+    fn decisions_from_kernel(&self, kernel: &[f64]) -> Vec<f64> {
+        self.pairs
+            .iter()
+            .map(|pair| {
+                let sum = pair.dual_coefficients.iter().fold(0.0, |sum, &(row, coefficient)| sum + coefficient * kernel[row]);
+                sum - pair.rho
+            })
+            .collect()
+    }
+
+    /// Predicted label of `point` by one-vs-one voting (ties: lowest class).
+    pub fn predict(&self, point: &[f64]) -> Result<u32, ScoreError> {
+        Ok(self.vote(&self.decision_values(point)?))
+    }
+
+    /// Predicted labels of many points.
+    pub fn predict_many(&self, points: &[Vec<f64>]) -> Result<Vec<u32>, ScoreError> {
+        Ok(self.decision_values_many(points)?.iter().map(|decisions| self.vote(decisions)).collect())
+    }
+
+    fn vote(&self, decisions: &[f64]) -> u32 {
+        let mut votes = vec![0usize; self.classes.len()];
+        for (pair, &decision) in self.pairs.iter().zip(decisions) {
+            votes[if decision > 0.0 { pair.positive } else { pair.negative }] += 1;
+        }
+        let mut best = 0;
+        for (class, &count) in votes.iter().enumerate() {
+            if count > votes[best] {
+                best = class;
+            }
+        }
+        self.classes[best]
+    }
+}
+
+/// The training Gram matrix in single precision, as libsvm's kernel cache holds it,
+/// and its diagonal in double.
+struct Gram {
+    n: usize,
+    values: Vec<f32>,
+    diagonal: Vec<f64>,
+}
+
+impl Gram {
+    fn new(x: &[Vec<f64>], gamma: f64) -> Self {
+        let n = x.len();
+        let squares: Vec<f64> = x.iter().map(|row| dot(row, row)).collect();
+        let rbf = |i: usize, j: usize, dot_ij: f64| (-gamma * (squares[i] + squares[j] - 2.0 * dot_ij)).exp();
+        // The kernel is exactly symmetric in floating point (the sum of squares and
+        // the dot product commute), so only the upper triangle is computed.
+        // Rows are processed in tiles of TILE so that each block of LANES columns is
+        // reused from cache by all rows of the tile.
+        let packed = LanePacked::new(x);
+        let mut values = vec![0f32; n * n];
+        values.par_chunks_mut(n * TILE).enumerate().for_each(|(tile, rows)| {
+            let first_row = tile * TILE;
+            for block in first_row / LANES..packed.blocks {
+                for (offset, row) in rows.chunks_mut(n).enumerate() {
+                    let i = first_row + offset;
+                    if (block + 1) * LANES <= i {
+                        continue;
+                    }
+                    let dots = packed.dots(&x[i], block);
+                    for (lane, &dot_ij) in dots.iter().enumerate() {
+                        let j = block * LANES + lane;
+                        if j >= i && j < n {
+                            row[j] = rbf(i, j, dot_ij) as f32;
+                        }
+                    }
+                }
+            }
+        });
+        for i in 0..n {
+            for j in 0..i {
+                values[i * n + j] = values[j * n + i];
+            }
+        }
+        let diagonal = (0..n).map(|i| rbf(i, i, dot(&x[i], &x[i]))).collect();
+        Self { n, values, diagonal }
+    }
+}
+
+struct DualSolution {
+    alpha: Vec<f64>,
+    rho: f64,
+}
+
+/// SMO for the C-SVC dual of one binary sub-problem: `rows` index the Gram
+/// matrix, `labels` are ±1.
+fn solve_c_svc(gram: &Gram, rows: &[usize], labels: &[f64], c: f64, tol: f64) -> Result<DualSolution, ScoreError> {
+    let l = rows.len();
+    // Q[k][t] = y_k y_t K(x_k, x_t); the single-precision product, as libsvm.
+    let q_row = |k: usize| -> Vec<f64> {
+        let base = &gram.values[rows[k] * gram.n..(rows[k] + 1) * gram.n];
+        rows.iter()
+            .zip(labels)
+            .map(|(&row, &label)| f64::from((labels[k] * label) as f32 * base[row]))
+            .collect()
+    };
+    let q_diagonal: Vec<f64> = rows.iter().map(|&row| gram.diagonal[row]).collect();
+    let mut alpha = vec![0.0; l];
+    let mut gradient = vec![-1.0; l];
+    let is_upper = |a: f64| a >= c;
+    let is_lower = |a: f64| a <= 0.0;
+    let max_iterations = (100 * l).max(10_000_000);
+
+    let mut iterations = 0usize;
+    while let Some((i, j)) = select_working_set(&alpha, &gradient, labels, &q_diagonal, &q_row, c, tol) {
+        iterations += 1;
+        if iterations > max_iterations {
+            return Err(ScoreError::NotConverged { iterations: max_iterations });
+        }
+        let q_i = q_row(i);
+        let q_j = q_row(j);
+        let (old_i, old_j) = (alpha[i], alpha[j]);
+        if labels[i] != labels[j] {
+            let mut quadratic = q_diagonal[i] + q_diagonal[j] + 2.0 * q_i[j];
+            if quadratic <= 0.0 {
+                quadratic = TAU;
+            }
+            let delta = (-gradient[i] - gradient[j]) / quadratic;
+            let difference = alpha[i] - alpha[j];
+            alpha[i] += delta;
+            alpha[j] += delta;
+            if difference > 0.0 {
+                if alpha[j] < 0.0 {
+                    alpha[j] = 0.0;
+                    alpha[i] = difference;
+                }
+            } else if alpha[i] < 0.0 {
+                alpha[i] = 0.0;
+                alpha[j] = -difference;
+            }
+            // C_i - C_j is 0: both classes share the same C.
+            if difference > 0.0 {
+                if alpha[i] > c {
+                    alpha[i] = c;
+                    alpha[j] = c - difference;
+                }
+            } else if alpha[j] > c {
+                alpha[j] = c;
+                alpha[i] = c + difference;
+            }
+        } else {
+            let mut quadratic = q_diagonal[i] + q_diagonal[j] - 2.0 * q_i[j];
+            if quadratic <= 0.0 {
+                quadratic = TAU;
+            }
+            let delta = (gradient[i] - gradient[j]) / quadratic;
+            let sum = alpha[i] + alpha[j];
+            alpha[i] -= delta;
+            alpha[j] += delta;
+            if sum > c {
+                if alpha[i] > c {
+                    alpha[i] = c;
+                    alpha[j] = sum - c;
+                }
+            } else if alpha[j] < 0.0 {
+                alpha[j] = 0.0;
+                alpha[i] = sum;
+            }
+            if sum > c {
+                if alpha[j] > c {
+                    alpha[j] = c;
+                    alpha[i] = sum - c;
+                }
+            } else if alpha[i] < 0.0 {
+                alpha[i] = 0.0;
+                alpha[j] = sum;
+            }
+        }
+        let (delta_i, delta_j) = (alpha[i] - old_i, alpha[j] - old_j);
+        for (k, g) in gradient.iter_mut().enumerate() {
+            *g += q_i[k] * delta_i + q_j[k] * delta_j;
+        }
+    }
+
+    // ρ: mean of y∇ over free variables, else the middle of the feasible range.
+    let (mut upper_bound, mut lower_bound) = (f64::INFINITY, f64::NEG_INFINITY);
+    let (mut free_count, mut free_sum) = (0usize, 0.0);
+    for k in 0..l {
+        let y_gradient = labels[k] * gradient[k];
+        if is_upper(alpha[k]) {
+            if labels[k] < 0.0 {
+                upper_bound = upper_bound.min(y_gradient);
+            } else {
+                lower_bound = lower_bound.max(y_gradient);
+            }
+        } else if is_lower(alpha[k]) {
+            if labels[k] > 0.0 {
+                upper_bound = upper_bound.min(y_gradient);
+            } else {
+                lower_bound = lower_bound.max(y_gradient);
+            }
+        } else {
+            free_count += 1;
+            free_sum += y_gradient;
+        }
+    }
+    let rho = if free_count > 0 { free_sum / free_count as f64 } else { (upper_bound + lower_bound) / 2.0 };
+    Ok(DualSolution { alpha, rho })
+}
+
+/// libsvm's WSS2: i maximises the violation −y∇ over the "up" set; j minimises
+/// the second-order decrease of the objective over the "low" set. `None` when the
+/// maximal violation gap is below `tol` (optimal).
+fn select_working_set(
+    alpha: &[f64],
+    gradient: &[f64],
+    labels: &[f64],
+    q_diagonal: &[f64],
+    q_row: &dyn Fn(usize) -> Vec<f64>,
+    c: f64,
+    tol: f64,
+) -> Option<(usize, usize)> {
+    let is_upper = |a: f64| a >= c;
+    let is_lower = |a: f64| a <= 0.0;
+    let mut gmax = f64::NEG_INFINITY;
+    let mut gmax_index = None;
+    for t in 0..alpha.len() {
+        if labels[t] > 0.0 {
+            if !is_upper(alpha[t]) && -gradient[t] >= gmax {
+                gmax = -gradient[t];
+                gmax_index = Some(t);
+            }
+        } else if !is_lower(alpha[t]) && gradient[t] >= gmax {
+            gmax = gradient[t];
+            gmax_index = Some(t);
+        }
+    }
+    let i = gmax_index?;
+    let q_i = q_row(i);
+    let mut gmax2 = f64::NEG_INFINITY;
+    let mut gmin_index = None;
+    let mut objective_min = f64::INFINITY;
+    for j in 0..alpha.len() {
+        let (eligible, violation, gradient_term) = if labels[j] > 0.0 {
+            (!is_lower(alpha[j]), gmax + gradient[j], gradient[j])
+        } else {
+            (!is_upper(alpha[j]), gmax - gradient[j], -gradient[j])
+        };
+        if !eligible {
+            continue;
+        }
+        if gradient_term >= gmax2 {
+            gmax2 = gradient_term;
+        }
+        if violation > 0.0 {
+            let quadratic = q_diagonal[i] + q_diagonal[j] - 2.0 * labels[i] * labels[j] * q_i[j];
+            let objective = if quadratic > 0.0 {
+                -(violation * violation) / quadratic
+            } else {
+                -(violation * violation) / TAU
+            };
+            if objective <= objective_min {
+                gmin_index = Some(j);
+                objective_min = objective;
+            }
+        }
+    }
+    if gmax + gmax2 < tol {
+        return None;
+    }
+    gmin_index.map(|j| (i, j))
+}
