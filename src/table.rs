@@ -106,11 +106,14 @@ impl Table {
     /// Reads a CSV file with a header row (e.g. positions segmented from microscopy): a column
     /// whose every value parses as a number becomes Float64, any other column Utf8.
     pub fn read_csv(path: &Path) -> Result<Table, TableError> {
+        let bytes = std::fs::read(path).map_err(|source| TableError::Io { path: path.to_path_buf(), source })?;
+        Table::parse_csv(path, &bytes)
+    }
+
+    /// Parses CSV bytes; `path` names them in messages.
+    pub fn parse_csv(path: &Path, bytes: &[u8]) -> Result<Table, TableError> {
         let bad = |row: usize, column: &str, message: String| TableError::BadValue { path: path.to_path_buf(), column: column.into(), row, message };
-        let mut reader = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .from_path(path)
-            .map_err(|e| bad(0, "", format!("cannot read CSV: {e}")))?;
+        let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(bytes);
         let headers: Vec<String> = reader.headers().map_err(|e| bad(0, "", format!("bad CSV header: {e}")))?.iter().map(String::from).collect();
         let mut cells: Vec<Vec<String>> = vec![Vec::new(); headers.len()];
         for (row, record) in reader.records().enumerate() {

@@ -4,18 +4,21 @@
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::Frame;
 use super::error::ModelError;
 use super::force::{ForceLaw, ForceTable};
 use super::init::{assign_types, place_cells};
+use super::kernel::{self, KernelKind};
 use super::neighbours::{CellGrid, VerletList};
 use super::params::{ModelParams, Proliferation};
 use super::periodic::PeriodicBox;
-use super::Frame;
 
 /// Verlet skin: the list holds pairs closer than `r_max + SKIN` and is rebuilt once any cell has
-/// moved `SKIN / 2` since the last build. 0.2 keeps the second shell of a hexagonal cluster
-/// (at √3 ≈ 1.73) out of the list, and cells move ~1e-4 per step, so rebuilds are rare.
-const SKIN: f64 = 0.2;
+/// moved `SKIN / 2` since the last build. Cells move ≲ 1e-4 per step, so a rebuild comes every
+/// ~300 steps. Measured on N = 200 (L = 10, J = 0.25, 1M steps): skin 0.2 lists 13 % more pairs
+/// than 0.1 and ran ~10 % slower; 0.05 was within noise of 0.1 with twice the rebuilds (which
+/// cost more as N grows).
+const SKIN: f64 = 0.1;
 
 /// State of one running simulation. Cell index = creation order; daughters are appended.
 ///
@@ -48,8 +51,11 @@ pub struct Engine {
     next_division: Vec<u64>,
 
     // Scratch, reused every step.
-    force_x: Vec<f64>,
-    force_y: Vec<f64>,
+    /// Total pair force on each cell, (x, y) interleaved so that the scatter moves both at once.
+    force: Vec<[f64; 2]>,
+    /// Force of each listed pair on its lower-index cell.
+    pair_force: Vec<[f64; 2]>,
+    kernel: KernelKind,
     built_x: Vec<f64>,
     built_y: Vec<f64>,
     grid: CellGrid,
@@ -72,7 +78,13 @@ impl Engine {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let periodic = PeriodicBox::new(params.half_width);
         let n = params.n_cells;
-        let (x, y) = place_cells(&mut rng, &periodic, n, params.min_separation, params.edge_margin)?;
+        let (x, y) = place_cells(
+            &mut rng,
+            &periodic,
+            n,
+            params.min_separation,
+            params.edge_margin,
+        )?;
         let cell_type = assign_types(&mut rng, &params.fractions, n);
         let (mut polarity_x, mut polarity_y) = (Vec::with_capacity(n), Vec::with_capacity(n));
         for _ in 0..n {
@@ -81,12 +93,17 @@ impl Engine {
             polarity_y.push(py);
         }
         // A timer starting at t0 reaches the interval after `interval − t0` steps.
-        let next_repolarisation: Vec<u64> =
-            (0..n).map(|_| params.repolarisation_interval - rng.random_range(0..=params.initial_timer_max)).collect();
+        let next_repolarisation: Vec<u64> = (0..n)
+            .map(|_| {
+                params.repolarisation_interval - rng.random_range(0..=params.initial_timer_max)
+            })
+            .collect();
         let next_division: Vec<u64> = match &params.proliferation {
             Some(p) => {
                 let max_phase = (p.initial_phase_max * p.cycle_steps as f64).floor() as u64;
-                (0..n).map(|_| p.cycle_steps - rng.random_range(0..=max_phase.min(p.cycle_steps))).collect()
+                (0..n)
+                    .map(|_| p.cycle_steps - rng.random_range(0..=max_phase.min(p.cycle_steps)))
+                    .collect()
             }
             None => vec![u64::MAX; n],
         };
@@ -95,7 +112,11 @@ impl Engine {
         // The skin must keep r_max + skin below L (unique minimum image); validation ensures r_max < L.
         let skin = SKIN.min(0.5 * (params.half_width - params.r_max));
         let list_radius = params.r_max + skin;
-        let earliest_repolarisation = next_repolarisation.iter().copied().min().unwrap_or(u64::MAX);
+        let earliest_repolarisation = next_repolarisation
+            .iter()
+            .copied()
+            .min()
+            .unwrap_or(u64::MAX);
         let earliest_division = next_division.iter().copied().min().unwrap_or(u64::MAX);
         Ok(Engine {
             table: ForceTable::new(ForceLaw::new(params), params.r_max),
@@ -104,12 +125,13 @@ impl Engine {
             n_types: k,
             list_radius,
             rebuild_displacement_sq: 0.25 * skin * skin,
-            grid: CellGrid::new(&periodic, list_radius),
+            grid: CellGrid::new(&periodic, list_radius, n),
             periodic,
             rng,
             step: 0,
-            force_x: vec![0.0; n],
-            force_y: vec![0.0; n],
+            force: vec![[0.0; 2]; n],
+            pair_force: Vec::new(),
+            kernel: KernelKind::detect(),
             built_x: vec![0.0; n],
             built_y: vec![0.0; n],
             x,
@@ -129,6 +151,34 @@ impl Engine {
             pair_evaluations: 0,
             params: params.clone(),
         })
+    }
+
+    /// The pair-force kernel in use ([`KernelKind::detect`] by default).
+    pub fn kernel(&self) -> KernelKind {
+        self.kernel
+    }
+
+    /// Chooses the pair-force kernel (for benchmarks; both give bit-identical results). Fails with
+    /// [`ModelError::Invalid`] if this CPU cannot run it.
+    pub fn set_kernel(&mut self, kind: KernelKind) -> Result<(), ModelError> {
+        #[cfg(target_arch = "x86_64")]
+        let available = kind == KernelKind::Scalar || std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let available = kind == KernelKind::Scalar;
+        if !available {
+            return Err(ModelError::invalid(
+                "kernel",
+                format!("{kind:?}"),
+                "a kernel this CPU supports (Scalar, or Avx2 on x86-64 with AVX2)",
+            ));
+        }
+        self.kernel = kind;
+        Ok(())
+    }
+
+    /// Current self-propulsion vectors (P_x, P_y) of every cell.
+    pub fn polarity(&self) -> (&[f64], &[f64]) {
+        (&self.polarity_x, &self.polarity_y)
     }
 
     /// Steps completed so far.
@@ -153,7 +203,7 @@ impl Engine {
 
     /// Number of pairs in the current Verlet list (for benchmarks).
     pub fn listed_pairs(&self) -> usize {
-        self.list.entries.len()
+        self.list.len()
     }
 
     /// Advances `steps` time steps.
@@ -176,8 +226,16 @@ impl Engine {
     }
 
     fn check_finite(&self) -> Result<(), ModelError> {
-        match self.x.iter().zip(&self.y).position(|(a, b)| !(a.is_finite() && b.is_finite())) {
-            Some(cell) => Err(ModelError::NonFinite { step: self.step, cell }),
+        match self
+            .x
+            .iter()
+            .zip(&self.y)
+            .position(|(a, b)| !(a.is_finite() && b.is_finite()))
+        {
+            Some(cell) => Err(ModelError::NonFinite {
+                step: self.step,
+                cell,
+            }),
             None => Ok(()),
         }
     }
@@ -217,6 +275,7 @@ impl Engine {
             &self.adhesion,
             self.n_types,
         );
+        self.pair_force.resize(self.list.len(), [0.0; 2]);
         self.list_stale = false;
         self.rebuilds += 1;
         Ok(())
@@ -224,30 +283,18 @@ impl Engine {
 
     /// Pair forces over the half list (Newton's third law: each pair evaluated once).
     fn compute_forces(&mut self) {
-        let (x, y) = (&self.x[..], &self.y[..]);
-        let (fx, fy) = (&mut self.force_x[..], &mut self.force_y[..]);
-        fx.fill(0.0);
-        fy.fill(0.0);
-        let entries = &self.list.entries[..];
-        self.pair_evaluations += entries.len() as u64;
-        let first = &self.list.first[..];
-        for i in 0..x.len() {
-            let (xi, yi) = (x[i], y[i]);
-            let (mut sum_x, mut sum_y) = (0.0, 0.0);
-            for e in &entries[first[i] as usize..first[i + 1] as usize] {
-                let j = e.partner as usize;
-                let dx = x[j] - xi + e.shift_x;
-                let dy = y[j] - yi + e.shift_y;
-                let c = e.strength * self.table.over_distance(dx * dx + dy * dy);
-                let (gx, gy) = (c * dx, c * dy);
-                sum_x += gx;
-                sum_y += gy;
-                fx[j] -= gx;
-                fy[j] -= gy;
-            }
-            fx[i] += sum_x;
-            fy[i] += sum_y;
-        }
+        let n = self.x.len();
+        self.force[..n].fill([0.0; 2]);
+        self.pair_evaluations += self.list.len() as u64;
+        kernel::pair_forces(
+            self.kernel,
+            &self.list,
+            &self.x,
+            &self.y,
+            &self.table,
+            &mut self.pair_force,
+        );
+        kernel::accumulate(&self.list, &self.pair_force, &mut self.force);
     }
 
     /// x ← x + (Δt/η)(P + F); returns whether some cell moved far enough to need a list rebuild.
@@ -255,14 +302,22 @@ impl Engine {
         let k = self.mobility_step;
         let limit = self.rebuild_displacement_sq;
         let mut stale = false;
-        for i in 0..self.x.len() {
-            let nx = self.x[i] + k * (self.polarity_x[i] + self.force_x[i]);
-            let ny = self.y[i] + k * (self.polarity_y[i] + self.force_y[i]);
-            self.x[i] = nx;
-            self.y[i] = ny;
-            let (ux, uy) = (nx - self.built_x[i], ny - self.built_y[i]);
-            // Written so that a NaN also triggers a rebuild, where it is reported.
-            stale |= !(ux * ux + uy * uy <= limit);
+        let cells = self
+            .x
+            .iter_mut()
+            .zip(self.y.iter_mut())
+            .zip(self.polarity_x.iter().zip(&self.polarity_y));
+        let kinetics = self
+            .force
+            .iter()
+            .zip(self.built_x.iter().zip(&self.built_y));
+        for (((x, y), (px, py)), (&[fx, fy], (bx, by))) in cells.zip(kinetics) {
+            *x += k * (px + fx);
+            *y += k * (py + fy);
+            let (ux, uy) = (*x - bx, *y - by);
+            // A NaN also triggers a rebuild, where it is reported.
+            let moved = ux * ux + uy * uy;
+            stale |= moved > limit || moved.is_nan();
         }
         stale
     }
@@ -286,10 +341,13 @@ impl Engine {
     /// (counted synchronously on this step's positions, before any daughter of this step exists);
     /// the others restart their cycle.
     fn divide_due_cells(&mut self) -> Result<(), ModelError> {
-        let Some(p) = self.params.proliferation.clone() else { return Ok(()) };
+        let Some(p) = self.params.proliferation.clone() else {
+            return Ok(());
+        };
         let step = self.step;
         self.due_cells.clear();
-        self.due_cells.extend((0..self.x.len()).filter(|&i| self.next_division[i] <= step));
+        self.due_cells
+            .extend((0..self.x.len()).filter(|&i| self.next_division[i] <= step));
         self.dividing.clear();
         for idx in 0..self.due_cells.len() {
             let i = self.due_cells[idx];
@@ -299,7 +357,12 @@ impl Engine {
             }
         }
         if self.x.len() + self.dividing.len() > p.max_cells {
-            return Err(ModelError::TooManyCells { max_cells: p.max_cells, step, n_cells: self.x.len(), dividing: self.dividing.len() });
+            return Err(ModelError::TooManyCells {
+                max_cells: p.max_cells,
+                step,
+                n_cells: self.x.len(),
+                dividing: self.dividing.len(),
+            });
         }
         for idx in 0..self.dividing.len() {
             let mother = self.dividing[idx];
@@ -334,7 +397,11 @@ impl Engine {
     /// both cells restart their repolarisation and division timers.
     fn add_daughter(&mut self, mother: usize, p: &Proliferation) {
         let d = p.daughter_offset;
-        let (ox, oy) = if d > 0.0 { (self.rng.random_range(-d..=d), self.rng.random_range(-d..=d)) } else { (0.0, 0.0) };
+        let (ox, oy) = if d > 0.0 {
+            (self.rng.random_range(-d..=d), self.rng.random_range(-d..=d))
+        } else {
+            (0.0, 0.0)
+        };
         let step = self.step;
         self.x.push(self.x[mother] + ox);
         self.y.push(self.y[mother] + oy);
@@ -347,8 +414,7 @@ impl Engine {
         self.earliest_repolarisation = self.earliest_repolarisation.min(next_repolarisation);
         self.next_division[mother] = step + p.cycle_steps;
         self.next_division.push(step + p.cycle_steps);
-        self.force_x.push(0.0);
-        self.force_y.push(0.0);
+        self.force.push([0.0; 2]);
         self.built_x.push(0.0);
         self.built_y.push(0.0);
     }
@@ -358,4 +424,204 @@ impl Engine {
 fn random_polarity(rng: &mut ChaCha8Rng, magnitude: f64) -> (f64, f64) {
     let angle = rng.random_range(0.0..std::f64::consts::TAU);
     (magnitude * angle.cos(), magnitude * angle.sin())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An engine whose cells sit at the given positions, types all 0, with J(0,0) = `adhesion`.
+    fn engine_at(
+        points: &[(f64, f64)],
+        adhesion: f64,
+        propulsion: f64,
+        proliferation: Option<Proliferation>,
+    ) -> Engine {
+        let params = ModelParams {
+            n_cells: points.len(),
+            half_width: 5.0,
+            fractions: vec![1.0],
+            adhesion: vec![vec![adhesion]],
+            propulsion,
+            min_separation: 0.0,
+            proliferation,
+            ..ModelParams::default()
+        };
+        let mut engine = Engine::new(&params, 3).unwrap();
+        for (i, &(x, y)) in points.iter().enumerate() {
+            engine.x[i] = x;
+            engine.y[i] = y;
+        }
+        engine.list_stale = true;
+        engine
+    }
+
+    /// Paper force magnitude f(r)·J, written out independently of `force.rs`.
+    fn paper_force(r: f64, j: f64) -> f64 {
+        j * ((-r / 14.0).exp() / 14.0 - 0.25 * (-r / 0.5).exp() / 0.5)
+    }
+
+    #[test]
+    fn one_step_moves_a_pair_by_the_formula_across_every_edge() {
+        let r = 1.2;
+        // Pairs straddling the right edge, the top edge, and the corner (diagonal separation).
+        let cases = [
+            ((4.7, 0.0), (4.7 + r - 10.0, 0.0)),
+            ((0.0, 4.9), (0.0, 4.9 + r - 10.0)),
+            (
+                (4.6, 4.6),
+                (4.6 + r / 2f64.sqrt() - 10.0, 4.6 + r / 2f64.sqrt() - 10.0),
+            ),
+        ];
+        for (a, b) in cases {
+            let mut engine = engine_at(&[a, b], 0.2, 0.0, None);
+            engine.advance(1).unwrap();
+            let step = 0.02 * paper_force(r, 0.2); // Δt/η · F, along the unit vector towards the partner
+            let (ux, uy) = ((b.0 + 10.0 - a.0) / r, (b.1 + 10.0 - a.1) / r);
+            let (ux, uy) = (
+                if ux.abs() > 1.5 { ux - 10.0 / r } else { ux },
+                if uy.abs() > 1.5 { uy - 10.0 / r } else { uy },
+            );
+            for (cell, sign, start) in [(0, 1.0, a), (1, -1.0, b)] {
+                let moved = (engine.x[cell] - start.0, engine.y[cell] - start.1);
+                assert!(
+                    (moved.0 - sign * step * ux).abs() < 1e-12,
+                    "{a:?}/{b:?} cell {cell} x moved {}",
+                    moved.0
+                );
+                assert!(
+                    (moved.1 - sign * step * uy).abs() < 1e-12,
+                    "{a:?}/{b:?} cell {cell} y moved {}",
+                    moved.1
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn no_force_beyond_cutoff() {
+        let mut engine = engine_at(&[(0.0, 0.0), (1.5001, 0.0)], 0.25, 0.0, None);
+        engine.advance(10).unwrap();
+        assert_eq!((engine.x[0], engine.x[1]), (0.0, 1.5001));
+    }
+
+    #[test]
+    fn repolarisation_keeps_magnitude_and_fires_on_schedule() {
+        let mut engine = engine_at(&[(0.0, 0.0)], 0.0, 0.005, None);
+        let first_due = engine.next_repolarisation[0];
+        // The initial timer is uniform in {0, …, 2000}: first redraw after 500 to 2500 steps.
+        assert!((500..=2500).contains(&first_due), "{first_due}");
+        let mut changes = Vec::new();
+        let mut last = (engine.polarity_x[0], engine.polarity_y[0]);
+        for _ in 0..8_000 {
+            let before = (engine.x[0], engine.y[0]);
+            engine.advance(1).unwrap();
+            // The move uses the polarity held during the step: Δx = Δt/η · P.
+            assert!(((engine.x[0] - before.0) - 0.02 * last.0).abs() < 1e-15);
+            assert!(((engine.y[0] - before.1) - 0.02 * last.1).abs() < 1e-15);
+            let now = (engine.polarity_x[0], engine.polarity_y[0]);
+            assert!((now.0.hypot(now.1) - 0.005).abs() < 1e-15);
+            if now != last {
+                changes.push(engine.step);
+            }
+            last = now;
+        }
+        let expected: Vec<u64> = (0..)
+            .map(|k| first_due + 2_500 * k)
+            .take_while(|&s| s <= 8_000)
+            .collect();
+        assert_eq!(changes, expected);
+    }
+
+    #[test]
+    fn division_places_a_daughter_by_the_rules() {
+        let rules = Proliferation {
+            cycle_steps: 1_000,
+            ..Proliferation::default()
+        };
+        // A lone cell at the origin; its cycle ends after the next step.
+        let mut engine = engine_at(&[(0.0, 0.0), (3.0, 3.0)], 0.0, 0.005, Some(rules));
+        engine.next_division[0] = 1;
+        engine.earliest_division = 1;
+        let mother_polarity = (engine.polarity_x[0], engine.polarity_y[0]);
+        engine.advance(1).unwrap();
+        assert_eq!(
+            engine.n_cells(),
+            3,
+            "the mother divides, the other cell is not due"
+        );
+        let (dx, dy) = (engine.x[2] - engine.x[0], engine.y[2] - engine.y[0]);
+        assert!(
+            dx.abs() <= 0.2 && dy.abs() <= 0.2 && (dx, dy) != (0.0, 0.0),
+            "offset ({dx}, {dy})"
+        );
+        assert_eq!(engine.cell_type[2], engine.cell_type[0]);
+        assert_eq!(
+            (engine.polarity_x[2], engine.polarity_y[2]),
+            (-mother_polarity.0, -mother_polarity.1)
+        );
+        assert_eq!(
+            (engine.polarity_x[0], engine.polarity_y[0]),
+            mother_polarity,
+            "the mother keeps its polarity"
+        );
+        // Both timers of both cells restart at step 1.
+        assert_eq!(
+            (engine.next_division[0], engine.next_division[2]),
+            (1_001, 1_001)
+        );
+        assert_eq!(
+            (engine.next_repolarisation[0], engine.next_repolarisation[2]),
+            (2_501, 2_501)
+        );
+    }
+
+    #[test]
+    fn contact_inhibition_at_four_neighbours() {
+        for (neighbours, divides) in [(3, true), (4, false)] {
+            let rules = Proliferation {
+                cycle_steps: 1_000,
+                ..Proliferation::default()
+            };
+            // Neighbours at distance 1.4 (< 1.5) around the centre cell, plus one at 1.6 (not a neighbour).
+            let mut points = vec![(0.0, 0.0), (0.0, -1.6)];
+            let angles = [0.0, 1.5, 3.0, 4.5];
+            for &a in &angles[..neighbours] {
+                points.push((1.4 * f64::cos(a), 1.4 * f64::sin(a)));
+            }
+            let mut engine = engine_at(&points, 0.0, 0.0, Some(rules));
+            engine.next_division[0] = 1;
+            engine.earliest_division = 1;
+            engine.advance(1).unwrap();
+            assert_eq!(
+                engine.n_cells() == points.len() + 1,
+                divides,
+                "{neighbours} neighbours"
+            );
+            assert_eq!(
+                engine.next_division[0], 1_001,
+                "the cycle restarts either way"
+            );
+        }
+    }
+
+    #[test]
+    fn population_cap_is_an_error() {
+        let rules = Proliferation {
+            cycle_steps: 1_000,
+            max_cells: 2,
+            ..Proliferation::default()
+        };
+        let mut engine = engine_at(&[(0.0, 0.0), (3.0, 3.0)], 0.0, 0.0, Some(rules));
+        engine.next_division[0] = 1;
+        engine.earliest_division = 1;
+        assert!(matches!(
+            engine.advance(1),
+            Err(ModelError::TooManyCells {
+                max_cells: 2,
+                step: 1,
+                ..
+            })
+        ));
+    }
 }

@@ -64,8 +64,8 @@ impl ForceLaw {
 }
 
 /// Number of table intervals: 512 cubic pieces (16 KiB, fits the L1 cache with the cell
-/// arrays) keep the interpolation error near 1e-11 relative (measured in the unit tests).
-const TABLE_INTERVALS: usize = 512;
+/// arrays) keep the interpolation error below 3e-8 relative (measured in the unit tests).
+pub(crate) const TABLE_INTERVALS: usize = 512;
 
 /// Tabulated `g(s)` on `[s_lo, r_max²)`, zero beyond the cutoff, exact below `s_lo`.
 #[derive(Clone, Debug)]
@@ -75,8 +75,13 @@ pub struct ForceTable {
     inv_h: f64,
     /// Polynomial coefficients per interval in the local variable u ∈ [0, 1); one extra,
     /// all-zero entry absorbs every s ≥ r_max² without a branch.
-    coefficients: Vec<[f64; 4]>,
+    coefficients: Vec<Piece>,
 }
+
+/// One cubic piece, aligned so that it never straddles two cache lines.
+#[derive(Clone, Copy, Debug)]
+#[repr(align(32))]
+struct Piece([f64; 4]);
 
 impl ForceTable {
     /// Builds the table for `law` with cutoff `r_max`.
@@ -89,11 +94,24 @@ impl ForceTable {
         for k in 0..TABLE_INTERVALS {
             let (s0, s1) = (knot(k), knot(k + 1));
             let (g0, g1) = (law.over_distance(s0), law.over_distance(s1));
-            let (d0, d1) = (h * law.over_distance_slope(s0), h * law.over_distance_slope(s1));
-            coefficients.push([g0, d0, 3.0 * (g1 - g0) - 2.0 * d0 - d1, 2.0 * (g0 - g1) + d0 + d1]);
+            let (d0, d1) = (
+                h * law.over_distance_slope(s0),
+                h * law.over_distance_slope(s1),
+            );
+            coefficients.push(Piece([
+                g0,
+                d0,
+                3.0 * (g1 - g0) - 2.0 * d0 - d1,
+                2.0 * (g0 - g1) + d0 + d1,
+            ]));
         }
-        coefficients.push([0.0; 4]);
-        ForceTable { law, s_lo, inv_h: 1.0 / h, coefficients }
+        coefficients.push(Piece([0.0; 4]));
+        ForceTable {
+            law,
+            s_lo,
+            inv_h: 1.0 / h,
+            coefficients,
+        }
     }
 
     /// `g(s)` for the squared distance `s`: tabulated for `r_max/4 ≤ r < r_max`, exact below,
@@ -104,11 +122,26 @@ impl ForceTable {
         if t < 0.0 {
             return self.law.over_distance(s);
         }
-        // `as usize` saturates, and the clamp sends every s ≥ r_max² to the zero entry.
-        let k = (t as usize).min(TABLE_INTERVALS);
+        // The clamp sends every s ≥ r_max² to the zero entry; `f64::min` also maps a NaN t to
+        // TABLE_INTERVALS, so `clamped` is always in [0, TABLE_INTERVALS].
+        let clamped = t.min(TABLE_INTERVALS as f64);
+        // SAFETY: `clamped` is finite and in [0, TABLE_INTERVALS] (see above), so the cast is exact
+        // truncation; the checked `as` cast costs a dozen instructions per pair on x86-64.
+        let k = unsafe { clamped.to_int_unchecked::<u32>() } as usize;
         let u = t - k as f64;
-        let c = &self.coefficients[k];
+        // SAFETY: k ≤ TABLE_INTERVALS and `coefficients` has TABLE_INTERVALS + 1 entries.
+        let c = unsafe { &self.coefficients.get_unchecked(k).0 };
         c[0] + u * (c[1] + u * (c[2] + u * c[3]))
+    }
+
+    /// (s_lo, 1/h, pointer to the coefficients: 4 per interval, TABLE_INTERVALS + 1 intervals,
+    /// the last all zero) for the SIMD kernel, which must reproduce [`Self::over_distance`].
+    pub(crate) fn raw_parts(&self) -> (f64, f64, *const f64) {
+        (
+            self.s_lo,
+            self.inv_h,
+            self.coefficients.as_ptr() as *const f64,
+        )
     }
 
     /// The exact law the table approximates.
@@ -141,8 +174,14 @@ mod tests {
         let root = 7.0_f64.ln() / (2.0 - 1.0 / 14.0);
         let law = paper_law();
         assert!(law.magnitude(root).abs() < 1e-15);
-        assert!(law.magnitude(root - 0.01) < 0.0, "repulsive inside the zero");
-        assert!(law.magnitude(root + 0.01) > 0.0, "attractive outside the zero");
+        assert!(
+            law.magnitude(root - 0.01) < 0.0,
+            "repulsive inside the zero"
+        );
+        assert!(
+            law.magnitude(root + 0.01) > 0.0,
+            "attractive outside the zero"
+        );
         assert!((root - 1.009).abs() < 1e-3);
     }
 
@@ -161,6 +200,7 @@ mod tests {
         let law = paper_law();
         let table = ForceTable::new(law, 1.5);
         let mut worst = 0.0_f64;
+        let mut worst_relative = 0.0_f64;
         let samples = 200_000;
         for i in 0..samples {
             let r = 1e-3 + (1.5 - 1e-3) * (i as f64 + 0.5) / samples as f64;
@@ -174,9 +214,14 @@ mod tests {
             worst = worst.max(err);
             // Away from the zero crossing, also relative to the value itself.
             if (r - 1.009).abs() > 0.01 {
-                assert!((table.over_distance(s) - exact).abs() <= 1e-6 * exact.abs(), "r = {r}");
+                let relative = (table.over_distance(s) - exact).abs() / exact.abs();
+                worst_relative = worst_relative.max(relative);
+                assert!(relative <= 1e-6, "r = {r}: relative error {relative}");
             }
         }
+        eprintln!(
+            "worst table error: {worst:e} of the term scale, {worst_relative:e} of |g| (|r - 1.009| > 0.01)"
+        );
         assert!(worst <= 1e-6, "worst scaled error {worst}");
     }
 
@@ -187,6 +232,9 @@ mod tests {
         assert_eq!(table.over_distance(2.2501), 0.0);
         assert_eq!(table.over_distance(1e9), 0.0);
         assert_eq!(table.over_distance(0.0), 0.0);
-        assert!(table.over_distance(2.2499) > 0.0, "attractive just inside the cutoff");
+        assert!(
+            table.over_distance(2.2499) > 0.0,
+            "attractive just inside the cutoff"
+        );
     }
 }

@@ -23,14 +23,15 @@ mod engine;
 mod error;
 pub mod force;
 mod init;
-pub mod neighbours;
+pub mod kernel;
+mod neighbours;
 mod params;
 pub mod periodic;
 
 pub use engine::Engine;
 pub use error::ModelError;
-pub use init::{type_counts, PLACEMENT_ATTEMPTS_PER_CELL};
-pub use params::{ModelParams, Proliferation, MAX_CELLS_LIMIT, MAX_TYPES};
+pub use init::{PLACEMENT_ATTEMPTS_PER_CELL, type_counts};
+pub use params::{MAX_CELLS_LIMIT, MAX_TYPES, ModelParams, Proliferation};
 
 /// How often (in steps) [`simulate`] reports progress.
 pub const PROGRESS_EVERY: u64 = 10_000;
@@ -60,24 +61,33 @@ pub struct Frame {
 /// `seed`, and steps to `params.steps`, recording frames at step 0, at every multiple of
 /// `snapshot_every` and at the last step (only the last when `snapshot_every` is 0).
 /// `progress(steps_done)` is called every [`PROGRESS_EVERY`] steps and at the end.
-pub fn simulate(params: &ModelParams, seed: u64, progress: &mut dyn FnMut(u64)) -> Result<Trajectory, ModelError> {
+pub fn simulate(
+    params: &ModelParams,
+    seed: u64,
+    progress: &mut dyn FnMut(u64),
+) -> Result<Trajectory, ModelError> {
     params.validate()?;
     let mut engine = Engine::new(params, seed)?;
     let mut frames = Vec::new();
     if params.snapshot_every > 0 || params.steps == 0 {
         frames.push(engine.frame()?);
     }
+    // The next multiple of `every` after `done` (u64::MAX when `every` is 0: never).
+    let next_multiple = |done: u64, every: u64| {
+        done.checked_div(every)
+            .map_or(u64::MAX, |q| (q + 1).saturating_mul(every))
+    };
     while engine.step_count() < params.steps {
         let done = engine.step_count();
-        let mut stop = params.steps.min((done / PROGRESS_EVERY + 1) * PROGRESS_EVERY);
-        if params.snapshot_every > 0 {
-            stop = stop.min((done / params.snapshot_every + 1) * params.snapshot_every);
-        }
+        let stop = params
+            .steps
+            .min(next_multiple(done, PROGRESS_EVERY))
+            .min(next_multiple(done, params.snapshot_every));
         engine.advance(stop - done)?;
-        if stop % PROGRESS_EVERY == 0 || stop == params.steps {
+        if stop.is_multiple_of(PROGRESS_EVERY) || stop == params.steps {
             progress(stop);
         }
-        let on_schedule = params.snapshot_every > 0 && stop % params.snapshot_every == 0;
+        let on_schedule = params.snapshot_every > 0 && stop.is_multiple_of(params.snapshot_every);
         if on_schedule || stop == params.steps {
             frames.push(engine.frame()?);
         }

@@ -11,8 +11,8 @@
 //!   diameter order. With it, the smallest coface of an edge `e` has `e` as its longest edge as
 //!   soon as some vertex `k` has both `ik` and `jk` ranked below `e`; `e` and that coface are
 //!   then an apparent pair of zero persistence. Such a witness `k` is looked for near the
-//!   midpoint of `e` (a fine grid) and verified exactly on ranks, so almost every long edge is
-//!   settled in O(1) without touching its coboundary.
+//!   midpoint of `e` (a fine grid) and verified exactly on the filtration order, so almost
+//!   every long edge is settled in O(1) without touching its coboundary.
 //! * **Lazy coboundary.** The cofaces `(i, j, k)` of an edge `ij` are split by which of `ik`,
 //!   `jk` is ranked higher; walking `i`'s neighbour list in rank order yields the cofaces with
 //!   `ik` higher in strictly increasing key order, and likewise for `j`. A column is thus a
@@ -23,11 +23,12 @@
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::collections::binary_heap::PeekMut;
 
 use rustc_hash::FxHashMap;
 
 use super::PersistencePair;
-use super::graph::{RankTable, RankedEdge, edge_length};
+use super::graph::{RankTable, RankedEdge, edge_length, filtration_key};
 use super::grid::PointGrid;
 use super::metric::Metric;
 
@@ -57,7 +58,12 @@ struct CofaceStream {
 impl CofaceStream {
     fn new(table: &RankTable, walk: u32, other: u32, edge_rank: u32) -> Self {
         let (position, end) = table.neighbour_range(walk);
-        CofaceStream { other, edge_rank, position, end }
+        CofaceStream {
+            other,
+            edge_rank,
+            position,
+            end,
+        }
     }
 
     fn next(&mut self, table: &RankTable) -> Option<TriangleKey> {
@@ -103,17 +109,39 @@ impl CofaceStream {
 struct WorkingColumn {
     heads: BinaryHeap<Reverse<(TriangleKey, u32)>>,
     streams: Vec<CofaceStream>,
+    /// Per stream slot: false once its edge was added a second time (the copies cancel).
+    live: Vec<bool>,
+    /// Edges currently in the sum -> the first of their two stream slots (a map: the cocycle
+    /// of a long-lived class can hold thousands of edges).
+    members: FxHashMap<u32, u32>,
 }
 
 impl WorkingColumn {
     fn clear(&mut self) {
         self.heads.clear();
         self.streams.clear();
+        self.live.clear();
+        self.members.clear();
     }
 
     /// Adds the coboundary of edge `rank`; with `after`, only its cofaces with larger keys
     /// (the caller has accounted for the rest).
-    fn add_coboundary(&mut self, table: &RankTable, edges: &[RankedEdge], rank: u32, after: Option<TriangleKey>) {
+    fn add_coboundary(
+        &mut self,
+        table: &RankTable,
+        edges: &[RankedEdge],
+        rank: u32,
+        after: Option<TriangleKey>,
+    ) {
+        // Everything up to `after` has been consumed, so an edge already in the sum has exactly
+        // the same cofaces left as its new copy would: the two cancel, and both are dropped.
+        // Without this, each repeat would be enumerated twice only to cancel entry by entry.
+        if let Some(first_slot) = self.members.remove(&rank) {
+            self.live[first_slot as usize] = false;
+            self.live[first_slot as usize + 1] = false;
+            return;
+        }
+        self.members.insert(rank, self.streams.len() as u32);
         let (_, a, b) = edges[rank as usize];
         for (walk, other) in [(a, b), (b, a)] {
             let mut stream = CofaceStream::new(table, walk, other, rank);
@@ -121,32 +149,38 @@ impl WorkingColumn {
                 None => stream.next(table),
                 Some(floor) => stream.next_after(table, floor),
             };
+            let slot = self.streams.len() as u32;
+            self.streams.push(stream);
+            self.live.push(true);
             if let Some(key) = head {
-                self.heads.push(Reverse((key, self.streams.len() as u32)));
-                self.streams.push(stream);
+                self.heads.push(Reverse((key, slot)));
             }
-        }
-    }
-
-    fn advance(&mut self, table: &RankTable, slot: u32) {
-        if let Some(key) = self.streams[slot as usize].next(table) {
-            self.heads.push(Reverse((key, slot)));
         }
     }
 
     /// Removes and returns the smallest key with an odd coefficient (None: the column is zero).
     fn pop_pivot(&mut self, table: &RankTable) -> Option<TriangleKey> {
         loop {
-            let Reverse((key, slot)) = self.heads.pop()?;
-            self.advance(table, slot);
-            let mut multiplicity = 1u32;
-            while let Some(&Reverse((next_key, next_slot))) = self.heads.peek() {
-                if next_key != key {
+            let Reverse((key, _)) = *self.heads.peek()?;
+            let mut multiplicity = 0u32;
+            // Each stream holding `key` moves on; its new head replaces the old one in place
+            // (one sift instead of a pop and a push).
+            while let Some(mut top) = self.heads.peek_mut() {
+                let Reverse((top_key, slot)) = *top;
+                if top_key != key {
                     break;
                 }
-                self.heads.pop();
-                self.advance(table, next_slot);
+                if !self.live[slot as usize] {
+                    PeekMut::pop(top);
+                    continue;
+                }
                 multiplicity += 1;
+                match self.streams[slot as usize].next(table) {
+                    Some(next_key) => *top = Reverse((next_key, slot)),
+                    None => {
+                        PeekMut::pop(top);
+                    }
+                }
             }
             if multiplicity % 2 == 1 {
                 return Some(key);
@@ -168,16 +202,18 @@ enum EdgeRole {
 }
 
 /// H1 pairs of the Rips filtration on `edges` (sorted, all within the threshold). `merges`
-/// marks the H0 merge edges.
+/// marks the H0 merge edges; `dense_budget_bytes` picks the rank lookup (see [`RankTable`]).
 pub(crate) fn one_dimensional(
     points: &[[f64; 2]],
     metric: &Metric,
     edges: &[RankedEdge],
     merges: &[bool],
+    dense_budget_bytes: usize,
 ) -> Vec<PersistencePair> {
-    let n = points.len();
-    let table = RankTable::build(n, edges);
+    let table = RankTable::build(points.len(), edges, dense_budget_bytes);
     let witness_grid = PointGrid::build(points, metric, typical_spacing(points, metric));
+    // Columns only ever look up edges that outrank them, which the loop below has already
+    // visited, so the initial value is only ever read for merge edges.
     let mut roles = vec![EdgeRole::Merge; edges.len()];
     // Pivot -> reduction column (`(start, len)` into `reduction_entries`) of the edge it pairs.
     let mut pivot_owner: FxHashMap<TriangleKey, (u32, u32)> = FxHashMap::default();
@@ -185,15 +221,15 @@ pub(crate) fn one_dimensional(
     let mut apparent_pivots: FxHashMap<u32, TriangleKey> = FxHashMap::default();
     let mut column = WorkingColumn::default();
     let mut reduction: Vec<u32> = Vec::new();
-    let mut block = Vec::with_capacity(9);
+    let mut cells = Vec::new();
     let mut pairs = Vec::new();
 
     // Cohomology reduces columns from the end of the filtration backwards.
     for rank in (0..edges.len() as u32).rev() {
-        if false && merges[rank as usize] {
+        if merges[rank as usize] {
             continue;
         }
-        if has_lune_witness(points, metric, &table, &witness_grid, edges, rank, &mut block) {
+        if has_lune_witness(points, metric, &witness_grid, edges, rank, &mut cells) {
             roles[rank as usize] = EdgeRole::Apparent;
             continue;
         }
@@ -205,7 +241,11 @@ pub(crate) fn one_dimensional(
         column.add_coboundary(&table, edges, rank, None);
         loop {
             let Some(pivot) = column.pop_pivot(&table) else {
-                pairs.push(PersistencePair { dim: 1, birth, death: f64::INFINITY });
+                pairs.push(PersistencePair {
+                    dim: 1,
+                    birth,
+                    death: f64::INFINITY,
+                });
                 break;
             };
             if let Some(&(start, len)) = pivot_owner.get(&pivot) {
@@ -228,11 +268,18 @@ pub(crate) fn one_dimensional(
             }
             // A pivot nobody owns yet: `rank` pairs with the triangle `pivot`.
             cancel_repeats(&mut reduction);
-            pivot_owner.insert(pivot, (reduction_entries.len() as u32, reduction.len() as u32));
+            pivot_owner.insert(
+                pivot,
+                (reduction_entries.len() as u32, reduction.len() as u32),
+            );
             reduction_entries.extend_from_slice(&reduction);
             let death = edge_length(&edges[owner as usize]);
             if death > birth {
-                pairs.push(PersistencePair { dim: 1, birth, death });
+                pairs.push(PersistencePair {
+                    dim: 1,
+                    birth,
+                    death,
+                });
             }
             break;
         }
@@ -256,27 +303,54 @@ fn smallest_coface(table: &RankTable, edges: &[RankedEdge], rank: u32) -> Triang
 
 /// Whether some vertex `k` has both `{a, k}` and `{b, k}` ranked below edge `rank = {a, b}`.
 /// Candidates are the points near the midpoint (inside the disc of radius |ab|/2 around it the
-/// triangle inequality makes both edges shorter); each candidate is checked exactly on ranks,
-/// so a `false` only means "not found cheaply" and the edge is then reduced explicitly.
+/// triangle inequality makes both edges shorter); each candidate is checked exactly on the
+/// filtration order, so a `false` only means "not found cheaply" and the edge is then reduced
+/// explicitly. The check uses the coordinates instead of the rank table: the points stay in
+/// cache, random table rows would not.
 fn has_lune_witness(
     points: &[[f64; 2]],
     metric: &Metric,
-    table: &RankTable,
     grid: &PointGrid,
     edges: &[RankedEdge],
     rank: u32,
-    block: &mut Vec<usize>,
+    cells: &mut Vec<usize>,
 ) -> bool {
-    let (_, a, b) = edges[rank as usize];
-    let witnesses = |cell: usize| {
-        grid.members(cell).iter().any(|&k| table.rank(a, k) < rank && table.rank(b, k) < rank)
+    let edge = edges[rank as usize];
+    let (_, a, b) = edge;
+    let (pa, pb) = (points[a as usize], points[b as usize]);
+    let edge_squared = metric.squared_distance(pa, pb);
+    // Squared lengths this far below (above) the edge's are certainly shorter (longer) after
+    // the square root: the margin is many roundings wide. Only near-ties pay for the exact,
+    // square-rooted comparison.
+    let surely_shorter = edge_squared * (1.0 - 1e-12);
+    let surely_longer = edge_squared * (1.0 + 1e-12);
+    let precedes_edge = |end: u32, k: u32| {
+        let squared = metric.squared_distance(points[end as usize], points[k as usize]);
+        if squared < surely_shorter {
+            true
+        } else if squared > surely_longer {
+            false
+        } else {
+            filtration_key(points, metric, end, k) < edge
+        }
     };
-    let middle = grid.cell_coords(metric.midpoint(points[a as usize], points[b as usize]));
+    let witnesses = |cell: usize| {
+        grid.members(cell)
+            .iter()
+            .any(|&k| k != a && k != b && precedes_edge(a, k) && precedes_edge(b, k))
+    };
+    let middle = grid.cell_coords(metric.midpoint(pa, pb));
     if witnesses(grid.index_of(middle)) {
         return true;
     }
-    grid.block_around(middle, block);
-    block.iter().any(|&cell| witnesses(cell))
+    // Rings outward from the midpoint's cell until the disc of radius |ab|/2 is covered.
+    for ring in 1..=grid.rings_for_radius(0.5 * edge_length(&edge)) {
+        grid.ring(middle, ring, cells);
+        if cells.iter().any(|&cell| witnesses(cell)) {
+            return true;
+        }
+    }
+    false
 }
 
 /// Side of a grid cell holding about one point: sqrt(area / n) over the bounding box.
@@ -288,7 +362,9 @@ fn typical_spacing(points: &[[f64; 2]], metric: &Metric) -> f64 {
             let span = |axis: usize| {
                 let (lo, hi) = points
                     .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[axis]), hi.max(p[axis])));
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        (lo.min(p[axis]), hi.max(p[axis]))
+                    });
                 if hi > lo { hi - lo } else { 0.0 }
             };
             (span(0), span(1))

@@ -5,8 +5,14 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TopologyError {
     /// A point coordinate is NaN or infinite.
-    #[error("points[{index}][{axis}] = {value} is not finite; every coordinate must be a finite number")]
-    NonFiniteCoordinate { index: usize, axis: usize, value: f64 },
+    #[error(
+        "points[{index}][{axis}] = {value} is not finite; every coordinate must be a finite number"
+    )]
+    NonFiniteCoordinate {
+        index: usize,
+        axis: usize,
+        value: f64,
+    },
     /// The filtration threshold is NaN or negative.
     #[error(
         "threshold = {value} is invalid; it must be >= 0 (f64::INFINITY is allowed and means the full filtration)"
@@ -18,9 +24,12 @@ pub enum TopologyError {
     /// The torus metric needs a finite positive box half-width.
     #[error("metric torus half_width = {value} is invalid; it must be finite and > 0")]
     InvalidHalfWidth { value: f64 },
-    /// The edge-rank table is dense (4 bytes per ordered point pair), so the point count is capped.
-    #[error(
-        "points has {count} points; at most {max} are supported (the edge-rank table takes 4 bytes per point pair)"
-    )]
+    /// Point indices are stored as u32.
+    #[error("points has {count} points; at most {max} are supported")]
     TooManyPoints { count: usize, max: usize },
+    /// Edge ranks are stored as u32 (one value is reserved).
+    #[error(
+        "{count} edges lie within the threshold; at most {max} are supported (lower the threshold)"
+    )]
+    TooManyEdges { count: usize, max: usize },
 }

@@ -39,9 +39,7 @@ impl PointGrid {
                     (lo, [hi[0] - lo[0], hi[1] - lo[1]], false)
                 }
             }
-            Metric::Torus { half_width } => {
-                ([-half_width; 2], [2.0 * half_width; 2], true)
-            }
+            Metric::Torus { half_width } => ([-half_width; 2], [2.0 * half_width; 2], true),
         };
         let mut dims = [1usize; 2];
         let mut cell_width = [1.0f64; 2];
@@ -131,8 +129,12 @@ impl PointGrid {
         out.clear();
         for dx in -1i64..=1 {
             for dy in -1i64..=1 {
-                let Some(x) = self.shift(cx, dx, 0) else { continue };
-                let Some(y) = self.shift(cy, dy, 1) else { continue };
+                let Some(x) = self.shift(cx, dx, 0) else {
+                    continue;
+                };
+                let Some(y) = self.shift(cy, dy, 1) else {
+                    continue;
+                };
                 let cell = x * self.dims[1] + y;
                 if !out.contains(&cell) {
                     out.push(cell);
@@ -150,6 +152,46 @@ impl PointGrid {
             Some(shifted as usize)
         } else {
             None
+        }
+    }
+
+    /// How many rings of cells around a point's cell reach every point within `radius` of it,
+    /// capped where rings would wrap onto themselves (torus) or leave the grid (Euclidean).
+    pub(crate) fn rings_for_radius(&self, radius: f64) -> usize {
+        let narrowest = self.cell_width[0].min(self.cell_width[1]);
+        let cap = if self.periodic {
+            (self.dims[0].min(self.dims[1]) - 1) / 2
+        } else {
+            self.dims[0].max(self.dims[1])
+        };
+        let rings = (radius / narrowest).ceil();
+        if rings >= cap as f64 {
+            cap
+        } else {
+            rings as usize
+        }
+    }
+
+    /// The cells at Chebyshev distance exactly `ring` from `[cx, cy]`, written into `out`.
+    pub(crate) fn ring(&self, [cx, cy]: [usize; 2], ring: usize, out: &mut Vec<usize>) {
+        out.clear();
+        let r = ring as i64;
+        let mut push = |dx: i64, dy: i64| {
+            if let (Some(x), Some(y)) = (self.shift(cx, dx, 0), self.shift(cy, dy, 1)) {
+                out.push(x * self.dims[1] + y);
+            }
+        };
+        if r == 0 {
+            push(0, 0);
+            return;
+        }
+        for d in -r..=r {
+            push(d, -r);
+            push(d, r);
+        }
+        for d in -r + 1..r {
+            push(-r, d);
+            push(r, d);
         }
     }
 

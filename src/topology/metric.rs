@@ -23,9 +23,15 @@ pub enum Metric {
 }
 
 impl Metric {
-    /// Distance between `p` and `q`.
+    /// Distance between `p` and `q`: exactly `squared_distance(p, q).sqrt()`.
     #[inline]
     pub(crate) fn distance(&self, p: [f64; 2], q: [f64; 2]) -> f64 {
+        self.squared_distance(p, q).sqrt()
+    }
+
+    /// `dx*dx + dy*dy` (minimum image for the torus).
+    #[inline]
+    pub(crate) fn squared_distance(&self, p: [f64; 2], q: [f64; 2]) -> f64 {
         let (dx, dy) = match *self {
             Metric::Euclidean => (p[0] - q[0], p[1] - q[1]),
             Metric::Torus { half_width } => {
@@ -36,7 +42,7 @@ impl Metric {
                 )
             }
         };
-        (dx * dx + dy * dy).sqrt()
+        dx * dx + dy * dy
     }
 
     /// The point halfway between `p` and `q` along the shortest path (for the torus, in the
@@ -90,6 +96,9 @@ mod tests {
     fn torus_midpoint_crosses_the_boundary() {
         let torus = Metric::Torus { half_width: 5.0 };
         let m = torus.midpoint([4.5, 0.0], [-4.5, 2.0]);
-        assert!((m[0] - (-5.0)).abs() < 1e-12 && (m[1] - 1.0).abs() < 1e-12, "{m:?}");
+        assert!(
+            (m[0] - (-5.0)).abs() < 1e-12 && (m[1] - 1.0).abs() < 1e-12,
+            "{m:?}"
+        );
     }
 }

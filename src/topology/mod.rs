@@ -6,9 +6,12 @@
 //! one H0 bar per connected component).
 //!
 //! # Numerics
-//! Distances are computed in **f64** (ripser.py computes in f32), so values agree with
-//! ripser.py up to f32 rounding. The filtration includes every edge of length `<= threshold`.
-//! Equal lengths are ordered by vertex indices; the diagram does not depend on that choice.
+//! Distances are computed in **f64** as `sqrt(dx*dx + dy*dy)`; births and deaths are exact
+//! edge lengths. ripser.py rounds distances to f32, so values agree with it up to f32 rounding
+//! (the tests allow 1e-6 relative), and a bar shorter than f32 resolution, which ripser.py
+//! would see as `birth == death` and drop, is kept here. The filtration includes every edge of
+//! length `<= threshold`. Equal lengths are ordered by vertex indices; the diagram does not
+//! depend on that choice (tested by relabelling lattice inputs).
 //!
 //! # Algorithm
 //! * Edges within the threshold come from a uniform grid (cells at least one threshold wide),
@@ -19,7 +22,8 @@
 //!
 //! Each call is single-threaded and deterministic; run many clouds in parallel from outside.
 //! Memory: the sorted edge list (16 bytes per edge), neighbour lists (16 bytes per edge) and,
-//! for H1, a dense edge-rank table of 4 bytes per point pair (36 MB at 3000 points).
+//! for H1, an edge-rank lookup: dense, 4 bytes per point pair (36 MB at 3000 points), up to
+//! 8192 points, sparse (16 bytes per edge) beyond.
 
 mod cohomology;
 mod error;
@@ -32,9 +36,6 @@ use serde::{Deserialize, Serialize};
 
 pub use error::TopologyError;
 pub use metric::Metric;
-
-/// Largest cloud accepted with `max_dim >= 1`: the dense edge-rank table then takes 1.6 GB.
-pub const MAX_POINTS_FOR_H1: usize = 20_000;
 
 /// Options of [`rips_persistence`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -51,7 +52,11 @@ pub struct RipsOptions {
 
 impl Default for RipsOptions {
     fn default() -> Self {
-        RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean }
+        RipsOptions {
+            max_dim: 1,
+            threshold: 20.0,
+            metric: Metric::Euclidean,
+        }
     }
 }
 
@@ -73,26 +78,57 @@ pub struct PersistencePair {
 ///
 /// # Errors
 /// A non-finite coordinate, a NaN or negative threshold, `max_dim > 1`, a torus half-width
-/// that is not finite and positive, or more than [`MAX_POINTS_FOR_H1`] points when H1 is asked.
-pub fn rips_persistence(points: &[[f64; 2]], opts: &RipsOptions) -> Result<Vec<PersistencePair>, TopologyError> {
+/// that is not finite and positive, or more edges within the threshold than 32-bit ranks hold.
+pub fn rips_persistence(
+    points: &[[f64; 2]],
+    opts: &RipsOptions,
+) -> Result<Vec<PersistencePair>, TopologyError> {
+    persistence_with_lookup_budget(points, opts, graph::DENSE_LOOKUP_BUDGET_BYTES)
+}
+
+fn persistence_with_lookup_budget(
+    points: &[[f64; 2]],
+    opts: &RipsOptions,
+    dense_budget_bytes: usize,
+) -> Result<Vec<PersistencePair>, TopologyError> {
     validate(points, opts)?;
     let edges = graph::thresholded_edges(points, &opts.metric, opts.threshold);
+    // Ranks are u32 and u32::MAX marks "no edge".
+    if edges.len() >= graph::NO_EDGE as usize {
+        return Err(TopologyError::TooManyEdges {
+            count: edges.len(),
+            max: graph::NO_EDGE as usize - 1,
+        });
+    }
     let (mut pairs, merges) = h0::zero_dimensional(points.len(), &edges);
     if opts.max_dim >= 1 {
-        pairs.extend(cohomology::one_dimensional(points, &opts.metric, &edges, &merges));
+        pairs.extend(cohomology::one_dimensional(
+            points,
+            &opts.metric,
+            &edges,
+            &merges,
+            dense_budget_bytes,
+        ));
     }
     pairs.sort_by(|x, y| {
-        x.dim.cmp(&y.dim).then(x.birth.total_cmp(&y.birth)).then(x.death.total_cmp(&y.death))
+        x.dim
+            .cmp(&y.dim)
+            .then(x.birth.total_cmp(&y.birth))
+            .then(x.death.total_cmp(&y.death))
     });
     Ok(pairs)
 }
 
 fn validate(points: &[[f64; 2]], opts: &RipsOptions) -> Result<(), TopologyError> {
     if opts.max_dim > 1 {
-        return Err(TopologyError::UnsupportedMaxDim { value: opts.max_dim });
+        return Err(TopologyError::UnsupportedMaxDim {
+            value: opts.max_dim,
+        });
     }
     if opts.threshold.is_nan() || opts.threshold < 0.0 {
-        return Err(TopologyError::InvalidThreshold { value: opts.threshold });
+        return Err(TopologyError::InvalidThreshold {
+            value: opts.threshold,
+        });
     }
     if let Metric::Torus { half_width } = opts.metric
         && !(half_width.is_finite() && half_width > 0.0)
@@ -106,8 +142,34 @@ fn validate(points: &[[f64; 2]], opts: &RipsOptions) -> Result<(), TopologyError
             }
         }
     }
-    if opts.max_dim >= 1 && points.len() > MAX_POINTS_FOR_H1 {
-        return Err(TopologyError::TooManyPoints { count: points.len(), max: MAX_POINTS_FOR_H1 });
+    if points.len() > u32::MAX as usize {
+        return Err(TopologyError::TooManyPoints {
+            count: points.len(),
+            max: u32::MAX as usize,
+        });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sparse_rank_lookup_gives_the_same_diagram() {
+        // The sparse lookup only serves clouds above 8192 points; force it on a small one.
+        let mut state = 7u64;
+        let mut unit = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let cloud: Vec<[f64; 2]> = (0..400).map(|_| [40.0 * unit(), 40.0 * unit()]).collect();
+        let options = RipsOptions::default();
+        let dense = persistence_with_lookup_budget(&cloud, &options, usize::MAX).unwrap();
+        let sparse = persistence_with_lookup_budget(&cloud, &options, 0).unwrap();
+        assert!(dense.iter().filter(|p| p.dim == 1).count() > 20);
+        assert_eq!(dense, sparse);
+    }
 }

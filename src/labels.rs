@@ -1,0 +1,264 @@
+//! Ground-truth phase labels: the paper's own phase map, or a user's file, matched to the
+//! simulations of a sweep. Label rows that match no simulation and simulations without a label
+//! are reported, never silently dropped.
+//!
+//! The paper's map (`reference/paper_phase_claims.csv`, transcribed from its Results text) holds
+//! every grid point whose phase a sentence pins down. Where two sentences give a point different
+//! phases (rows flagged `conflict`), the point is left unlabelled by default
+//! ([`Conflicts::Drop`]); [`Conflicts::First`] keeps the first claim instead.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::table::{Table, TableError};
+
+#[derive(Debug, thiserror::Error)]
+pub enum LabelError {
+    #[error(transparent)]
+    Table(#[from] TableError),
+    #[error("{path}: needs columns `sim, phase` or `j_bb, j_oo, j_bo, phase` (optionally `proliferation`); found {found}")]
+    Columns { path: PathBuf, found: String },
+    #[error("{path}: row {row}: {message}")]
+    Row { path: PathBuf, row: usize, message: String },
+}
+
+/// Which population's claims to take from the paper's map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Population {
+    Constant,
+    Proliferating,
+}
+
+/// What to do with grid points the paper's text gives two different phases.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Conflicts {
+    /// Leave them unlabelled (default).
+    Drop,
+    /// Keep the first claim in file order.
+    First,
+}
+
+/// What a label row is attached to.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    /// A grid point, matched to every simulation (and replicate) at those adhesion values.
+    Grid { j_bb: f64, j_oo: f64, j_bo: f64, proliferation: Option<bool> },
+    /// One simulation by id.
+    Sim(String),
+}
+
+impl std::fmt::Display for Target {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Target::Grid { j_bb, j_oo, j_bo, proliferation } => {
+                write!(f, "j_bb={j_bb}, j_oo={j_oo}, j_bo={j_bo}")?;
+                if let Some(p) = proliferation {
+                    write!(f, ", proliferation={p}")?;
+                }
+                Ok(())
+            }
+            Target::Sim(sim) => write!(f, "sim={sim}"),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LabelSet {
+    pub rows: Vec<(Target, String)>,
+    /// Notes on rows left out while building the set (e.g. conflicting paper claims).
+    pub dropped: Vec<String>,
+}
+
+/// The paper's phase map, built into the binary so every installation has it.
+pub const PAPER_CLAIMS: &str = include_str!("../reference/paper_phase_claims.csv");
+
+/// The paper's phase claims for one population, from `csv` in the format of [`PAPER_CLAIMS`]
+/// (`path` names it in messages).
+pub fn paper_claims(path: &Path, csv: &[u8], population: Population, conflicts: Conflicts) -> Result<LabelSet, LabelError> {
+    let table = Table::parse_csv(path, csv)?;
+    let wanted = match population {
+        Population::Constant => "constant",
+        Population::Proliferating => "proliferating",
+    };
+    let populations = table.string_column("population")?;
+    let phases = table.string_column("phase")?;
+    let (j_bb, j_oo, j_bo) = (table.f64_column("j_bb")?, table.f64_column("j_oo")?, table.f64_column("j_bo")?);
+    // Group the claims per grid point, in file order.
+    let mut points: Vec<((f64, f64, f64), Vec<String>)> = Vec::new();
+    for row in 0..table.num_rows() {
+        if populations[row] != wanted {
+            continue;
+        }
+        let point = (j_bb[row], j_oo[row], j_bo[row]);
+        match points.iter_mut().find(|(p, _)| *p == point) {
+            Some((_, claims)) => claims.push(phases[row].clone()),
+            None => points.push((point, vec![phases[row].clone()])),
+        }
+    }
+    let mut set = LabelSet { rows: Vec::new(), dropped: Vec::new() };
+    for ((j_bb, j_oo, j_bo), claims) in points {
+        let mut distinct = claims.clone();
+        distinct.dedup();
+        distinct.sort();
+        distinct.dedup();
+        if distinct.len() > 1 && conflicts == Conflicts::Drop {
+            set.dropped.push(format!("j_bb={j_bb}, j_oo={j_oo}, j_bo={j_bo}: conflicting claims {}", distinct.join("/")));
+            continue;
+        }
+        let proliferation = Some(population == Population::Proliferating);
+        set.rows.push((Target::Grid { j_bb, j_oo, j_bo, proliferation }, claims[0].clone()));
+    }
+    Ok(set)
+}
+
+/// A user's label file (CSV or Parquet): `sim, phase`, or `j_bb, j_oo, j_bo, [proliferation], phase`.
+pub fn read_label_file(path: &Path) -> Result<LabelSet, LabelError> {
+    let table = Table::read_any(path)?;
+    let phases: Vec<String> = match table.string_column("phase") {
+        Ok(phases) => phases,
+        Err(_) => table.f64_column("phase")?.iter().map(|p| p.to_string()).collect(),
+    };
+    let mut rows = Vec::with_capacity(phases.len());
+    if table.has_column("sim") {
+        for (sim, phase) in table.string_column("sim")?.into_iter().zip(phases) {
+            rows.push((Target::Sim(sim), phase));
+        }
+    } else if table.has_column("j_bb") && table.has_column("j_oo") && table.has_column("j_bo") {
+        let (j_bb, j_oo, j_bo) = (table.f64_column("j_bb")?, table.f64_column("j_oo")?, table.f64_column("j_bo")?);
+        let proliferation: Option<Vec<bool>> = if table.has_column("proliferation") {
+            let values = table.string_column("proliferation").or_else(|_| table.f64_column("proliferation").map(|v| v.iter().map(|x| x.to_string()).collect()))?;
+            Some(
+                values
+                    .iter()
+                    .enumerate()
+                    .map(|(row, v)| match v.to_ascii_lowercase().as_str() {
+                        "true" | "1" | "yes" => Ok(true),
+                        "false" | "0" | "no" => Ok(false),
+                        other => Err(LabelError::Row { path: path.into(), row, message: format!("proliferation {other:?}: expected true/false") }),
+                    })
+                    .collect::<Result<_, _>>()?,
+            )
+        } else {
+            None
+        };
+        for row in 0..phases.len() {
+            rows.push((
+                Target::Grid { j_bb: j_bb[row], j_oo: j_oo[row], j_bo: j_bo[row], proliferation: proliferation.as_ref().map(|p| p[row]) },
+                phases[row].clone(),
+            ));
+        }
+    } else {
+        let found = table.batch.schema().fields().iter().map(|f| f.name().clone()).collect::<Vec<_>>().join(", ");
+        return Err(LabelError::Columns { path: path.into(), found });
+    }
+    for (row, (_, phase)) in rows.iter().enumerate() {
+        if phase.trim().is_empty() {
+            return Err(LabelError::Row { path: path.into(), row, message: "empty phase".into() });
+        }
+    }
+    Ok(LabelSet { rows, dropped: Vec::new() })
+}
+
+/// A simulation as the matcher sees it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimPoint {
+    pub sim: String,
+    pub j_bb: f64,
+    pub j_oo: f64,
+    pub j_bo: f64,
+    pub proliferation: bool,
+}
+
+/// The result of matching labels to simulations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assignment {
+    /// The phase of each simulation (in the order given), if labelled.
+    pub phase: Vec<Option<String>>,
+    /// Label rows that matched no simulation, described.
+    pub unmatched: Vec<String>,
+}
+
+/// Grid values are compared with this tolerance: pipeline files and label files spell the same
+/// adhesion value in different ways (0.05 vs 5e-2 vs 0.050000001 from a spreadsheet).
+const GRID_TOLERANCE: f64 = 1e-9;
+
+pub fn assign(labels: &LabelSet, sims: &[SimPoint]) -> Assignment {
+    let close = |a: f64, b: f64| (a - b).abs() <= GRID_TOLERANCE;
+    let mut phase = vec![None; sims.len()];
+    let mut unmatched = Vec::new();
+    let by_sim: BTreeMap<&str, usize> = sims.iter().enumerate().map(|(i, s)| (s.sim.as_str(), i)).collect();
+    for (target, label) in &labels.rows {
+        let mut hit = false;
+        match target {
+            Target::Sim(sim) => {
+                if let Some(&index) = by_sim.get(sim.as_str()) {
+                    phase[index] = Some(label.clone());
+                    hit = true;
+                }
+            }
+            Target::Grid { j_bb, j_oo, j_bo, proliferation } => {
+                for (index, s) in sims.iter().enumerate() {
+                    if close(s.j_bb, *j_bb) && close(s.j_oo, *j_oo) && close(s.j_bo, *j_bo) && proliferation.is_none_or(|p| p == s.proliferation) {
+                        phase[index] = Some(label.clone());
+                        hit = true;
+                    }
+                }
+            }
+        }
+        if !hit {
+            unmatched.push(format!("{target}: {label}"));
+        }
+    }
+    Assignment { phase, unmatched }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn claims(conflicts: Conflicts) -> LabelSet {
+        paper_claims(Path::new("paper_phase_claims.csv"), PAPER_CLAIMS.as_bytes(), Population::Constant, conflicts).unwrap()
+    }
+
+    #[test]
+    fn the_paper_map_covers_the_j_bo_zero_slice_with_four_phases() {
+        let set = claims(Conflicts::Drop);
+        let slice: Vec<&String> = set.rows.iter().filter(|(t, _)| matches!(t, Target::Grid { j_bo, .. } if *j_bo == 0.0)).map(|(_, p)| p).collect();
+        // paper_phase_regions.md: the four J_BO = 0 statements cover all 64 points, no conflict.
+        assert_eq!(slice.len(), 64);
+        let mut phases: Vec<&str> = slice.iter().map(|s| s.as_str()).collect();
+        phases.sort();
+        phases.dedup();
+        assert_eq!(phases, ["i", "ii", "iii", "iv"]);
+        // (0.05, 0.05) at J_BO = 0.05 is claimed as both iv and v: dropped and reported.
+        assert!(set.dropped.iter().any(|d| d.starts_with("j_bb=0.05, j_oo=0.05, j_bo=0.05") && d.contains("iv/v")), "{:?}", set.dropped);
+        assert!(!set.rows.iter().any(|(t, _)| *t == Target::Grid { j_bb: 0.05, j_oo: 0.05, j_bo: 0.05, proliferation: Some(false) }));
+        let first = claims(Conflicts::First);
+        assert!(first.rows.len() > set.rows.len() && first.dropped.is_empty());
+    }
+
+    #[test]
+    fn matching_reports_both_directions() {
+        let labels = LabelSet {
+            rows: vec![
+                (Target::Grid { j_bb: 0.25, j_oo: 0.01, j_bo: 0.0, proliferation: None }, "ii".into()),
+                (Target::Grid { j_bb: 0.5, j_oo: 0.5, j_bo: 0.5, proliferation: None }, "v".into()),
+                (Target::Sim("abc".into()), "i".into()),
+            ],
+            dropped: vec![],
+        };
+        let sims = vec![
+            SimPoint { sim: "s1".into(), j_bb: 0.25, j_oo: 0.01, j_bo: 0.0, proliferation: false },
+            SimPoint { sim: "s2".into(), j_bb: 0.25, j_oo: 0.01, j_bo: 0.0, proliferation: false },
+            SimPoint { sim: "abc".into(), j_bb: 0.0, j_oo: 0.0, j_bo: 0.0, proliferation: false },
+            SimPoint { sim: "s4".into(), j_bb: 0.1, j_oo: 0.0, j_bo: 0.0, proliferation: false },
+        ];
+        let assignment = assign(&labels, &sims);
+        assert_eq!(assignment.phase, vec![Some("ii".into()), Some("ii".into()), Some("i".into()), None]);
+        assert_eq!(assignment.unmatched, vec!["j_bb=0.5, j_oo=0.5, j_bo=0.5: v".to_string()]);
+    }
+}
