@@ -18,6 +18,7 @@ use crate::features::curves::{CurveParams, curve_grid};
 use crate::features::images::{ImageParams, image_shape};
 use crate::features::orderparams::{OrderParams, radial_grid};
 use crate::stage::diagrams::{DiagramsSection, Subset, default_subset_names, resolve_subsets};
+use crate::stage::analysis::{AnalysisSection, LabelSource, LabelsSection, family_features};
 use crate::stage::features::FeaturesSection;
 
 #[derive(Debug, thiserror::Error)]
@@ -196,6 +197,10 @@ struct RawPipeline {
     curves: CurveParams,
     #[serde(default)]
     orderparams: OrderParams,
+    #[serde(default)]
+    labels: LabelsSection,
+    #[serde(default)]
+    analysis: AnalysisSection,
 }
 
 /// A validated pipeline.
@@ -216,6 +221,10 @@ pub struct Pipeline {
     pub images: ImageParams,
     pub curves: CurveParams,
     pub orderparams: OrderParams,
+    pub labels: LabelsSection,
+    /// The label file, resolved against the pipeline file's directory.
+    pub label_file: Option<PathBuf>,
+    pub analysis: AnalysisSection,
 }
 
 /// The swept coordinates of one simulation (only the axes the sweep declares).
@@ -266,7 +275,21 @@ impl Pipeline {
     pub fn load(path: &Path) -> Result<Pipeline, ConfigError> {
         let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.to_path_buf(), source })?;
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("pipeline").to_string();
-        Pipeline::parse(&text, &path.display().to_string(), &stem)
+        let mut pipeline = Pipeline::parse(&text, &path.display().to_string(), &stem)?;
+        if let Some(file) = &pipeline.labels.file {
+            let resolved = path.parent().unwrap_or(Path::new(".")).join(file);
+            if !resolved.is_file() {
+                return Err(ConfigError::Invalid {
+                    file: path.display().to_string(),
+                    location: "(labels.file)".into(),
+                    key: "labels.file".into(),
+                    value: format!("{:?}", file.display().to_string()),
+                    allowed: format!("an existing CSV or Parquet file ({} does not exist)", resolved.display()),
+                });
+            }
+            pipeline.label_file = Some(resolved);
+        }
+        Ok(pipeline)
     }
 
     /// Parses and validates `text`; `file` is used in messages, `default_name` names the pipeline
@@ -322,6 +345,7 @@ impl Pipeline {
             map.invalid(format!("diagrams.subsets{index}]"), rest, "\"all\", a cell type name, or cell type names joined by '+'")
         })?;
         validate_features(&raw, &map)?;
+        validate_analysis(&raw, &cell_types, &map)?;
         Ok(Pipeline {
             name,
             seed: raw.seed,
@@ -335,6 +359,9 @@ impl Pipeline {
             images: raw.images,
             curves: raw.curves,
             orderparams: raw.orderparams,
+            labels: raw.labels,
+            label_file: None,
+            analysis: raw.analysis,
         })
     }
 }
@@ -363,6 +390,49 @@ fn validate_features(raw: &RawPipeline, map: &SourceMap) -> Result<(), ConfigErr
         return Err(map.invalid("orderparams.periodic", "a half-width", "unset: `features.periodic: true` uses each simulation's own box"));
     }
     radial_grid(&raw.orderparams).map_err(|e| feature_error(map, "orderparams", e))?;
+    Ok(())
+}
+
+fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) -> Result<(), ConfigError> {
+    let labels = &raw.labels;
+    match (labels.source, &labels.file) {
+        (LabelSource::File, None) => return Err(map.invalid("labels.file", "null", "a label file when labels.source is file")),
+        (LabelSource::Paper | LabelSource::None, Some(_)) => return Err(map.invalid("labels.file", "a file", "unset unless labels.source is file")),
+        _ => {}
+    }
+    if labels.source == LabelSource::Paper && cell_types.len() != 2 {
+        return Err(map.invalid("labels.source", "paper", "file or none: the paper's phase map is for two cell types"));
+    }
+    let analysis = &raw.analysis;
+    for (index, family) in analysis.families.iter().enumerate() {
+        if family_features(family).is_none() || analysis.families[..index].contains(family) {
+            return Err(map.invalid(format!("analysis.families[{index}]"), format!("{family:?}"), "distinct names among images, curves, orderparams"));
+        }
+    }
+    for (index, cells) in analysis.cell_types.iter().enumerate() {
+        if (cells != "both" && !cell_types.contains(cells)) || analysis.cell_types[..index].contains(cells) {
+            return Err(map.invalid(format!("analysis.cell_types[{index}]"), format!("{cells:?}"), format!("distinct entries among both, {}", cell_types.join(", "))));
+        }
+    }
+    if let Some(features) = &analysis.features {
+        for (index, feature) in features.iter().enumerate() {
+            let known = analysis.families.iter().any(|f| family_features(f).is_some_and(|list| list.iter().any(|(name, _)| name == feature)));
+            if !known {
+                return Err(map.invalid(format!("analysis.features[{index}]"), format!("{feature:?}"), "h0, h1, h0+h1 (images, curves) or rdf, adf, rdf+adf (orderparams)"));
+            }
+        }
+    }
+    if analysis.reductions.is_empty() {
+        return Err(map.invalid("analysis.reductions", "[]", "at least one reduction"));
+    }
+    if analysis.dims == 0 {
+        return Err(map.invalid("analysis.dims", 0, ">= 1"));
+    }
+    if let Some(k) = analysis.clusters
+        && k < 2
+    {
+        return Err(map.invalid("analysis.clusters", k, ">= 2, or null for the number of phases"));
+    }
     Ok(())
 }
 

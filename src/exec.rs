@@ -162,7 +162,7 @@ fn save_state(graph: &Graph, store: &Store, complete: &[bool]) -> Result<(), Exe
         state.save(store, &graph.pipeline)?;
     }
     let catalog = graph.catalog();
-    if complete[graph.tasks.len() - 1] {
+    if complete[graph.catalog] {
         let view = catalog::view_path(store, &graph.pipeline);
         let current = store.record(&catalog.key)?.map(|r| r.artifact);
         if crate::store::hash_file(&view).ok().map(|(digest, _)| digest) != current {
@@ -251,7 +251,7 @@ fn execute(graph: &Graph, store: &Store, options: &RunOptions, task: &Task) -> R
     let result = if task.stage.runs_as_process() {
         run_process(graph, store, &options.driver, task, &temporary)
     } else {
-        catalog::write(graph, store, task, &temporary).map_err(|e| e.to_string())
+        crate::stage::run_in_process(graph, store, task, &temporary).map_err(|e| e.to_string())
     };
     if let Err(message) = result {
         let _ = std::fs::remove_file(&temporary);

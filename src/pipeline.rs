@@ -15,6 +15,8 @@ use crate::canonical::Key;
 use crate::config::{Pipeline, SweepPoint};
 use crate::stage::StageKind;
 use crate::stage::diagrams::{DiagramsParams, FrameSelection};
+use crate::labels::Population;
+use crate::stage::analysis::{Block, ClusterParams, Combination, EmbedParams, LabelSource, LabelsParams, ScoreParams, family_features};
 use crate::stage::features::{CurvesParams, ImagesParams, OrderparamsParams};
 use crate::stage::simulate::{SimulateParams, derive_seed};
 use crate::store::{InputRef, Lookup, Preimage, Store, StoreError};
@@ -33,6 +35,9 @@ pub struct Task {
     pub key: Key,
     /// The sweep point a per-simulation task belongs to.
     pub point: Option<usize>,
+    /// Files from outside the store (e.g. a label file), as (role, path); they enter the key by
+    /// the blake3 of their bytes.
+    pub external: Vec<(String, PathBuf)>,
 }
 
 /// All tasks of a pipeline in topological order (inputs before their consumers).
@@ -40,6 +45,10 @@ pub struct Task {
 pub struct Graph {
     pub pipeline: Pipeline,
     pub tasks: Vec<Task>,
+    /// Index of the catalog task.
+    pub catalog: usize,
+    /// Index of the results task, when the pipeline scores its sweep.
+    pub results: Option<usize>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -54,7 +63,7 @@ pub enum PipelineError {
 
 impl Graph {
     pub fn build(pipeline: &Pipeline) -> Result<Graph, PipelineError> {
-        let mut graph = Graph { pipeline: pipeline.clone(), tasks: Vec::new() };
+        let mut graph = Graph { pipeline: pipeline.clone(), tasks: Vec::new(), catalog: 0, results: None };
         let mut per_simulation = Vec::with_capacity(pipeline.points.len() * 2);
         for (index, point) in pipeline.points.iter().enumerate() {
             let label = point.label();
@@ -96,19 +105,89 @@ impl Graph {
             "cell_types": pipeline.cell_types,
             "points": pipeline.points.iter().map(point_json).collect::<Vec<_>>(),
         });
-        graph.push("catalog".into(), StageKind::Catalog, catalog_params, per_simulation, None)?;
+        graph.catalog = graph.push("catalog".into(), StageKind::Catalog, catalog_params, per_simulation.clone(), None)?;
+        graph.add_analysis(&per_simulation)?;
         Ok(graph)
     }
 
-    fn push(&mut self, id: String, stage: StageKind, params: Value, inputs: Vec<(String, usize)>, point: Option<usize>) -> Result<usize, PipelineError> {
-        let preimage = Preimage {
-            stage: stage.name().into(),
-            version: stage.version(),
-            params: params.clone(),
-            inputs: inputs.iter().map(|(role, index)| InputRef { role: role.clone(), key: self.tasks[*index].key }).collect(),
+    /// Labels, and for every combination of the experiment grid: embed → cluster → score; then
+    /// the results table.
+    fn add_analysis(&mut self, per_simulation: &[(String, usize)]) -> Result<(), PipelineError> {
+        let pipeline = self.pipeline.clone();
+        if pipeline.labels.source == LabelSource::None {
+            return Ok(());
+        }
+        let proliferating = pipeline.points.iter().any(|p| p.model.proliferation.is_some());
+        let population = pipeline.labels.population.unwrap_or(if proliferating { Population::Proliferating } else { Population::Constant });
+        let params = LabelsParams { source: pipeline.labels.source, population, conflicts: pipeline.labels.conflicts };
+        let external: Vec<(String, PathBuf)> = pipeline.label_file.iter().map(|f| ("label_file".to_string(), f.clone())).collect();
+        let labels = self.push_with("labels".into(), StageKind::Labels, to_value(&params), vec![("catalog".into(), self.catalog)], None, external)?;
+        let population_name = match population {
+            Population::Constant => "constant",
+            Population::Proliferating => "proliferating",
         };
+        let analysis = &pipeline.analysis;
+        let mut scores = Vec::new();
+        for family in &analysis.families {
+            let features_of_family: Vec<(String, usize)> = per_simulation.iter().filter(|(role, _)| role == family).cloned().collect();
+            let offered = family_features(family).expect("validated family");
+            for cells in &analysis.cell_types {
+                let subsets: Vec<String> = if cells == "both" { pipeline.subsets.iter().map(|s| s.name.clone()).collect() } else { vec![cells.clone()] };
+                for (feature, columns) in offered {
+                    if analysis.features.as_ref().is_some_and(|wanted| !wanted.iter().any(|w| w == feature)) {
+                        continue;
+                    }
+                    let blocks: Vec<Block> = subsets
+                        .iter()
+                        .flat_map(|subset| columns.iter().map(move |column| Block { subset: subset.clone(), column: column.to_string() }))
+                        .collect();
+                    for reduction in &analysis.reductions {
+                        let combination = Combination {
+                            population: population_name.into(),
+                            family: family.clone(),
+                            cell_types: cells.clone(),
+                            feature: feature.to_string(),
+                            reduction: reduction.name().to_string(),
+                        };
+                        let id = format!("{family},{cells},{feature},{}", reduction.name());
+                        let embed = EmbedParams { blocks: blocks.clone(), reduction: reduction.clone(), dims: analysis.dims, seed: pipeline.seed };
+                        let inputs = features_of_family.iter().map(|(_, task)| ("features".to_string(), *task)).collect();
+                        let embed = self.push(format!("embed[{id}]"), StageKind::Embed, to_value(&embed), inputs, None)?;
+                        let cluster = ClusterParams { k: analysis.clusters };
+                        let cluster = self.push(format!("cluster[{id}]"), StageKind::Cluster, to_value(&cluster), vec![("embedding".into(), embed), ("labels".into(), labels)], None)?;
+                        let score = ScoreParams { combination };
+                        let score = self.push(format!("score[{id}]"), StageKind::Score, to_value(&score), vec![("clusters".into(), cluster), ("labels".into(), labels)], None)?;
+                        scores.push(("scores".to_string(), score));
+                    }
+                }
+            }
+        }
+        if !scores.is_empty() {
+            self.results = Some(self.push("results".into(), StageKind::Results, serde_json::json!({}), scores, None)?);
+        }
+        Ok(())
+    }
+
+    fn push(&mut self, id: String, stage: StageKind, params: Value, inputs: Vec<(String, usize)>, point: Option<usize>) -> Result<usize, PipelineError> {
+        self.push_with(id, stage, params, inputs, point, Vec::new())
+    }
+
+    fn push_with(
+        &mut self,
+        id: String,
+        stage: StageKind,
+        params: Value,
+        inputs: Vec<(String, usize)>,
+        point: Option<usize>,
+        external: Vec<(String, PathBuf)>,
+    ) -> Result<usize, PipelineError> {
+        let mut refs: Vec<InputRef> = inputs.iter().map(|(role, index)| InputRef { role: role.clone(), key: self.tasks[*index].key }).collect();
+        for (role, path) in &external {
+            refs.push(InputRef { role: role.clone(), key: crate::store::hash_file(path)?.0.blake3 });
+        }
+        let preimage = Preimage { stage: stage.name().into(), version: stage.version(), params: params.clone(), inputs: refs };
         let key = preimage.key()?;
-        self.tasks.push(Task { id, stage, params, inputs, preimage, key, point });
+        self.tasks.push(Task { id, stage, params, inputs, preimage, key, point, external });
         Ok(self.tasks.len() - 1)
     }
 
@@ -116,9 +195,9 @@ impl Graph {
         self.tasks.iter().map(|t| t.key)
     }
 
-    /// The catalog task (the last one).
+    /// The catalog task.
     pub fn catalog(&self) -> &Task {
-        self.tasks.last().expect("a graph always ends with its catalog")
+        &self.tasks[self.catalog]
     }
 }
 

@@ -5,8 +5,10 @@ mod common;
 use common::*;
 
 /// Tasks of the SMALL pipeline: 8 simulations × (simulate, diagrams, images, curves,
-/// orderparams), and the catalog.
-const TASKS: usize = 41;
+/// orderparams), the catalog, and the analysis: labels, embed, cluster, score, results.
+const TASKS: usize = 8 * PER_SIM + 1 + GATHER;
+/// Tasks that gather the whole sweep after the catalog.
+const GATHER: usize = 5;
 /// Tasks per simulation.
 const PER_SIM: usize = 5;
 
@@ -31,13 +33,13 @@ fn changing_one_sweep_value_reruns_exactly_its_simulations() {
     // from them, and the catalog.
     scratch.write("pipeline.yaml", &SMALL.replace("j_bb: [0.0, 0.25]", "j_bb: [0.0, 0.21]"));
     let plan = scratch.ok(&["plan", "--explain"]);
-    assert!(plan.contains(&format!("{} of {TASKS} tasks would run", 4 * PER_SIM + 1)), "{plan}");
+    assert!(plan.contains(&format!("{} of {TASKS} tasks would run", 4 * PER_SIM + 1 + GATHER)), "{plan}");
     assert!(plan.contains("4 diagrams inputs changed; 4 images inputs changed; 4 orderparams inputs changed; 4 positions inputs changed"), "{plan}");
     assert!(plan.contains("parameter points[2].j_bb changed from 0.25 to 0.21"), "{plan}");
     assert_eq!(plan.lines().filter(|l| l.starts_with("run simulate[j_bb=0.21")).count(), 4, "{plan}");
     assert_eq!(plan.lines().filter(|l| l.starts_with("run diagrams[j_bb=0.21")).count(), 4, "{plan}");
     let rerun = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&rerun), (TASKS, 4 * PER_SIM + 1, TASKS - 4 * PER_SIM - 1), "{rerun}");
+    assert_eq!(counts(&rerun), (TASKS, 4 * PER_SIM + 1 + GATHER, 4 * PER_SIM), "{rerun}");
 }
 
 #[test]
@@ -206,15 +208,16 @@ fn gc_removes_only_unreferenced_artifacts() {
     scratch.ok(&["run", "--no-progress"]);
     scratch.write("pipeline.yaml", &SMALL.replace("replicates: 2", "replicates: 1"));
     let dry = scratch.ok(&["gc", "--dry-run"]);
-    // Four replicate-1 simulations, what was computed from them and the old catalog are no
-    // longer referenced.
-    assert!(dry.contains(&format!("would remove {} artifacts", 4 * PER_SIM + 1)), "{dry}");
+    // Four replicate-1 simulations, what was computed from them, the old catalog and the old
+    // analysis are no longer referenced.
+    let unreferenced = 4 * PER_SIM + 1 + GATHER;
+    assert!(dry.contains(&format!("would remove {unreferenced} artifacts")), "{dry}");
     let plan = scratch.ok(&["plan"]);
-    assert!(plan.contains(&format!("1 of {} tasks would run", 4 * PER_SIM + 1)), "only the catalog changes: {plan}");
+    assert!(plan.contains(&format!("{} of {} tasks would run", 1 + GATHER, 4 * PER_SIM + 1 + GATHER)), "only the gathering tasks change: {plan}");
     scratch.ok(&["gc"]);
     assert_eq!(artifacts(&scratch.path().join("data")).len(), 4 * PER_SIM);
     let rerun = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&rerun), (4 * PER_SIM + 1, 1, 4 * PER_SIM), "{rerun}");
+    assert_eq!(counts(&rerun), (4 * PER_SIM + 1 + GATHER, 1 + GATHER, 4 * PER_SIM), "{rerun}");
     scratch.ok(&["verify"]);
 }
 
@@ -226,9 +229,9 @@ fn shards_partition_the_simulations_and_the_gather_finishes() {
     for shard in ["0/3", "1/3", "2/3"] {
         ran += counts(&scratch.ok(&["run", "--no-progress", "--shard", shard])).1;
     }
-    assert_eq!(ran, TASKS - 1, "each simulation's tasks run in exactly one shard");
+    assert_eq!(ran, 8 * PER_SIM, "each simulation's tasks run in exactly one shard");
     let gather = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&gather), (TASKS, 1, TASKS - 1), "{gather}");
+    assert_eq!(counts(&gather), (TASKS, 1 + GATHER, 8 * PER_SIM), "{gather}");
     let reference = Scratch::new();
     reference.write("pipeline.yaml", SMALL);
     reference.ok(&["run", "--no-progress"]);

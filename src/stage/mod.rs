@@ -7,6 +7,7 @@
 //! publishes it. The same binaries also run standalone with flags (see each `--help`), which is
 //! how Snakemake or a SLURM array can call them without the driver.
 
+pub mod analysis;
 pub mod diagrams;
 pub mod features;
 pub mod simulate;
@@ -51,7 +52,29 @@ pub enum StageKind {
     Orderparams,
     /// The sweep's table of contents; computed in-process by the driver.
     Catalog,
+    /// Ground-truth phases per simulation; in-process.
+    Labels,
+    Embed,
+    Cluster,
+    Score,
+    /// Every combination's scores in one table; in-process.
+    Results,
 }
+
+/// Every stage, in pipeline order.
+pub const ALL_STAGES: [StageKind; 11] = [
+    StageKind::Simulate,
+    StageKind::Diagrams,
+    StageKind::Images,
+    StageKind::Curves,
+    StageKind::Orderparams,
+    StageKind::Catalog,
+    StageKind::Labels,
+    StageKind::Embed,
+    StageKind::Cluster,
+    StageKind::Score,
+    StageKind::Results,
+];
 
 impl StageKind {
     pub fn name(self) -> &'static str {
@@ -62,6 +85,11 @@ impl StageKind {
             StageKind::Curves => "curves",
             StageKind::Orderparams => "orderparams",
             StageKind::Catalog => "catalog",
+            StageKind::Labels => "labels",
+            StageKind::Embed => "embed",
+            StageKind::Cluster => "cluster",
+            StageKind::Score => "score",
+            StageKind::Results => "results",
         }
     }
 
@@ -73,17 +101,22 @@ impl StageKind {
             StageKind::Curves => features::CURVES_VERSION,
             StageKind::Orderparams => features::ORDERPARAMS_VERSION,
             StageKind::Catalog => 1,
+            StageKind::Labels => analysis::LABELS_VERSION,
+            StageKind::Embed => analysis::EMBED_VERSION,
+            StageKind::Cluster => analysis::CLUSTER_VERSION,
+            StageKind::Score => analysis::SCORE_VERSION,
+            StageKind::Results => analysis::RESULTS_VERSION,
         }
     }
 
     /// Whether the stage runs as its own process (`celltopo stage NAME`); the catalog is
     /// computed by the driver itself.
     pub fn runs_as_process(self) -> bool {
-        !matches!(self, StageKind::Catalog)
+        !matches!(self, StageKind::Catalog | StageKind::Labels | StageKind::Results)
     }
 
     pub fn from_name(name: &str) -> Option<StageKind> {
-        [StageKind::Simulate, StageKind::Diagrams, StageKind::Images, StageKind::Curves, StageKind::Orderparams, StageKind::Catalog].into_iter().find(|s| s.name() == name)
+        ALL_STAGES.into_iter().find(|s| s.name() == name)
     }
 }
 
@@ -95,8 +128,38 @@ pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(
         StageKind::Simulate => simulate::run_task(&task, out),
         StageKind::Diagrams => diagrams::run_task(&task, out),
         StageKind::Images | StageKind::Curves | StageKind::Orderparams => features::run_task(stage, &task, out),
-        StageKind::Catalog => Err(StageError::Params { stage: stage.name().into(), message: "the catalog is computed by the driver".into() }),
+        StageKind::Embed | StageKind::Cluster | StageKind::Score => analysis::run_task(stage, &task, out),
+        StageKind::Catalog | StageKind::Labels | StageKind::Results => {
+            Err(StageError::Params { stage: stage.name().into(), message: "this stage is computed by the driver".into() })
+        }
     }
+}
+
+/// Runs a stage the driver computes itself (catalog, labels, results), writing to `out`.
+pub fn run_in_process(graph: &crate::pipeline::Graph, store: &crate::store::Store, task: &crate::pipeline::Task, out: &Path) -> Result<(), StageError> {
+    let input_paths = |role: &str| -> Vec<PathBuf> {
+        task.inputs.iter().filter(|(r, _)| r == role).map(|(_, i)| store.artifact_path(&graph.tasks[*i].key)).collect()
+    };
+    let mut footer = footer(&task.preimage, Some(task.key));
+    let batch = match task.stage {
+        StageKind::Catalog => return Ok(crate::catalog::write(graph, store, task, out)?),
+        StageKind::Labels => {
+            let params: analysis::LabelsParams = serde_json::from_value(task.params.clone()).map_err(|e| StageError::Params { stage: "labels".into(), message: e.to_string() })?;
+            let catalog = table::Table::read(&input_paths("catalog")[0])?;
+            let file = task.external.iter().find(|(role, _)| role == "label_file").map(|(_, path)| path.as_path());
+            let (batch, unmatched, dropped) = analysis::labels(&catalog, &params, file)?;
+            footer.insert(analysis::META_UNMATCHED.into(), serde_json::to_string(&unmatched).expect("strings serialise"));
+            footer.insert(analysis::META_DROPPED.into(), serde_json::to_string(&dropped).expect("strings serialise"));
+            batch
+        }
+        StageKind::Results => {
+            let paths = input_paths("scores");
+            analysis::results(&paths.iter().map(PathBuf::as_path).collect::<Vec<_>>())?
+        }
+        other => return Err(StageError::Params { stage: other.name().into(), message: "runs as its own process".into() }),
+    };
+    table::write_parquet(out, &batch, &footer)?;
+    Ok(())
 }
 
 /// One input of a task: its role, its key and where its artifact is.

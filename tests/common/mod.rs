@@ -8,7 +8,8 @@ use std::process::{Command, Output};
 
 pub const DRIVER: &str = env!("CARGO_BIN_EXE_celltopo");
 
-/// A small but real sweep: 2 × 1 × 2 adhesion values × 2 replicates = 8 short simulations.
+/// A small but real sweep: 2 × 1 × 2 adhesion values × 2 replicates = 8 short simulations,
+/// scored against the paper's phase map on one combination (images, both types, H0+H1).
 pub const SMALL: &str = "\
 seed: 11
 sweep:
@@ -21,6 +22,10 @@ simulate:
   half_width: 7
   steps: 4000
   snapshot_every: 2000
+analysis:
+  families: [images]
+  cell_types: [both]
+  features: [h0+h1]
 ";
 
 pub struct Scratch {

@@ -25,6 +25,11 @@ EXPECTED = {
     },
     "curves": {"sim": pl.String, "subset": pl.String, "h0": pl.Array(pl.Float32, 200), "h1": pl.Array(pl.Float32, 200)},
     "orderparams": {"sim": pl.String, "subset": pl.String, "rdf": pl.Array(pl.Float32, 200), "adf": pl.Array(pl.Float32, 100)},
+    "labels": {"sim": pl.String, "phase": pl.String},
+    "embed": {"sim": pl.String},
+    "cluster": {"sim": pl.String, "cluster": pl.UInt32},
+    "score": {"accuracy": pl.Float64, "ari": pl.Float64, "n_scored": pl.UInt64},
+    "results": {"accuracy": pl.Float64, "paper_accuracy": pl.Float64},
     "catalog": {"sim": pl.String, "replicate": pl.UInt32, "seed": pl.UInt64, "label": pl.String},
 }
 MAX_COLUMNS = 64  # vectors are never spread over thousands of columns

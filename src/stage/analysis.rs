@@ -1,0 +1,439 @@
+//! The collection stages that turn a sweep's features into the paper's classification scores:
+//! `labels` (ground truth per simulation), `embed` (reduce each feature block, concatenate),
+//! `cluster` (Ward, cut at the number of phases) and `score` (Hungarian-matched metrics), and
+//! `results` (every combination in one table, the paper's numbers beside ours).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray, UInt32Array, UInt64Array};
+use arrow_schema::{DataType, Field, Schema};
+use serde::{Deserialize, Serialize};
+
+use super::StageError;
+use crate::cluster::{cut_maxclust, ward_linkage};
+use crate::labels::{self, Conflicts, Population, SimPoint};
+use crate::score::score_clustering;
+use crate::table::{self, Table};
+
+pub const LABELS_VERSION: u32 = 1;
+pub const EMBED_VERSION: u32 = 1;
+pub const CLUSTER_VERSION: u32 = 1;
+pub const SCORE_VERSION: u32 = 1;
+pub const RESULTS_VERSION: u32 = 1;
+
+/// Footer keys of the collection artifacts.
+pub const META_UNMATCHED: &str = "celltopo.unmatched_labels";
+pub const META_DROPPED: &str = "celltopo.dropped_labels";
+pub const META_LINKAGE: &str = "celltopo.linkage";
+pub const META_INFO: &str = "celltopo.info";
+
+/// The paper's Tables S1–S6, built into the binary (see `reference/extract_paper_tables.py`).
+pub const PAPER_TABLES: &str = include_str!("../../reference/paper_tables_clustering.csv");
+
+/// Where the ground truth comes from (`labels:` in pipeline.yaml).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LabelsSection {
+    /// `paper`: the paper's phase map (built in); `file`: `file` below; `none`: no scoring.
+    pub source: LabelSource,
+    /// Which of the paper's maps; default: `proliferating` if the sweep proliferates, else `constant`.
+    pub population: Option<Population>,
+    /// Points the paper gives two phases: left unlabelled (`drop`) or the first claim (`first`).
+    pub conflicts: Conflicts,
+    /// A CSV or Parquet file (`sim, phase` or `j_bb, j_oo, j_bo, [proliferation], phase`),
+    /// relative to the pipeline file.
+    pub file: Option<std::path::PathBuf>,
+}
+
+impl Default for LabelsSection {
+    fn default() -> Self {
+        LabelsSection { source: LabelSource::Paper, population: None, conflicts: Conflicts::Drop, file: None }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LabelSource {
+    Paper,
+    File,
+    None,
+}
+
+/// The experiment grid (`analysis:` in pipeline.yaml): every combination of feature family,
+/// cell types, feature and reduction is embedded, clustered and scored.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AnalysisSection {
+    /// images, curves, orderparams.
+    pub families: Vec<String>,
+    /// `both`: the blocks of every subset (the paper's B+O: all, blue, orange); a cell type name:
+    /// that type's block alone.
+    pub cell_types: Vec<String>,
+    /// Features per family (default all three): images and curves `h0`, `h1`, `h0+h1`;
+    /// orderparams `rdf`, `adf`, `rdf+adf`.
+    pub features: Option<Vec<String>>,
+    /// Reductions: `none` (the raw features).
+    pub reductions: Vec<Reduction>,
+    /// Dimensions per block for the reductions (paper: 20).
+    pub dims: usize,
+    /// Clusters; `null` = the number of distinct phases among labelled simulations (the paper).
+    pub clusters: Option<usize>,
+}
+
+impl Default for AnalysisSection {
+    fn default() -> Self {
+        AnalysisSection {
+            families: vec!["images".into(), "curves".into(), "orderparams".into()],
+            cell_types: vec!["both".into(), "blue".into(), "orange".into()],
+            features: None,
+            reductions: vec![Reduction::None],
+            dims: 20,
+            clusters: None,
+        }
+    }
+}
+
+/// The features a family offers, as (name, vector columns).
+pub fn family_features(family: &str) -> Option<[(&'static str, &'static [&'static str]); 3]> {
+    match family {
+        "images" | "curves" => Some([("h0", &["h0"]), ("h1", &["h1"]), ("h0+h1", &["h0", "h1"])]),
+        "orderparams" => Some([("rdf", &["rdf"]), ("adf", &["adf"]), ("rdf+adf", &["rdf", "adf"])]),
+        _ => None,
+    }
+}
+
+/// Parameters of the `labels` task (its inputs: the catalog, and the label file by content).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LabelsParams {
+    pub source: LabelSource,
+    pub population: Population,
+    pub conflicts: Conflicts,
+}
+
+/// Writes `sim, phase` (phase null where unlabelled) for every simulation of the catalog.
+pub fn labels(catalog: &Table, params: &LabelsParams, label_file: Option<&Path>) -> Result<(RecordBatch, Vec<String>, Vec<String>), StageError> {
+    let sims = catalog.string_column("sim")?;
+    let (j_bb, j_oo, j_bo) = (catalog.f64_column("j_bb")?, catalog.f64_column("j_oo")?, catalog.f64_column("j_bo")?);
+    let proliferation: Vec<bool> = match catalog.column("proliferation")?.as_any().downcast_ref::<arrow_array::BooleanArray>() {
+        Some(flags) => flags.values().iter().collect(),
+        None => return Err(StageError::Input { path: catalog.path.clone(), message: "proliferation is not a boolean column".into() }),
+    };
+    let points: Vec<SimPoint> = (0..sims.len())
+        .map(|i| SimPoint { sim: sims[i].clone(), j_bb: j_bb[i], j_oo: j_oo[i], j_bo: j_bo[i], proliferation: proliferation[i] })
+        .collect();
+    let label_error = |e: labels::LabelError| StageError::Params { stage: "labels".into(), message: e.to_string() };
+    let set = match (params.source, label_file) {
+        (LabelSource::Paper, _) => labels::paper_claims(Path::new("paper_phase_claims.csv"), labels::PAPER_CLAIMS.as_bytes(), params.population, params.conflicts).map_err(label_error)?,
+        (LabelSource::File, Some(path)) => labels::read_label_file(path).map_err(label_error)?,
+        (LabelSource::File, None) => return Err(StageError::MissingInput { role: "label_file".into() }),
+        (LabelSource::None, _) => labels::LabelSet { rows: vec![], dropped: vec![] },
+    };
+    let assignment = labels::assign(&set, &points);
+    let schema = Schema::new(vec![Field::new("sim", DataType::Utf8, false), Field::new("phase", DataType::Utf8, true)]);
+    let batch = RecordBatch::try_new(
+        Arc::new(schema),
+        vec![Arc::new(StringArray::from(sims)), Arc::new(StringArray::from(assignment.phase.clone()))],
+    )?;
+    Ok((batch, assignment.unmatched, set.dropped))
+}
+
+/// One block of an embedding's input: a subset's vector column.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Block {
+    pub subset: String,
+    pub column: String,
+}
+
+/// Parameters of an `embed` task; inputs: one feature artifact per simulation (role `features`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EmbedParams {
+    pub blocks: Vec<Block>,
+    /// The reduction; `none` concatenates the raw blocks.
+    pub reduction: Reduction,
+    /// Dimensions per block.
+    pub dims: usize,
+    pub seed: u64,
+}
+
+/// The reduction methods available.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reduction {
+    /// The raw concatenated features (the paper's "N/A" rows).
+    None,
+}
+
+impl Reduction {
+    /// The name used in results tables.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Reduction::None => "none",
+        }
+    }
+}
+
+/// Reads each simulation's blocks (one row per simulation, blocks concatenated).
+fn feature_rows(inputs: &[&Path], blocks: &[Block]) -> Result<(Vec<String>, usize, Vec<f32>), StageError> {
+    let mut sims = Vec::with_capacity(inputs.len());
+    let mut width = None;
+    let mut data = Vec::new();
+    for path in inputs {
+        let table = Table::read(path)?;
+        let subsets = table.string_column("subset")?;
+        let sim_column = table.string_column("sim")?;
+        let mut row_width = 0;
+        for block in blocks {
+            let rows: Vec<usize> = (0..subsets.len()).filter(|&r| subsets[r] == block.subset).collect();
+            let [row] = rows.as_slice() else {
+                return Err(StageError::Input { path: path.to_path_buf(), message: format!("expected one row of subset {:?}, found {}", block.subset, rows.len()) });
+            };
+            let (w, values) = table.vector_column(&block.column)?;
+            data.extend_from_slice(&values[row * w..(row + 1) * w]);
+            row_width += w;
+        }
+        if *width.get_or_insert(row_width) != row_width {
+            return Err(StageError::Input { path: path.to_path_buf(), message: format!("feature width {row_width} differs from the other simulations' {}", width.unwrap_or(0)) });
+        }
+        sims.push(sim_column.first().cloned().unwrap_or_default());
+    }
+    Ok((sims, width.unwrap_or(0), data))
+}
+
+pub fn embed(inputs: &[&Path], params: &EmbedParams) -> Result<(RecordBatch, serde_json::Value), StageError> {
+    let (sims, width, data) = feature_rows(inputs, &params.blocks)?;
+    let (width, data, info) = match params.reduction {
+        Reduction::None => (width, data, serde_json::json!({"method": "none", "width": width})),
+    };
+    let vectors = table::vector_array(width, data)?;
+    let schema = Schema::new(vec![Field::new("sim", DataType::Utf8, false), Field::new("embedding", vectors.data_type().clone(), false)]);
+    Ok((RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(sims)), Arc::new(vectors)])?, info))
+}
+
+/// Parameters of a `cluster` task; inputs: the embedding and the labels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClusterParams {
+    /// Number of clusters; `None`: the number of distinct phases among labelled simulations.
+    pub k: Option<usize>,
+}
+
+/// Ward clustering of every simulation; returns `sim, cluster` and the linkage (scipy format).
+pub fn cluster(embedding: &Table, labels: Option<&Table>, params: &ClusterParams) -> Result<(RecordBatch, String), StageError> {
+    let sims = embedding.string_column("sim")?;
+    let (width, values) = embedding.vector_column("embedding")?;
+    let points: Vec<Vec<f64>> = values.chunks(width.max(1)).map(|row| row.iter().map(|&v| v as f64).collect()).collect();
+    let k = match (params.k, labels) {
+        (Some(k), _) => k,
+        (None, Some(labels)) => {
+            let phases = phase_column(labels)?;
+            let mut distinct: Vec<&String> = phases.iter().flatten().collect();
+            distinct.sort();
+            distinct.dedup();
+            distinct.len().max(1)
+        }
+        (None, None) => return Err(StageError::Params { stage: "cluster".into(), message: "no k and no labels to count phases from".into() }),
+    };
+    let error = |e: crate::cluster::ClusterError| StageError::Params { stage: "cluster".into(), message: e.to_string() };
+    let linkage = ward_linkage(&points).map_err(error)?;
+    let clusters = cut_maxclust(&linkage, k.min(points.len()).max(1)).map_err(error)?;
+    let schema = Schema::new(vec![Field::new("sim", DataType::Utf8, false), Field::new("cluster", DataType::UInt32, false)]);
+    let batch = RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(sims)), Arc::new(UInt32Array::from(clusters))])?;
+    Ok((batch, serde_json::to_string(&linkage.merges).expect("linkages serialise")))
+}
+
+fn phase_column(labels: &Table) -> Result<Vec<Option<String>>, StageError> {
+    let column = labels.column("phase")?;
+    let strings = column.as_any().downcast_ref::<StringArray>().ok_or_else(|| StageError::Input { path: labels.path.clone(), message: "phase is not a string column".into() })?;
+    Ok(strings.iter().map(|v| v.map(String::from)).collect())
+}
+
+/// What one row of the experiment grid is.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Combination {
+    pub population: String,
+    pub family: String,
+    pub cell_types: String,
+    pub feature: String,
+    pub reduction: String,
+}
+
+/// Parameters of a `score` task; inputs: the clusters and the labels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScoreParams {
+    pub combination: Combination,
+}
+
+const SCORE_COLUMNS: [&str; 11] = [
+    "accuracy", "precision", "recall", "f1", "precision_weighted", "recall_weighted", "f1_weighted", "f1_macro", "ari", "nmi", "majority_precision",
+];
+
+/// Scores the clustering against the labelled simulations (unlabelled ones are counted, not scored).
+pub fn score(clusters: &Table, labels: &Table, params: &ScoreParams) -> Result<RecordBatch, StageError> {
+    let sims = clusters.string_column("sim")?;
+    let assigned = clusters.u64_column("cluster")?;
+    let phase_of: BTreeMap<String, Option<String>> = labels.string_column("sim")?.into_iter().zip(phase_column(labels)?).collect();
+    let mut names: Vec<String> = phase_of.values().flatten().cloned().collect();
+    names.sort_by_key(|p| roman(p));
+    names.dedup();
+    let (mut truth, mut predicted) = (Vec::new(), Vec::new());
+    for (sim, cluster) in sims.iter().zip(&assigned) {
+        if let Some(Some(phase)) = phase_of.get(sim) {
+            truth.push(names.iter().position(|n| n == phase).expect("phase listed") as u32);
+            predicted.push(*cluster as u32);
+        }
+    }
+    let c = &params.combination;
+    let mut fields = vec![];
+    let mut columns: Vec<ArrayRef> = vec![];
+    for (name, value) in [("population", &c.population), ("family", &c.family), ("cell_types", &c.cell_types), ("feature", &c.feature), ("reduction", &c.reduction)] {
+        fields.push(Field::new(name, DataType::Utf8, false));
+        columns.push(Arc::new(StringArray::from(vec![value.as_str()])));
+    }
+    for (name, value) in [("n_sims", sims.len()), ("n_scored", truth.len()), ("n_phases", names.len())] {
+        fields.push(Field::new(name, DataType::UInt64, false));
+        columns.push(Arc::new(UInt64Array::from(vec![value as u64])));
+    }
+    let values: Vec<f64> = if truth.is_empty() {
+        vec![f64::NAN; SCORE_COLUMNS.len()]
+    } else {
+        let s = score_clustering(&truth, &predicted).map_err(|e| StageError::Params { stage: "score".into(), message: e.to_string() })?;
+        vec![s.accuracy, s.precision_macro, s.recall_macro, s.f1_of_macro_means, s.precision_weighted, s.recall_weighted, s.f1_weighted, s.f1_macro, s.ari, s.nmi, s.majority_vote.precision_macro]
+    };
+    for (name, value) in SCORE_COLUMNS.iter().zip(values) {
+        fields.push(Field::new(*name, DataType::Float64, false));
+        columns.push(Arc::new(Float64Array::from(vec![value])));
+    }
+    Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
+}
+
+/// Orders phase names i, ii, …, xv numerically (other names after them, alphabetically).
+fn roman(name: &str) -> (usize, String) {
+    const NUMERALS: [&str; 15] = ["i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii", "xiii", "xiv", "xv"];
+    (NUMERALS.iter().position(|n| *n == name).unwrap_or(NUMERALS.len()), name.to_string())
+}
+
+/// The paper's names for our combination fields.
+fn paper_key(c: &Combination) -> Option<(String, String, String, String, String)> {
+    let table = match (c.population.as_str(), c.family.as_str()) {
+        ("constant", "images") => "S1",
+        ("constant", "curves") => "S2",
+        ("constant", "orderparams") => "S3",
+        ("proliferating", "images") => "S4",
+        ("proliferating", "curves") => "S5",
+        ("proliferating", "orderparams") => "S6",
+        _ => return None,
+    };
+    let cells = match c.cell_types.as_str() {
+        "both" => "B+O",
+        "blue" => "B",
+        "orange" => "O",
+        _ => return None,
+    };
+    let reduction = match c.reduction.as_str() {
+        "none" => "N/A",
+        other => return Some((table.into(), c.population.clone(), cells.into(), c.feature.to_uppercase(), other.to_uppercase())),
+    };
+    Some((table.into(), c.population.clone(), cells.into(), c.feature.to_uppercase(), reduction.into()))
+}
+
+/// Gathers every score row into one table, with the paper's accuracy, precision, recall and F1
+/// beside ours where the paper reports that combination.
+pub fn results(scores: &[&Path]) -> Result<RecordBatch, StageError> {
+    let paper = Table::parse_csv(Path::new("paper_tables_clustering.csv"), PAPER_TABLES.as_bytes())?;
+    let key = |t: &Table, r: usize| -> Result<(String, String, String, String, String), StageError> {
+        Ok((
+            t.string_column("table")?[r].clone(),
+            t.string_column("population")?[r].clone(),
+            t.string_column("cell_types")?[r].clone(),
+            t.string_column("feature")?[r].clone(),
+            t.string_column("reduction")?[r].clone(),
+        ))
+    };
+    let mut paper_rows = BTreeMap::new();
+    for r in 0..paper.num_rows() {
+        paper_rows.insert(key(&paper, r)?, r);
+    }
+    let tables: Vec<Table> = scores.iter().map(|p| Table::read(p)).collect::<Result<_, _>>()?;
+    let batches: Vec<RecordBatch> = tables.iter().map(|t| t.batch.clone()).collect();
+    let Some(first) = batches.first() else {
+        return Err(StageError::Params { stage: "results".into(), message: "no score to gather".into() });
+    };
+    let ours = arrow_select::concat::concat_batches(&first.schema(), &batches)?;
+    let ours = Table { path: "scores".into(), batch: ours, metadata: Default::default() };
+    let mut combinations = Vec::new();
+    for r in 0..ours.num_rows() {
+        combinations.push(Combination {
+            population: ours.string_column("population")?[r].clone(),
+            family: ours.string_column("family")?[r].clone(),
+            cell_types: ours.string_column("cell_types")?[r].clone(),
+            feature: ours.string_column("feature")?[r].clone(),
+            reduction: ours.string_column("reduction")?[r].clone(),
+        });
+    }
+    let mut fields: Vec<Field> = ours.batch.schema().fields().iter().map(|f| f.as_ref().clone()).collect();
+    let mut columns = ours.batch.columns().to_vec();
+    for name in ["accuracy", "precision", "recall", "f1"] {
+        let values = paper.f64_column(name)?;
+        let beside: Vec<Option<f64>> = combinations.iter().map(|c| paper_key(c).and_then(|k| paper_rows.get(&k)).map(|&r| values[r])).collect();
+        fields.push(Field::new(format!("paper_{name}"), DataType::Float64, true));
+        columns.push(Arc::new(Float64Array::from(beside)));
+    }
+    Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
+}
+
+/// The results as a Markdown table in the paper's layout (rows: cell types × feature, one
+/// accuracy column per reduction, the paper's value in brackets).
+pub fn format_results(results: &Table) -> Result<String, StageError> {
+    let get = |name: &str| results.string_column(name);
+    let (population, family, cells, feature, reduction) = (get("population")?, get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
+    let accuracy = results.f64_column("accuracy")?;
+    let paper = results.column("paper_accuracy")?.as_any().downcast_ref::<Float64Array>().map(|a| a.iter().collect::<Vec<_>>()).unwrap_or_default();
+    let mut reductions: Vec<String> = reduction.clone();
+    reductions.sort();
+    reductions.dedup();
+    let mut grid: BTreeMap<(String, String, String, String), BTreeMap<String, String>> = BTreeMap::new();
+    for r in 0..results.num_rows() {
+        let cell = match paper.get(r).copied().flatten() {
+            Some(p) => format!("{:.2} ({p:.2})", accuracy[r]),
+            None => format!("{:.2}", accuracy[r]),
+        };
+        grid.entry((population[r].clone(), family[r].clone(), cells[r].clone(), feature[r].clone())).or_default().insert(reduction[r].clone(), cell);
+    }
+    let mut out = format!("| population | family | cell types | feature | {} |\n|---|---|---|---|{}\n", reductions.join(" | "), "---|".repeat(reductions.len()));
+    for ((p, f, c, x), row) in &grid {
+        let cells: Vec<String> = reductions.iter().map(|r| row.get(r).cloned().unwrap_or_else(|| "–".into())).collect();
+        out.push_str(&format!("| {p} | {f} | {c} | {x} | {} |\n", cells.join(" | ")));
+    }
+    out.push_str("\nClustering accuracy (Ward, cut at the number of phases); the paper's value in brackets where it reports the combination.\n");
+    Ok(out)
+}
+
+/// Runs an embed, cluster or score task file from the driver.
+pub fn run_task(stage: super::StageKind, task: &super::TaskSpec, out: &Path) -> Result<(), StageError> {
+    let mut footer = task.footer();
+    let batch = match stage {
+        super::StageKind::Embed => {
+            let inputs: Vec<&Path> = task.inputs.iter().filter(|i| i.role == "features").map(|i| i.path.as_path()).collect();
+            let (batch, info) = embed(&inputs, &task.params(stage)?)?;
+            footer.insert(META_INFO.into(), info.to_string());
+            batch
+        }
+        super::StageKind::Cluster => {
+            let embedding = Table::read(&task.input("embedding")?.path)?;
+            let labels = task.inputs.iter().find(|i| i.role == "labels").map(|i| Table::read(&i.path)).transpose()?;
+            let (batch, linkage) = cluster(&embedding, labels.as_ref(), &task.params(stage)?)?;
+            footer.insert(META_LINKAGE.into(), linkage);
+            batch
+        }
+        _ => score(&Table::read(&task.input("clusters")?.path)?, &Table::read(&task.input("labels")?.path)?, &task.params(stage)?)?,
+    };
+    table::write_parquet(out, &batch, &footer)?;
+    Ok(())
+}
