@@ -18,6 +18,7 @@ use crate::stage::diagrams::{DiagramsParams, FrameSelection};
 use crate::labels::Population;
 use crate::stage::analysis::{Block, ClusterParams, Combination, EmbedParams, LabelSource, LabelsParams, ScoreParams, family_features};
 use crate::stage::features::{CurvesParams, ImagesParams, OrderparamsParams};
+use crate::stage::report::ReportParams;
 use crate::stage::simulate::{SimulateParams, derive_seed};
 use crate::store::{InputRef, Lookup, Preimage, Store, StoreError};
 
@@ -49,6 +50,8 @@ pub struct Graph {
     pub catalog: usize,
     /// Index of the results task, when the pipeline scores its sweep.
     pub results: Option<usize>,
+    /// Index of the report task.
+    pub report: usize,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -63,7 +66,7 @@ pub enum PipelineError {
 
 impl Graph {
     pub fn build(pipeline: &Pipeline) -> Result<Graph, PipelineError> {
-        let mut graph = Graph { pipeline: pipeline.clone(), tasks: Vec::new(), catalog: 0, results: None };
+        let mut graph = Graph { pipeline: pipeline.clone(), tasks: Vec::new(), catalog: 0, results: None, report: 0 };
         let mut per_simulation = Vec::with_capacity(pipeline.points.len() * 2);
         for (index, point) in pipeline.points.iter().enumerate() {
             let label = point.label();
@@ -106,16 +109,17 @@ impl Graph {
             "points": pipeline.points.iter().map(point_json).collect::<Vec<_>>(),
         });
         graph.catalog = graph.push("catalog".into(), StageKind::Catalog, catalog_params, per_simulation.clone(), None)?;
-        graph.add_analysis(&per_simulation)?;
+        let labels = graph.add_analysis(&per_simulation)?;
+        graph.add_report(&per_simulation, labels)?;
         Ok(graph)
     }
 
     /// Labels, and for every combination of the experiment grid: embed → cluster → score; then
     /// the results table.
-    fn add_analysis(&mut self, per_simulation: &[(String, usize)]) -> Result<(), PipelineError> {
+    fn add_analysis(&mut self, per_simulation: &[(String, usize)]) -> Result<Option<usize>, PipelineError> {
         let pipeline = self.pipeline.clone();
         if pipeline.labels.source == LabelSource::None {
-            return Ok(());
+            return Ok(None);
         }
         let proliferating = pipeline.points.iter().any(|p| p.model.proliferation.is_some());
         let population = pipeline.labels.population.unwrap_or(if proliferating { Population::Proliferating } else { Population::Constant });
@@ -165,6 +169,33 @@ impl Graph {
         if !scores.is_empty() {
             self.results = Some(self.push("results".into(), StageKind::Results, serde_json::json!({}), scores, None)?);
         }
+        Ok(Some(labels))
+    }
+
+    /// The report: every final frame, a few representative simulations in detail, the scores.
+    fn add_report(&mut self, per_simulation: &[(String, usize)], labels: Option<usize>) -> Result<(), PipelineError> {
+        const REPRESENTATIVES: usize = 4;
+        let first_replicates: Vec<usize> = (0..self.pipeline.points.len()).filter(|&p| self.pipeline.points[p].replicate == 0).collect();
+        let step = first_replicates.len().div_ceil(REPRESENTATIVES).max(1);
+        let chosen: Vec<usize> = first_replicates.iter().step_by(step).copied().collect();
+        let mut inputs = vec![("catalog".to_string(), self.catalog)];
+        inputs.extend(labels.map(|l| ("labels".to_string(), l)));
+        inputs.extend(self.results.map(|r| ("results".to_string(), r)));
+        let mut representatives = Vec::new();
+        for (role, task) in per_simulation {
+            let point = self.tasks[*task].point.expect("per-simulation tasks have a point");
+            if role == "positions" {
+                inputs.push((role.clone(), *task));
+                if chosen.contains(&point) {
+                    let params: SimulateParams = serde_json::from_value(self.tasks[*task].params.clone()).expect("simulate parameters");
+                    representatives.push(params.sim_id());
+                }
+            } else if chosen.contains(&point) {
+                inputs.push((role.clone(), *task));
+            }
+        }
+        let params = ReportParams { pipeline: self.pipeline.name.clone(), representatives, max_eps: self.pipeline.diagrams.threshold };
+        self.report = self.push("report".into(), StageKind::Report, to_value(&params), inputs, None)?;
         Ok(())
     }
 

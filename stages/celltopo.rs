@@ -153,6 +153,14 @@ fn run() -> Result<ExitCode> {
             );
             if summary.skipped == 0 {
                 println!("catalog: {}", catalog::view_path(&store, &graph.pipeline).display());
+                if let Some(results) = celltopo::stage::analysis::run_summary(&graph, &store)? {
+                    let path = celltopo::pipeline::pipeline_dir(&store, &graph.pipeline).join("results.md");
+                    celltopo::store::write_atomically(&path, results.as_bytes(), false)?;
+                    println!("\n{results}\nresults: {}", path.display());
+                }
+                let folder = celltopo::pipeline::pipeline_dir(&store, &graph.pipeline).join("report");
+                let page = celltopo::stage::report::materialise(&store.artifact_path(&graph.tasks[graph.report].key), &folder)?;
+                println!("report: {}", page.display());
             }
         }
         Command::Plan { target, explain } => {

@@ -437,3 +437,24 @@ pub fn run_task(stage: super::StageKind, task: &super::TaskSpec, out: &Path) -> 
     table::write_parquet(out, &batch, &footer)?;
     Ok(())
 }
+
+/// What a finished run reports about its ground truth and scores: how many simulations were
+/// labelled, which label rows matched nothing, and the results table. `None` when the pipeline
+/// has no analysis.
+pub fn run_summary(graph: &crate::pipeline::Graph, store: &crate::store::Store) -> Result<Option<String>, StageError> {
+    let Some(results) = graph.results else { return Ok(None) };
+    let labels_task = graph.tasks.iter().find(|t| t.stage == super::StageKind::Labels).expect("a graph with results has labels");
+    let labels = Table::read(&store.artifact_path(&labels_task.key))?;
+    let phases = phase_column(&labels)?;
+    let labelled = phases.iter().filter(|p| p.is_some()).count();
+    let unmatched: Vec<String> = labels.metadata.get(META_UNMATCHED).and_then(|m| serde_json::from_str(m).ok()).unwrap_or_default();
+    let dropped: Vec<String> = labels.metadata.get(META_DROPPED).and_then(|m| serde_json::from_str(m).ok()).unwrap_or_default();
+    let mut out = format!(
+        "labels: {labelled} of {} simulations labelled; {} label rows match no simulation; {} conflicting points left unlabelled\n\n",
+        phases.len(),
+        unmatched.len(),
+        dropped.len()
+    );
+    out.push_str(&format_results(&Table::read(&store.artifact_path(&graph.tasks[results].key))?)?);
+    Ok(Some(out))
+}

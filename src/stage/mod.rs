@@ -10,6 +10,7 @@
 pub mod analysis;
 pub mod diagrams;
 pub mod features;
+pub mod report;
 pub mod simulate;
 
 use std::collections::BTreeMap;
@@ -59,10 +60,12 @@ pub enum StageKind {
     Score,
     /// Every combination's scores in one table; in-process.
     Results,
+    /// Figures and an HTML page, as a table of files.
+    Report,
 }
 
 /// Every stage, in pipeline order.
-pub const ALL_STAGES: [StageKind; 11] = [
+pub const ALL_STAGES: [StageKind; 12] = [
     StageKind::Simulate,
     StageKind::Diagrams,
     StageKind::Images,
@@ -74,6 +77,7 @@ pub const ALL_STAGES: [StageKind; 11] = [
     StageKind::Cluster,
     StageKind::Score,
     StageKind::Results,
+    StageKind::Report,
 ];
 
 impl StageKind {
@@ -90,6 +94,7 @@ impl StageKind {
             StageKind::Cluster => "cluster",
             StageKind::Score => "score",
             StageKind::Results => "results",
+            StageKind::Report => "report",
         }
     }
 
@@ -106,6 +111,7 @@ impl StageKind {
             StageKind::Cluster => analysis::CLUSTER_VERSION,
             StageKind::Score => analysis::SCORE_VERSION,
             StageKind::Results => analysis::RESULTS_VERSION,
+            StageKind::Report => report::VERSION,
         }
     }
 
@@ -129,6 +135,7 @@ pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(
         StageKind::Diagrams => diagrams::run_task(&task, out),
         StageKind::Images | StageKind::Curves | StageKind::Orderparams => features::run_task(stage, &task, out),
         StageKind::Embed | StageKind::Cluster | StageKind::Score => analysis::run_task(stage, &task, out),
+        StageKind::Report => report::run_task(&task, out),
         StageKind::Catalog | StageKind::Labels | StageKind::Results => {
             Err(StageError::Params { stage: stage.name().into(), message: "this stage is computed by the driver".into() })
         }

@@ -30,6 +30,7 @@ EXPECTED = {
     "cluster": {"sim": pl.String, "cluster": pl.UInt32},
     "score": {"accuracy": pl.Float64, "ari": pl.Float64, "n_scored": pl.UInt64},
     "results": {"accuracy": pl.Float64, "paper_accuracy": pl.Float64},
+    "report": {"path": pl.String, "bytes": pl.Binary},
     "catalog": {"sim": pl.String, "replicate": pl.UInt32, "seed": pl.UInt64, "label": pl.String},
 }
 MAX_COLUMNS = 64  # vectors are never spread over thousands of columns

@@ -1,0 +1,351 @@
+//! The `report` stage: the paper's figures regenerated from the store, and one static HTML page
+//! that links them. The artifact is a table of files (`path` Utf8, `bytes` Binary), so the
+//! report is cached, archived and verified like any other artifact; `celltopo run` writes it
+//! out as a folder (`<store>/pipelines/<name>/report/index.html`).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use arrow_array::{Array, BinaryArray, RecordBatch, StringArray};
+use arrow_schema::{DataType, Field, Schema};
+use serde::{Deserialize, Serialize};
+
+use super::StageError;
+use crate::report::html::{Block, Figure, Page, Section, Table as HtmlTable, render};
+use crate::report::{self, SheetCell, Snapshot};
+use crate::stage::diagrams::{FrameSelection, frames};
+use crate::table::{self, Table};
+
+pub const VERSION: u32 = 1;
+
+/// Parameters of the report task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportParams {
+    pub pipeline: String,
+    /// Ids of the simulations shown in detail (diagrams, images, curves, order parameters).
+    pub representatives: Vec<String>,
+    /// The analysis' max filtration value (axes of the diagram plots).
+    pub max_eps: f64,
+}
+
+/// The report's inputs, by role: `catalog`, `labels` (optional), `results` (optional),
+/// `positions` (every simulation), and `diagrams`, `images`, `curves`, `orderparams` (the
+/// representatives).
+pub struct ReportInputs<'a> {
+    pub by_role: BTreeMap<&'a str, Vec<&'a Path>>,
+}
+
+impl ReportInputs<'_> {
+    fn one(&self, role: &str) -> Option<&Path> {
+        self.by_role.get(role).and_then(|v| v.first().copied())
+    }
+
+    fn all(&self, role: &str) -> &[&Path] {
+        self.by_role.get(role).map_or(&[], Vec::as_slice)
+    }
+}
+
+struct Files {
+    entries: Vec<(String, Vec<u8>)>,
+}
+
+impl Files {
+    fn add(&mut self, path: String, bytes: Result<Vec<u8>, report::ReportError>) -> Result<Figure, StageError> {
+        let bytes = bytes.map_err(|e| StageError::Params { stage: "report".into(), message: format!("{path}: {e}") })?;
+        self.entries.push((path.clone(), bytes));
+        Ok(Figure { path, alt: String::new(), caption: String::new() })
+    }
+}
+
+fn figure(mut f: Figure, caption: impl Into<String>) -> Figure {
+    f.caption = caption.into();
+    f.alt = f.caption.clone();
+    f
+}
+
+fn number(v: f64) -> String {
+    format!("{v}")
+}
+
+/// Builds every figure and the page.
+pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatch, StageError> {
+    let catalog = Table::read(inputs.one("catalog").ok_or_else(|| StageError::MissingInput { role: "catalog".into() })?)?;
+    let sims = catalog.string_column("sim")?;
+    let labels: BTreeMap<String, String> = match inputs.one("labels") {
+        Some(path) => {
+            let table = Table::read(path)?;
+            let phase = table.column("phase")?.as_any().downcast_ref::<StringArray>().map(|a| a.iter().map(|p| p.map(String::from)).collect::<Vec<_>>()).unwrap_or_default();
+            table.string_column("sim")?.into_iter().zip(phase).filter_map(|(s, p)| p.map(|p| (s, p))).collect()
+        }
+        None => BTreeMap::new(),
+    };
+    let mut files = Files { entries: Vec::new() };
+    let mut sections = Vec::new();
+
+    // Final frames of every simulation, for the contact sheets.
+    let half_width = catalog.f64_column("half_width")?;
+    let mut finals: BTreeMap<String, (Vec<f64>, Vec<f64>, Vec<u8>)> = BTreeMap::new();
+    for path in inputs.all("positions") {
+        let table = Table::read(path)?;
+        for frame in frames(&table, &FrameSelection::Final)? {
+            finals.insert(frame.sim.clone(), (frame.points.iter().map(|p| p.0[0]).collect(), frame.points.iter().map(|p| p.0[1]).collect(), frame.points.iter().map(|p| p.1).collect()));
+        }
+    }
+    if catalog.has_column("j_bb") {
+        let (j_bb, j_oo, j_bo) = (catalog.f64_column("j_bb")?, catalog.f64_column("j_oo")?, catalog.f64_column("j_bo")?);
+        let replicate = catalog.u64_column("replicate")?;
+        let distinct = |values: &[f64]| {
+            let mut v = values.to_vec();
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+            v
+        };
+        let (rows, cols) = (distinct(&j_bb), distinct(&j_oo));
+        let mut figures = Vec::new();
+        for (slice_index, slice) in distinct(&j_bo).into_iter().enumerate() {
+            let mut cells: Vec<Option<SheetCell>> = (0..rows.len() * cols.len()).map(|_| None).collect();
+            for i in 0..sims.len() {
+                if j_bo[i] != slice || replicate[i] != 0 {
+                    continue;
+                }
+                let Some((x, y, t)) = finals.get(&sims[i]) else { continue };
+                let r = rows.iter().position(|v| *v == j_bb[i]).expect("value listed");
+                let c = cols.iter().position(|v| *v == j_oo[i]).expect("value listed");
+                cells[r * cols.len() + c] = Some(SheetCell {
+                    snapshot: Snapshot { x, y, cell_type: t, half_width: half_width[i], title: String::new() },
+                    label: labels.get(&sims[i]).cloned(),
+                });
+            }
+            let title = format!("J_BO = {slice}");
+            let names_r: Vec<String> = rows.iter().map(|v| number(*v)).collect();
+            let names_c: Vec<String> = cols.iter().map(|v| number(*v)).collect();
+            let f = files.add(format!("figures/sheet_{slice_index:02}.png"), report::contact_sheet_png(&names_r, &names_c, &cells, &title, 120))?;
+            figures.push(figure(f, format!("Phase diagram at J_BO = {slice}: rows J_BB, columns J_OO; phase labels where the ground truth has one")));
+        }
+        sections.push(Section {
+            heading: "Phase diagrams".into(),
+            blocks: vec![
+                Block::Paragraph("Final snapshots on the J_BB × J_OO grid, one sheet per J_BO slice (the paper's Figs 3/6 and S3–S10). Blue and orange discs are the two cell types in the periodic box.".into()),
+                Block::Figures(figures),
+            ],
+        });
+    }
+
+    if let Some(path) = inputs.one("results") {
+        sections.push(scores_section(&Table::read(path)?, &mut files)?);
+    }
+
+    sections.push(representatives_section(inputs, params, &finals, &catalog, &labels, &mut files)?);
+
+    let page = Page {
+        title: format!("celltopo report: {}", params.pipeline),
+        intro: vec![format!(
+            "{} simulations; {} labelled with a ground-truth phase. Every figure is regenerated from the artifact store; the numbers in brackets are the paper's.",
+            sims.len(),
+            labels.len()
+        )],
+        sections,
+    };
+    let html = render(&page).map_err(|e| StageError::Params { stage: "report".into(), message: e.to_string() })?;
+    files.entries.push(("index.html".into(), html.into_bytes()));
+    files.entries.sort_by(|a, b| a.0.cmp(&b.0));
+    let schema = Schema::new(vec![Field::new("path", DataType::Utf8, false), Field::new("bytes", DataType::Binary, false)]);
+    let paths: Vec<&str> = files.entries.iter().map(|(p, _)| p.as_str()).collect();
+    let bytes: Vec<&[u8]> = files.entries.iter().map(|(_, b)| b.as_slice()).collect();
+    Ok(RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(paths)), Arc::new(BinaryArray::from(bytes))])?)
+}
+
+const CELL_ORDER: [&str; 3] = ["both", "blue", "orange"];
+const FEATURE_ORDER: [&str; 6] = ["h0", "h1", "h0+h1", "rdf", "adf", "rdf+adf"];
+
+fn order(list: &[&str], value: &str) -> usize {
+    list.iter().position(|v| *v == value).unwrap_or(list.len())
+}
+
+/// The results table and one accuracy bar chart per (family, reduction): ours beside the paper's.
+fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageError> {
+    let get = |name: &str| results.string_column(name);
+    let (family, cells, feature, reduction) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
+    let (accuracy, precision, recall, f1, ari) = (results.f64_column("accuracy")?, results.f64_column("precision")?, results.f64_column("recall")?, results.f64_column("f1")?, results.f64_column("ari")?);
+    let paper: Vec<Option<f64>> = results.column("paper_accuracy")?.as_any().downcast_ref::<arrow_array::Float64Array>().map(|a| a.iter().collect()).unwrap_or_default();
+    let mut rows: Vec<usize> = (0..results.num_rows()).collect();
+    rows.sort_by_key(|&r| (family[r].clone(), reduction[r].clone(), order(&CELL_ORDER, &cells[r]), order(&FEATURE_ORDER, &feature[r])));
+    let show = |v: f64| if v.is_nan() { "–".to_string() } else { format!("{v:.2}") };
+    let table = HtmlTable {
+        caption: "Ward clustering cut at the number of phases; precision and recall are macro averages and F1 is 2PR/(P+R), the paper's table style.".into(),
+        header_groups: vec![],
+        header: ["family", "reduction", "cell types", "feature", "accuracy", "paper", "precision", "recall", "F1", "ARI"].map(String::from).to_vec(),
+        rows: rows
+            .iter()
+            .map(|&r| {
+                vec![
+                    family[r].clone(),
+                    reduction[r].clone(),
+                    cells[r].clone(),
+                    feature[r].clone(),
+                    show(accuracy[r]),
+                    paper.get(r).copied().flatten().map_or("–".into(), show),
+                    show(precision[r]),
+                    show(recall[r]),
+                    show(f1[r]),
+                    show(ari[r]),
+                ]
+            })
+            .collect(),
+    };
+    let mut charts = Vec::new();
+    let mut groups: BTreeMap<(String, String), Vec<usize>> = BTreeMap::new();
+    for &r in &rows {
+        groups.entry((family[r].clone(), reduction[r].clone())).or_default().push(r);
+    }
+    for (index, ((fam, red), members)) in groups.iter().enumerate() {
+        let names: Vec<String> = members.iter().map(|&r| format!("{} {}", cells[r], feature[r])).collect();
+        let ours: Vec<f64> = members.iter().map(|&r| accuracy[r]).collect();
+        let theirs: Vec<f64> = members.iter().map(|&r| paper.get(r).copied().flatten().unwrap_or(f64::NAN)).collect();
+        let title = format!("{fam}, reduction {red}: clustering accuracy");
+        let f = files.add(format!("figures/accuracy_{index:02}.png"), report::bar_chart_png(&names, &[("ours".into(), ours), ("paper".into(), theirs)], &title, "accuracy"))?;
+        charts.push(figure(f, format!("Accuracy per cell types × feature, {fam} with reduction {red} (the paper's Figs 5/8)")));
+    }
+    Ok(Section { heading: "Classification scores".into(), blocks: vec![Block::Figures(charts), Block::Table(table)] })
+}
+
+/// Positions, diagrams, images, curves and order parameters of a few simulations (Figs S11–S13).
+fn representatives_section(
+    inputs: &ReportInputs,
+    params: &ReportParams,
+    finals: &BTreeMap<String, (Vec<f64>, Vec<f64>, Vec<u8>)>,
+    catalog: &Table,
+    labels: &BTreeMap<String, String>,
+    files: &mut Files,
+) -> Result<Section, StageError> {
+    let sims = catalog.string_column("sim")?;
+    let sweep_labels = catalog.string_column("label")?;
+    let half_width = catalog.f64_column("half_width")?;
+    let read_all = |role: &str| -> Result<Vec<Table>, StageError> { inputs.all(role).iter().map(|p| Table::read(p).map_err(StageError::from)).collect() };
+    let (diagrams, images, curves, orderparams) = (read_all("diagrams")?, read_all("images")?, read_all("curves")?, read_all("orderparams")?);
+    let mut blocks = vec![Block::Paragraph("Representative simulations: final positions, persistence diagrams, the H0 image as a curve and the H1 image as a heat map, persistence curves, and radial/angular distribution functions (Figs S11–S13).".into())];
+    for (n, sim) in params.representatives.iter().enumerate() {
+        let Some(row) = sims.iter().position(|s| s == sim) else { continue };
+        let phase = labels.get(sim).map(|p| format!(", phase {p}")).unwrap_or_default();
+        let name = format!("{}{phase}", sweep_labels[row]);
+        let mut figures = Vec::new();
+        if let Some((x, y, t)) = finals.get(sim) {
+            let snapshot = Snapshot { x, y, cell_type: t, half_width: half_width[row], title: name.clone() };
+            figures.push(figure(files.add(format!("figures/sim{n}_positions.png"), report::snapshot_png(&snapshot, 320))?, "final positions"));
+        }
+        if let Some(table) = diagrams.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
+            let subset = table.string_column("subset")?;
+            let (dim, birth, death) = (table.u64_column("dim")?, table.f64_column("birth")?, table.f64_column("death")?);
+            let pairs: Vec<(u8, f64, f64)> = (0..table.num_rows()).filter(|&r| subset[r] == "all").map(|r| (dim[r] as u8, birth[r], death[r])).collect();
+            figures.push(figure(files.add(format!("figures/sim{n}_diagram.png"), report::diagram_png(&pairs, params.max_eps, &format!("{name}: persistence diagram")))?, "persistence diagram (all cells)"));
+        }
+        if let Some(table) = images.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
+            let subset = table.string_column("subset")?;
+            let shapes: BTreeMap<String, Vec<usize>> = table.metadata.get(super::features::META_SHAPES).and_then(|s| serde_json::from_str(s).ok()).unwrap_or_default();
+            if let (Ok((w0, h0)), Some(shape)) = (table.vector_column("h0"), shapes.get("h0")) {
+                let x: Vec<f64> = (0..shape[0]).map(|i| (i as f64 + 0.5) * params.max_eps / shape[0] as f64).collect();
+                let series: Vec<(String, Vec<f32>)> = subset.iter().enumerate().map(|(r, s)| (s.clone(), h0[r * w0..(r + 1) * w0].to_vec())).collect();
+                figures.push(figure(files.add(format!("figures/sim{n}_image_h0.png"), report::curves_png(&x, &series, &format!("{name}: H0 image"), "persistence"))?, "H0 persistence image per subset"));
+            }
+            if let (Ok((w1, h1)), Some(shape), Some(all)) = (table.vector_column("h1"), shapes.get("h1"), subset.iter().position(|s| s == "all")) {
+                // Stored [birth][persistence]; the heat map draws rows bottom-up, so persistence
+                // on the vertical axis needs the transpose.
+                let (nb, np) = (shape[0], shape[1]);
+                let image = &h1[all * w1..(all + 1) * w1];
+                let transposed: Vec<f32> = (0..np).flat_map(|p| (0..nb).map(move |b| image[b * np + p])).collect();
+                figures.push(figure(files.add(format!("figures/sim{n}_image_h1.png"), report::heatmap_png(&transposed, np, nb, &format!("{name}: H1 image (all cells)"), "birth pixel", "persistence pixel"))?, "H1 persistence image"));
+            }
+        }
+        if let Some(table) = curves.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
+            let subset = table.string_column("subset")?;
+            if let (Ok((w0, h0)), Ok((w1, h1)), Some(all)) = (table.vector_column("h0"), table.vector_column("h1"), subset.iter().position(|s| s == "all")) {
+                let x: Vec<f64> = (0..w0).map(|i| i as f64 * params.max_eps / w0 as f64).collect();
+                let series = vec![("H0".to_string(), h0[all * w0..(all + 1) * w0].to_vec()), ("H1".to_string(), h1[all * w1..(all + 1) * w1].to_vec())];
+                figures.push(figure(files.add(format!("figures/sim{n}_curves.png"), report::curves_png(&x, &series, &format!("{name}: persistence curves"), "t"))?, "Gaussian persistence curves (all cells)"));
+            }
+        }
+        if let Some(table) = orderparams.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
+            let subset = table.string_column("subset")?;
+            if let (Ok((wr, rdf)), Ok((wa, adf))) = (table.vector_column("rdf"), table.vector_column("adf")) {
+                let n_r = wr / 2;
+                let r: Vec<f64> = (0..n_r).map(|i| i as f64 * 20.0 / (n_r - 1).max(1) as f64).collect();
+                let mut series = Vec::new();
+                for (k, s) in subset.iter().enumerate() {
+                    series.push((format!("{s} homotypic"), rdf[k * wr..k * wr + n_r].to_vec()));
+                    series.push((format!("{s} heterotypic"), rdf[k * wr + n_r..(k + 1) * wr].to_vec()));
+                }
+                figures.push(figure(files.add(format!("figures/sim{n}_rdf.png"), report::curves_png(&r, &series, &format!("{name}: radial distribution"), "r"))?, "radial distribution functions"));
+                let theta: Vec<f64> = (0..wa).map(|i| i as f64 * std::f64::consts::TAU / wa as f64).collect();
+                let series: Vec<(String, Vec<f32>)> = subset.iter().enumerate().map(|(k, s)| (s.clone(), adf[k * wa..(k + 1) * wa].to_vec())).collect();
+                figures.push(figure(files.add(format!("figures/sim{n}_adf.png"), report::curves_png(&theta, &series, &format!("{name}: angular distribution"), "θ"))?, "angular distribution functions"));
+            }
+        }
+        // A time-lapse strip from the simulation's own snapshots (up to six, evenly spaced).
+        if let Some(path) = inputs.all("positions").iter().find(|p| Table::read(p).is_ok_and(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim)))) {
+            let all_frames = frames(&Table::read(path)?, &FrameSelection::All)?;
+            let picks: Vec<usize> = if all_frames.len() <= 6 { (0..all_frames.len()).collect() } else { (0..6).map(|k| k * (all_frames.len() - 1) / 5).collect() };
+            let columns: Vec<(Vec<f64>, Vec<f64>, Vec<u8>, u64)> = picks
+                .iter()
+                .map(|&k| {
+                    let f = &all_frames[k];
+                    (f.points.iter().map(|p| p.0[0]).collect(), f.points.iter().map(|p| p.0[1]).collect(), f.points.iter().map(|p| p.1).collect(), f.step)
+                })
+                .collect();
+            let snapshots: Vec<Snapshot> = columns.iter().map(|(x, y, t, step)| Snapshot { x, y, cell_type: t, half_width: half_width[row], title: format!("step {step}") }).collect();
+            if !snapshots.is_empty() {
+                figures.push(figure(files.add(format!("figures/sim{n}_strip.png"), report::strip_png(&snapshots, 160, &format!("{name}: time lapse")))?, "snapshots over time"));
+            }
+        }
+        blocks.push(Block::Paragraph(name));
+        blocks.push(Block::Figures(figures));
+    }
+    Ok(Section { heading: "Representative simulations".into(), blocks })
+}
+
+/// Runs a report task file from the driver.
+pub fn run_task(task: &super::TaskSpec, out: &Path) -> Result<(), StageError> {
+    let params: ReportParams = task.params(super::StageKind::Report)?;
+    let mut by_role: BTreeMap<&str, Vec<&Path>> = BTreeMap::new();
+    for input in &task.inputs {
+        by_role.entry(input.role.as_str()).or_default().push(input.path.as_path());
+    }
+    let batch = report(&ReportInputs { by_role }, &params)?;
+    table::write_parquet(out, &batch, &task.footer())?;
+    Ok(())
+}
+
+/// Writes a report artifact out as a folder, replacing the previous one whole: the files go to
+/// a temporary sibling folder that is then renamed into place.
+pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError> {
+    let table = Table::read(artifact)?;
+    let paths = table.string_column("path")?;
+    let bytes = table.column("bytes")?.as_any().downcast_ref::<BinaryArray>().ok_or_else(|| StageError::Input { path: artifact.into(), message: "bytes is not a binary column".into() })?;
+    let parent = folder.parent().unwrap_or(Path::new("."));
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: std::io::Error| StageError::Input { path, message: e.to_string() }
+    };
+    std::fs::create_dir_all(parent).map_err(io(parent))?;
+    let staging = tempfile::Builder::new().prefix(".tmp-report-").tempdir_in(parent).map_err(io(parent))?;
+    for (row, relative) in paths.iter().enumerate() {
+        // Names come from our own artifact, but are still checked: relative, no `..`.
+        if relative.starts_with('/') || relative.split('/').any(|part| part == ".." || part.is_empty()) {
+            return Err(StageError::Input { path: artifact.into(), message: format!("refusing report file name {relative:?}") });
+        }
+        let target = staging.path().join(relative);
+        if let Some(dir) = target.parent() {
+            std::fs::create_dir_all(dir).map_err(io(dir))?;
+        }
+        std::fs::write(&target, bytes.value(row)).map_err(io(&target))?;
+    }
+    let staged = staging.keep();
+    let old = parent.join(format!(".tmp-report-old-{}", std::process::id()));
+    if folder.exists() {
+        std::fs::rename(folder, &old).map_err(io(folder))?;
+    }
+    std::fs::rename(&staged, folder).map_err(io(folder))?;
+    let _ = std::fs::remove_dir_all(&old);
+    Ok(folder.join("index.html"))
+}
