@@ -15,3 +15,20 @@ simulate:
   half_width: 20
   steps: 5000000
   snapshot_every: 50000
+
+# Ground truth: the paper's phase map (built in; reference/paper_phase_claims.csv), which labels
+# every point of this slice (phases i-iv).
+labels:
+  source: paper
+
+# The experiment grid of Tables S1-S3: feature family x cell types x feature x reduction, each
+# embedded (20 dims per block), Ward-clustered at the number of phases, and scored.
+analysis:
+  families: [images, curves, orderparams]
+  cell_types: [both, blue, orange]
+  reductions:
+    - method: none
+    - method: pca
+    - method: umap
+    - method: phate
+  dims: 20

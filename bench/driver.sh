@@ -11,15 +11,27 @@ trap 'rm -rf "$work"' EXIT
 now() { date +%s.%N; }
 elapsed() { python3 -c "print(f'{$2 - $1:.3f}')"; }
 
-# The paper preset's exact shape (1,536 simulations + the catalog) with trivial simulations
-# (2 cells, 1 step), so that what is timed is the driver, not the model.
+# The paper preset's per-simulation shape (1,536 simulations × 5 stages, the catalog and the
+# report) with trivial simulations (2 cells, 1 step) and no analysis grid, so that what is
+# timed is the driver, not the science.
 sed -e 's/steps: 5000000/steps: 1/' -e 's/snapshot_every: 50000/snapshot_every: 0/' \
-    -e 's/n_cells: 200/n_cells: 2/' pipelines/paper-constant.yaml > "$work/paper.yaml"
+    -e 's/n_cells: 200/n_cells: 2/' -e '/^analysis:/,$d' pipelines/paper-constant.yaml > "$work/paper.yaml"
+printf 'labels:\n  source: none\n' >> "$work/paper.yaml"
+tasks=$("$bin" plan "$work/paper.yaml" --store "$work/store" | tail -1 | cut -d' ' -f3)
 
+# Per-task wall time, one job at a time: on the store's disk (4 fsyncs per publish) and on tmpfs
+# (what the driver itself costs, without the disk's fsync latency).
 t0=$(now); "$bin" run "$work/paper.yaml" --store "$work/store" --jobs 1 --no-progress > /dev/null; t1=$(now)
 first=$(elapsed "$t0" "$t1")
-per_task=$(python3 -c "print(f'{($t1 - $t0) / 1537 * 1000:.2f}')")
+per_task=$(python3 -c "print(f'{($t1 - $t0) / $tasks * 1000:.2f}')")
+shm=$(mktemp -d /dev/shm/celltopo-bench.XXXX)
+t0=$(now); "$bin" run "$work/paper.yaml" --store "$shm" --jobs 1 --no-progress > /dev/null; t1=$(now)
+rm -rf "$shm"
+per_task_tmpfs=$(python3 -c "print(f'{($t1 - $t0) / $tasks * 1000:.2f}')")
 
+# The first rerun re-hashes artifacts published less than a second before (racily clean stat
+# fingerprints); later ones trust the fingerprints.
+"$bin" run "$work/paper.yaml" --store "$work/store" --no-progress > /dev/null
 best=999
 for _ in 1 2 3 4 5; do
   t0=$(now); "$bin" run "$work/paper.yaml" --store "$work/store" --no-progress > "$work/noop.txt"; t1=$(now)
@@ -39,8 +51,9 @@ plan=$(elapsed "$t0" "$t1")
 cat <<TABLE
 | measurement (release build, $(nproc) cores) | celltopo | target |
 |---|---|---|
-| first run of the 1,536-simulation preset, trivial simulations, --jobs 1 | ${first} s | |
-| wall time per task (process spawn, task file, stage, hash, fsync, publish) | ${per_task} ms | ≤ 5 ms driver overhead |
-| no-op rerun of the 1,537-task preset (best of 5) | $(python3 -c "print(f'{$best:.3f}')") s | ≤ 0.3 s |
+| first run of the 1,536-simulation preset ($tasks tasks), trivial simulations, --jobs 1 | ${first} s | |
+| wall time per task, store on disk (spawn, task file, stage, hash, 4 fsyncs, publish) | ${per_task} ms | ≤ 5 ms driver overhead |
+| wall time per task, store on tmpfs (the same without the disk's fsync latency) | ${per_task_tmpfs} ms | ≤ 5 ms driver overhead |
+| no-op rerun of the $tasks-task preset (best of 5) | $(python3 -c "print(f'{$best:.3f}')") s | ≤ 0.3 s |
 | plan of $(tail -1 "$work/plan.txt" | cut -d' ' -f3) tasks on an empty store | ${plan} s | "seconds" |
 TABLE

@@ -13,3 +13,10 @@ simulate:
   half_width: 20        # the paper's box [-20, 20]^2 (its authors' code used 10: see paper-reference-box.yaml)
   steps: 5000000
   snapshot_every: 50000
+analysis:
+  reductions:
+    - method: none
+    - method: pca
+    - method: umap
+    - method: phate
+    - method: autoencoder

@@ -18,3 +18,14 @@ simulate:
   proliferation:
     cycle_steps: 80000
     max_neighbours: 4     # divides iff fewer than 4 neighbours within 1.5 (Methods L129)
+labels:
+  population: proliferating
+images:
+  normalise_max: true     # the paper's fix for proliferating runs (Results L257)
+analysis:
+  reductions:
+    - method: none
+    - method: pca
+    - method: umap
+    - method: phate
+    - method: autoencoder

@@ -13,3 +13,10 @@ simulate:
   edge_margin: 1.6
   steps: 5000000
   snapshot_every: 50000
+analysis:
+  reductions:
+    - method: none
+    - method: pca
+    - method: umap
+    - method: phate
+    - method: autoencoder

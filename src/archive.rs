@@ -145,7 +145,7 @@ pub fn create(store: &Store, graph: &Graph, pipeline_file: &Path, out: &Path) ->
     let mut members: Vec<(Member, PathBuf)> = vec![(Member::Pipeline, pipeline_file.to_path_buf())];
     for key in graph.keys() {
         match store.lookup(&key)? {
-            store::Lookup::Valid(_) => {}
+            store::Lookup::Valid => {}
             store::Lookup::Missing => return Err(ArchiveError::Incomplete { key, why: "missing".into() }),
             store::Lookup::Corrupt { reason } => return Err(ArchiveError::Incomplete { key, why: reason }),
         }

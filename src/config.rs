@@ -168,13 +168,6 @@ fn one() -> u32 {
     1
 }
 
-/// Which frame of each simulation the per-simulation feature stages analyse.
-#[derive(Clone, Debug, PartialEq)]
-pub enum FrameChoice {
-    Final,
-    Step(u64),
-}
-
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawPipeline {
@@ -345,6 +338,11 @@ impl Pipeline {
             map.invalid(format!("diagrams.subsets{index}]"), rest, "\"all\", a cell type name, or cell type names joined by '+'")
         })?;
         validate_features(&raw, &map)?;
+        let mut raw = raw;
+        // The paper's phase map is the default ground truth of two-type sweeps only.
+        if cell_types.len() != 2 && !map.positions.contains_key("labels.source") {
+            raw.labels.source = LabelSource::None;
+        }
         validate_analysis(&raw, &cell_types, &map)?;
         Ok(Pipeline {
             name,
@@ -424,6 +422,12 @@ fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) 
     }
     if analysis.reductions.is_empty() {
         return Err(map.invalid("analysis.reductions", "[]", "at least one reduction"));
+    }
+    for (index, method) in analysis.reductions.iter().enumerate() {
+        let name = crate::stage::analysis::reduction_name(method);
+        if analysis.reductions[..index].iter().any(|m| crate::stage::analysis::reduction_name(m) == name) {
+            return Err(map.invalid(format!("analysis.reductions[{index}]"), name, "each method once"));
+        }
     }
     if analysis.dims == 0 {
         return Err(map.invalid("analysis.dims", 0, ">= 1"));
@@ -506,7 +510,10 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
         sweep.fractions.clone().map_or(vec![None], |v| v.into_iter().enumerate().map(Some).collect());
     let adhesion_axis: Vec<(Vec<(String, Coordinate)>, Option<Vec<Vec<f64>>>, String)> = adhesion_axis(sweep);
 
-    let total = proliferation_axis.len() * n_axis.len() * width_axis.len() * fraction_axis.len() * adhesion_axis.len() * sweep.replicates as usize;
+    let total = [proliferation_axis.len(), n_axis.len(), width_axis.len(), fraction_axis.len(), adhesion_axis.len(), sweep.replicates as usize]
+        .into_iter()
+        .try_fold(1usize, |acc, n| acc.checked_mul(n))
+        .unwrap_or(usize::MAX);
     if total > MAX_SIMULATIONS {
         return Err(map.invalid("sweep", format!("{total} simulations"), format!("at most {MAX_SIMULATIONS}")));
     }

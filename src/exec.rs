@@ -56,8 +56,8 @@ pub struct RunSummary {
     pub ran: Vec<usize>,
     /// Tasks another concurrent run finished while this one waited for the key.
     pub done_elsewhere: usize,
-    /// Tasks recomputed because their artifact was corrupt, with the reason.
-    pub recomputed_corrupt: Vec<(usize, String)>,
+    /// Tasks recomputed because their artifact was corrupt (each reported on stderr).
+    pub recomputed_corrupt: usize,
     /// Tasks left out by `only_points`.
     pub skipped: usize,
     pub wall_seconds: f64,
@@ -79,6 +79,7 @@ enum Outcome {
 
 pub fn run(graph: &Graph, store: &Store, options: &RunOptions) -> Result<RunSummary, ExecError> {
     let started = Instant::now();
+    let _no_gc_meanwhile = store.run_guard()?;
     let states = plan(graph, store)?;
     let selected: Vec<bool> = match &options.only_points {
         None => vec![true; graph.tasks.len()],
@@ -96,7 +97,7 @@ pub fn run(graph: &Graph, store: &Store, options: &RunOptions) -> Result<RunSumm
             && let TaskState::Run(Reason::Corrupt(why)) = state
         {
             eprintln!("recomputing {}: artifact {} is corrupt: {why}", graph.tasks[index].id, graph.tasks[index].key.short(12));
-            summary.recomputed_corrupt.push((index, why.clone()));
+            summary.recomputed_corrupt += 1;
         }
     }
 
@@ -140,19 +141,9 @@ pub fn run(graph: &Graph, store: &Store, options: &RunOptions) -> Result<RunSumm
 }
 
 /// Records which key each task had in this run (for explanations next time), and refreshes the
-/// pipeline's catalog view when the catalog exists. Holds the pipeline directory's lock, so that
-/// leftovers of a killed run's writes there can be cleared safely.
+/// pipeline's catalog view when the catalog exists. Holds the pipeline directory's lock.
 fn save_state(graph: &Graph, store: &Store, complete: &[bool]) -> Result<(), ExecError> {
-    let dir = crate::pipeline::pipeline_dir(store, &graph.pipeline);
-    std::fs::create_dir_all(&dir).map_err(|source| StoreError::Io { path: dir.clone(), source })?;
-    let lock_path = dir.join(".lock");
-    let lock = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(&lock_path).map_err(|source| StoreError::Io { path: lock_path.clone(), source })?;
-    lock.lock().map_err(|source| StoreError::Io { path: lock_path.clone(), source })?;
-    for entry in std::fs::read_dir(&dir).map_err(|source| StoreError::Io { path: dir.clone(), source })?.filter_map(Result::ok) {
-        if entry.file_name().to_string_lossy().starts_with(".tmp-") {
-            let _ = std::fs::remove_file(entry.path());
-        }
-    }
+    let _lock = crate::pipeline::lock_pipeline_dir(store, &graph.pipeline)?;
     let previous = RunState::load(store, &graph.pipeline)?;
     let mut state = previous.clone();
     for (task, _) in graph.tasks.iter().zip(complete).filter(|(_, done)| **done) {
@@ -242,7 +233,7 @@ fn worker(
 
 fn execute(graph: &Graph, store: &Store, options: &RunOptions, task: &Task) -> Result<Outcome, String> {
     let _lock = store.lock(&task.key).map_err(|e| e.to_string())?;
-    if let Lookup::Valid(_) = store.lookup(&task.key).map_err(|e| e.to_string())? {
+    if let Lookup::Valid = store.lookup(&task.key).map_err(|e| e.to_string())? {
         return Ok(Outcome::DoneElsewhere);
     }
     store.remove_leftovers(&task.key).map_err(|e| e.to_string())?;
@@ -283,8 +274,12 @@ fn run_process(graph: &Graph, store: &Store, driver: &Path, task: &Task, out: &P
     let spec_path = out.with_extension("task.json");
     std::fs::write(&spec_path, serde_json::to_vec_pretty(&spec).expect("task specs serialise"))
         .map_err(|e| format!("{}: {e}", spec_path.display()))?;
-    let binary = driver;
     let mut command = Command::new(driver);
+    // Parallelism is across tasks (--jobs); a stage's own thread pool stays at one thread
+    // unless the user says otherwise, so N jobs use N cores. Results do not depend on it.
+    if std::env::var_os("RAYON_NUM_THREADS").is_none() {
+        command.env("RAYON_NUM_THREADS", "1");
+    }
     command.arg("stage").arg(task.stage.name()).arg("--task").arg(&spec_path).arg("--out").arg(out).stdin(Stdio::null()).stdout(Stdio::null()).stderr(Stdio::piped());
     // SAFETY: prctl is async-signal-safe and touches no memory of the parent.
     unsafe {
@@ -292,20 +287,24 @@ fn run_process(graph: &Graph, store: &Store, driver: &Path, task: &Task, out: &P
             if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL) != 0 {
                 return Err(std::io::Error::last_os_error());
             }
+            // The driver may have died before prctl took effect: then we are already orphaned.
+            if libc::getppid() == 1 {
+                return Err(std::io::Error::other("the driver exited before the stage started"));
+            }
             Ok(())
         });
     }
-    let result = command.spawn().map_err(|e| format!("cannot start {}: {e}", binary.display())).and_then(|mut child| {
+    let result = command.spawn().map_err(|e| format!("cannot start {}: {e}", driver.display())).and_then(|mut child| {
         let mut stderr = String::new();
         if let Some(mut pipe) = child.stderr.take() {
             let _ = pipe.read_to_string(&mut stderr);
         }
-        let status = child.wait().map_err(|e| format!("{}: {e}", binary.display()))?;
+        let status = child.wait().map_err(|e| format!("{}: {e}", driver.display()))?;
         if status.success() {
             Ok(())
         } else {
             let tail: Vec<&str> = stderr.lines().rev().take(20).collect::<Vec<_>>().into_iter().rev().collect();
-            Err(format!("{} exited with {status}:\n{}", binary.display(), tail.join("\n")))
+            Err(format!("stage {} exited with {status}:\n{}", task.stage.name(), tail.join("\n")))
         }
     });
     let _ = std::fs::remove_file(&spec_path);

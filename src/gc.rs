@@ -18,6 +18,7 @@ pub struct GcReport {
 /// Keeps every artifact of `graph` and of every other pipeline that has run on this store (their
 /// `state.json`), and removes the rest, plus leftovers of interrupted runs whose key nobody holds.
 pub fn collect(store: &Store, graph: &Graph, dry_run: bool) -> Result<GcReport, StoreError> {
+    let _exclusive = store.gc_guard()?;
     let mut keep: BTreeSet<Key> = graph.keys().collect();
     let pipelines = store.root().join("pipelines");
     if let Ok(entries) = std::fs::read_dir(&pipelines) {

@@ -120,7 +120,8 @@ pub fn read_label_file(path: &Path) -> Result<LabelSet, LabelError> {
     let table = Table::read_any(path)?;
     let phases: Vec<String> = match table.string_column("phase") {
         Ok(phases) => phases,
-        Err(_) => table.f64_column("phase")?.iter().map(|p| p.to_string()).collect(),
+        Err(TableError::WrongType { .. }) => table.f64_column("phase")?.iter().map(|p| p.to_string()).collect(),
+        Err(other) => return Err(other.into()),
     };
     let mut rows = Vec::with_capacity(phases.len());
     if table.has_column("sim") {

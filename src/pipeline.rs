@@ -16,7 +16,7 @@ use crate::config::{Pipeline, SweepPoint};
 use crate::stage::StageKind;
 use crate::stage::diagrams::{DiagramsParams, FrameSelection};
 use crate::labels::Population;
-use crate::stage::analysis::{Block, ClusterParams, Combination, EmbedParams, LabelSource, LabelsParams, ScoreParams, family_features};
+use crate::stage::analysis::{Block, ClusterParams, Combination, EmbedParams, LabelSource, LabelsParams, ScoreParams, family_features, reduction_name};
 use crate::stage::features::{CurvesParams, ImagesParams, OrderparamsParams};
 use crate::stage::report::ReportParams;
 use crate::stage::simulate::{SimulateParams, derive_seed};
@@ -75,8 +75,9 @@ impl Graph {
             let simulation = graph.push(format!("simulate[{label}]"), StageKind::Simulate, params, vec![], Some(index))?;
             per_simulation.push(("positions".to_string(), simulation));
             let section = &pipeline.diagrams;
+            let frames = section.frame_step.map_or(FrameSelection::Final, FrameSelection::Step);
             let params = DiagramsParams {
-                frames: section.frame_step.map_or(FrameSelection::Final, FrameSelection::Step),
+                frames: frames.clone(),
                 max_dim: section.max_dim,
                 threshold: section.threshold,
                 torus_half_width: section.periodic.then_some(point.model.half_width),
@@ -96,7 +97,7 @@ impl Graph {
             let mut order = pipeline.orderparams.clone();
             order.periodic = pipeline.features.periodic.then_some(point.model.half_width);
             let orderparams = OrderparamsParams {
-                frames: section.frame_step.map_or(FrameSelection::Final, FrameSelection::Step),
+                frames,
                 subsets: pipeline.subsets.iter().filter(|s| s.name == "all" || s.types.len() == 1).cloned().collect(),
                 order,
             };
@@ -104,7 +105,6 @@ impl Graph {
             per_simulation.push(("orderparams".to_string(), orderparams));
         }
         let catalog_params = json!({
-            "pipeline": pipeline.name,
             "cell_types": pipeline.cell_types,
             "points": pipeline.points.iter().map(point_json).collect::<Vec<_>>(),
         });
@@ -151,10 +151,16 @@ impl Graph {
                             family: family.clone(),
                             cell_types: cells.clone(),
                             feature: feature.to_string(),
-                            reduction: reduction.name().to_string(),
+                            reduction: reduction_name(reduction).to_string(),
                         };
-                        let id = format!("{family},{cells},{feature},{}", reduction.name());
-                        let embed = EmbedParams { blocks: blocks.clone(), reduction: reduction.clone(), dims: analysis.dims, seed: pipeline.seed };
+                        let id = format!("{family},{cells},{feature},{}", reduction_name(reduction));
+                        let embed = EmbedParams {
+                            blocks: blocks.clone(),
+                            reduction: reduction.clone(),
+                            preprocess: analysis.preprocess,
+                            dims: analysis.dims,
+                            seed: pipeline.seed,
+                        };
                         let inputs = features_of_family.iter().map(|(_, task)| ("features".to_string(), *task)).collect();
                         let embed = self.push(format!("embed[{id}]"), StageKind::Embed, to_value(&embed), inputs, None)?;
                         let cluster = ClusterParams { k: analysis.clusters };
@@ -294,6 +300,23 @@ pub fn pipeline_dir(store: &Store, pipeline: &Pipeline) -> PathBuf {
     store.root().join("pipelines").join(&pipeline.name)
 }
 
+/// Locks the pipeline's directory in the store (state, catalog view, results, report folder),
+/// clearing leftovers of writes a killed run left there; released when the file drops.
+pub fn lock_pipeline_dir(store: &Store, pipeline: &Pipeline) -> Result<std::fs::File, StoreError> {
+    let dir = pipeline_dir(store, pipeline);
+    let io = |source| StoreError::Io { path: dir.clone(), source };
+    std::fs::create_dir_all(&dir).map_err(io)?;
+    let lock = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(dir.join(".lock")).map_err(io)?;
+    lock.lock().map_err(io)?;
+    for entry in std::fs::read_dir(&dir).map_err(io)?.filter_map(Result::ok) {
+        let path = entry.path();
+        if entry.file_name().to_string_lossy().starts_with(".tmp-") {
+            let _ = if path.is_dir() { std::fs::remove_dir_all(&path) } else { std::fs::remove_file(&path) };
+        }
+    }
+    Ok(lock)
+}
+
 fn state_path(store: &Store, pipeline: &Pipeline) -> PathBuf {
     pipeline_dir(store, pipeline).join("state.json")
 }
@@ -305,7 +328,11 @@ impl RunState {
 
     pub fn load_path(path: &Path) -> Result<RunState, PipelineError> {
         match std::fs::read(path) {
-            Ok(bytes) => serde_json::from_slice(&bytes).map_err(|e| PipelineError::State { path: path.into(), message: e.to_string() }),
+            // The state only explains reruns; a damaged one must not block work.
+            Ok(bytes) => Ok(serde_json::from_slice(&bytes).unwrap_or_else(|e| {
+                eprintln!("warning: {}: ignoring unreadable run state ({e}); reruns will be explained as new", path.display());
+                RunState::default()
+            })),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(RunState::default()),
             Err(e) => Err(PipelineError::State { path: path.into(), message: e.to_string() }),
         }
@@ -327,7 +354,7 @@ pub fn plan(graph: &Graph, store: &Store) -> Result<Vec<TaskState>, PipelineErro
     let mut states = Vec::with_capacity(graph.tasks.len());
     for (task, lookup) in graph.tasks.iter().zip(lookups) {
         let state = match lookup {
-            Lookup::Valid(_) => TaskState::Cached,
+            Lookup::Valid => TaskState::Cached,
             Lookup::Corrupt { reason } => TaskState::Run(Reason::Corrupt(reason)),
             Lookup::Missing => TaskState::Run(explain(graph, store, &previous, task, &by_key)?),
         };
@@ -341,8 +368,8 @@ fn explain(graph: &Graph, store: &Store, previous: &RunState, task: &Task, by_ke
     if *old_key == task.key {
         return Ok(Reason::Missing);
     }
-    let Some(old) = store.record(old_key)? else {
-        return Ok(Reason::Changed(vec![format!("key changed from {} (no longer recorded)", old_key.short(12))]));
+    let Ok(Some(old)) = store.record(old_key) else {
+        return Ok(Reason::Changed(vec![format!("key changed from {} (its record is gone or unreadable)", old_key.short(12))]));
     };
     let mut diffs = Vec::new();
     if old.preimage.version != task.preimage.version {

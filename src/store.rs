@@ -99,17 +99,16 @@ pub struct RunInfo {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Lookup {
     /// Complete and verified (by hash, or by an unchanged stat fingerprint of a verified file).
-    Valid(Box<Record>),
+    Valid,
     /// Never built here.
     Missing,
     /// Recorded, but the file is missing, truncated or its bytes differ from the record.
     Corrupt { reason: String },
 }
 
-/// What `stat` says of a file; if it has not changed since the file was hashed, it is not
-/// hashed again (the same trade-off as git's index: ctime cannot be set by user space).
+/// What `stat` says of a file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-struct Fingerprint {
+struct FileStat {
     bytes: u64,
     mtime_ns: i128,
     ctime_ns: i128,
@@ -117,15 +116,39 @@ struct Fingerprint {
     device: u64,
 }
 
-impl Fingerprint {
-    fn of(meta: &fs::Metadata) -> Fingerprint {
-        Fingerprint {
+impl FileStat {
+    fn of(meta: &fs::Metadata) -> FileStat {
+        FileStat {
             bytes: meta.len(),
             mtime_ns: meta.mtime() as i128 * 1_000_000_000 + meta.mtime_nsec() as i128,
             ctime_ns: meta.ctime() as i128 * 1_000_000_000 + meta.ctime_nsec() as i128,
             inode: meta.ino(),
             device: meta.dev(),
         }
+    }
+}
+
+/// The stat of an artifact and of its record when the artifact was last verified against the
+/// record. If neither has changed since, the artifact is not hashed again (git's index makes
+/// the same trade-off; ctime cannot be set from user space).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+struct Fingerprint {
+    artifact: FileStat,
+    record: FileStat,
+    /// When the fingerprint was taken. A file changed within the filesystem's timestamp
+    /// granularity of that moment would keep its timestamps ("racily clean", as git calls it),
+    /// so the fingerprint is trusted only for files last changed well before it.
+    taken_ns: i128,
+}
+
+/// How much older than its fingerprint a file must be for the fingerprint to be trusted; far
+/// above any filesystem's timestamp granularity.
+const RACY_MARGIN_NS: i128 = 1_000_000_000;
+
+impl Fingerprint {
+    fn trusted_for(&self, artifact: &fs::Metadata, record: &fs::Metadata) -> bool {
+        let (a, r) = (FileStat::of(artifact), FileStat::of(record));
+        a == self.artifact && r == self.record && a.ctime_ns.max(r.ctime_ns) + RACY_MARGIN_NS < self.taken_ns
     }
 }
 
@@ -254,6 +277,26 @@ impl Store {
         Ok(failures)
     }
 
+    /// Holds off `gc` while a run is publishing (shared: any number of runs at once).
+    pub fn run_guard(&self) -> Result<KeyLock, StoreError> {
+        let file = self.store_lock_file()?;
+        file.lock_shared().map_err(io_err(self.root()))?;
+        Ok(KeyLock { _file: file })
+    }
+
+    /// Exclusive against every run, for `gc`: an artifact a running pipeline has just published
+    /// but not yet recorded in its state must not be collected.
+    pub fn gc_guard(&self) -> Result<KeyLock, StoreError> {
+        let file = self.store_lock_file()?;
+        file.lock().map_err(io_err(self.root()))?;
+        Ok(KeyLock { _file: file })
+    }
+
+    fn store_lock_file(&self) -> Result<File, StoreError> {
+        let path = self.root.join("gc.lock");
+        OpenOptions::new().create(true).truncate(false).write(true).open(&path).map_err(io_err(&path))
+    }
+
     /// Reads the record of `key`, if there is one.
     pub fn record(&self, key: &Key) -> Result<Option<Record>, StoreError> {
         let path = self.record_path(key);
@@ -270,9 +313,16 @@ impl Store {
         Ok(Some(record))
     }
 
-    /// Checks `key`: cheap when the file's stat fingerprint is unchanged since it was last hashed,
-    /// a full re-hash otherwise. A malformed record counts as corrupt, never as valid.
+    /// Checks `key`: a few `stat` calls when neither the artifact nor its record has changed
+    /// since the artifact was last hashed, a full check against the record otherwise. A
+    /// malformed record counts as corrupt, never as valid.
     pub fn lookup(&self, key: &Key) -> Result<Lookup, StoreError> {
+        if let (Some(fingerprint), Ok(artifact), Ok(record)) =
+            (self.cached_fingerprint(key), fs::metadata(self.artifact_path(key)), fs::metadata(self.record_path(key)))
+            && fingerprint.trusted_for(&artifact, &record)
+        {
+            return Ok(Lookup::Valid);
+        }
         let record = match self.record(key) {
             Ok(Some(record)) => record,
             Ok(None) => return Ok(Lookup::Missing),
@@ -292,13 +342,9 @@ impl Store {
                 reason: format!("truncated or altered: {} bytes, record says {}", meta.len(), record.artifact.bytes),
             });
         }
-        let fingerprint = Fingerprint::of(&meta);
-        if self.cached_fingerprint(key) == Some(fingerprint) {
-            return Ok(Lookup::Valid(Box::new(record)));
-        }
         match self.verify_bytes(key, &record)? {
             Some(reason) => Ok(Lookup::Corrupt { reason }),
-            None => Ok(Lookup::Valid(Box::new(record))),
+            None => Ok(Lookup::Valid),
         }
     }
 
@@ -332,8 +378,11 @@ impl Store {
     }
 
     /// Best effort: the fingerprint is only a cache, so failing to write it costs a re-hash later.
-    fn remember_fingerprint(&self, key: &Key, meta: &fs::Metadata) {
-        let bytes = serde_json::to_vec(&Fingerprint::of(meta)).expect("fingerprints serialise");
+    fn remember_fingerprint(&self, key: &Key, artifact: &fs::Metadata) {
+        let Ok(record) = fs::metadata(self.record_path(key)) else { return };
+        let taken_ns = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as i128);
+        let fingerprint = Fingerprint { artifact: FileStat::of(artifact), record: FileStat::of(&record), taken_ns };
+        let bytes = serde_json::to_vec(&fingerprint).expect("fingerprints serialise");
         let _ = write_atomically(&self.fingerprint_path(key), &bytes, false);
     }
 
@@ -358,11 +407,6 @@ impl Store {
         write_atomically(&self.run_info_path(&key), &run_text, false)?;
         self.remember_fingerprint(&key, &meta);
         Ok(record)
-    }
-
-    /// The run information of an artifact, if recorded.
-    pub fn run_info(&self, key: &Key) -> Option<RunInfo> {
-        serde_json::from_slice(&fs::read(self.run_info_path(key)).ok()?).ok()
     }
 
     /// Every key that has a record, in key order.
@@ -484,7 +528,7 @@ mod tests {
         let store = Store::open(dir.path()).unwrap();
         let record = publish(&store, 1, b"hello");
         assert_eq!(record.artifact, Digest { blake3: Key::of_bytes(b"hello"), bytes: 5 });
-        assert!(matches!(store.lookup(&record.key).unwrap(), Lookup::Valid(_)));
+        assert_eq!(store.lookup(&record.key).unwrap(), Lookup::Valid);
         assert_eq!(store.lookup(&preimage(2).key().unwrap()).unwrap(), Lookup::Missing);
         assert_eq!(store.recorded_keys().unwrap(), vec![record.key]);
         let leftovers: Vec<_> = store.object_files().unwrap().into_iter().filter(|(_, n)| n.starts_with(".tmp-")).collect();

@@ -42,6 +42,8 @@ pub enum TableError {
 /// page-index or bloom-filter variations, a row group size independent of the machine.
 fn writer_properties(metadata: &BTreeMap<String, String>) -> WriterProperties {
     WriterProperties::builder()
+        // Not the parquet crate's version string: bytes must not change with a dependency bump.
+        .set_created_by("celltopo".into())
         .set_compression(Compression::SNAPPY)
         .set_statistics_enabled(EnabledStatistics::Chunk)
         .set_max_row_group_row_count(Some(1 << 20))
@@ -224,6 +226,7 @@ impl Table {
         self.no_nulls(name, column)?;
         let strings = arrow_array::cast::AsArray::as_string_opt::<i32>(column.as_ref())
             .map(|a| a.iter().map(|s| s.unwrap_or_default().to_string()).collect())
+            .or_else(|| arrow_array::cast::AsArray::as_string_opt::<i64>(column.as_ref()).map(|a| a.iter().map(|s| s.unwrap_or_default().to_string()).collect()))
             .or_else(|| {
                 arrow_array::cast::AsArray::as_string_view_opt(column.as_ref())
                     .map(|a| a.iter().map(|s| s.unwrap_or_default().to_string()).collect())

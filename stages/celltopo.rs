@@ -153,6 +153,7 @@ fn run() -> Result<ExitCode> {
             );
             if summary.skipped == 0 {
                 println!("catalog: {}", catalog::view_path(&store, &graph.pipeline).display());
+                let _lock = celltopo::pipeline::lock_pipeline_dir(&store, &graph.pipeline)?;
                 if let Some(results) = celltopo::stage::analysis::run_summary(&graph, &store)? {
                     let path = celltopo::pipeline::pipeline_dir(&store, &graph.pipeline).join("results.md");
                     celltopo::store::write_atomically(&path, results.as_bytes(), false)?;

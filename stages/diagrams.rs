@@ -78,7 +78,11 @@ fn diagrams(args: Args) -> Result<ExitCode> {
             .collect::<Result<Vec<u8>>>()?;
         positions.replace_column("cell_type", Arc::new(arrow_array::UInt8Array::from(indices)))?;
     } else {
-        let largest = positions.u64_column("cell_type")?.into_iter().max().unwrap_or(0) as usize;
+        let largest = positions.u64_column("cell_type")?.into_iter().max().unwrap_or(0);
+        if largest > u8::MAX as u64 {
+            bail!("{}: column `cell_type` holds {largest}; cell type indices go up to 255", input.display());
+        }
+        let largest = largest as usize;
         if largest >= cell_types.len() {
             if args.cell_types != ["blue", "orange"] {
                 bail!("{}: cell_type {largest} has no name in --cell-types {}", input.display(), cell_types.join(","));

@@ -25,8 +25,8 @@ struct Args {
     /// Output Parquet file (written atomically).
     #[arg(long)]
     out: PathBuf,
-    /// A task file from the driver (then no other parameter may be given).
-    #[arg(long, conflicts_with_all = ["params", "seed"])]
+    /// A task file from the driver (its parameters are used; other flags are refused).
+    #[arg(long, conflicts_with_all = ["params", "seed", "n_cells", "half_width", "fractions", "j_bb", "j_oo", "j_bo", "adhesion", "steps"])]
     task: Option<PathBuf>,
     /// A `simulate:` section as a YAML or JSON file; flags override its values.
     #[arg(long)]
@@ -87,6 +87,9 @@ struct Args {
     /// Cell cycle length in steps (implies --proliferation).
     #[arg(long)]
     cycle_steps: Option<u64>,
+    /// Also draw the final frame as a PNG (cells as discs in the periodic box).
+    #[arg(long, value_name = "FILE")]
+    png: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -118,7 +121,7 @@ fn simulate(args: Args) -> Result<ExitCode> {
             .with_context(|| format!("--adhesion {text:?}: expected rows like \"0.1,0;0,0.1\""))?;
     }
     if args.j_bb.is_some() || args.j_oo.is_some() || args.j_bo.is_some() {
-        if model.adhesion.len() != 2 {
+        if model.adhesion.len() != 2 || model.adhesion.iter().any(|row| row.len() != 2) {
             bail!("--j-bb/--j-oo/--j-bo need two cell types; use --adhesion for {} types", model.adhesion.len());
         }
         let j_bo = args.j_bo.unwrap_or(model.adhesion[0][1]);
@@ -142,5 +145,16 @@ fn simulate(args: Args) -> Result<ExitCode> {
     let key = preimage.key()?;
     write_parquet_atomically(&args.out, &batch, &celltopo::stage::footer(&preimage, Some(key)))?;
     eprintln!("wrote {} ({} rows, sim {})", args.out.display(), batch.num_rows(), params.sim_id());
+    if let Some(png) = &args.png {
+        let table = celltopo::table::Table { path: args.out.clone(), batch, metadata: Default::default() };
+        let frames = celltopo::stage::diagrams::frames(&table, &celltopo::stage::diagrams::FrameSelection::Final)?;
+        let last = frames.last().context("the simulation recorded no frame")?;
+        let (x, y, t): (Vec<f64>, Vec<f64>, Vec<u8>) = (last.points.iter().map(|p| p.0[0]).collect(), last.points.iter().map(|p| p.0[1]).collect(), last.points.iter().map(|p| p.1).collect());
+        let title = format!("sim {} at step {}", params.sim_id(), last.step);
+        let snapshot = celltopo::report::Snapshot { x: &x, y: &y, cell_type: &t, half_width: params.model.half_width, title };
+        let bytes = celltopo::report::snapshot_png(&snapshot, 600)?;
+        celltopo::store::write_atomically(png, &bytes, false)?;
+        eprintln!("wrote {}", png.display());
+    }
     Ok(ExitCode::SUCCESS)
 }

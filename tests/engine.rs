@@ -60,14 +60,26 @@ fn jobs_1_and_jobs_2_give_identical_stores() {
     for scratch in [&one, &two] {
         scratch.write("pipeline.yaml", SMALL);
     }
-    one.ok(&["run", "--no-progress", "--jobs", "1"]);
-    two.ok(&["run", "--no-progress", "--jobs", "2"]);
+    // Also different thread counts inside the stages.
+    let run = |scratch: &Scratch, jobs: &str, threads: &str| {
+        let output = std::process::Command::new(DRIVER)
+            .args(["run", "--no-progress", "--jobs", jobs])
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(scratch.path())
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{}", stderr(&output));
+    };
+    run(&one, "1", "1");
+    run(&two, "2", "3");
     let (a, b) = (deterministic_files(&one.path().join("data")), deterministic_files(&two.path().join("data")));
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     for (path, bytes) in &a {
         assert!(b[path] == *bytes, "{path} differs between --jobs 1 and --jobs 2");
     }
-    assert_eq!(a.len(), TASKS * 2 + 2, "artifacts, records, state and catalog view");
+    let outside_objects = a.keys().filter(|p| !p.starts_with("objects/")).count();
+    assert_eq!(a.len() - outside_objects, TASKS * 2, "an artifact and a record per task");
+    assert!(a.keys().any(|p| p.ends_with("report/index.html")) && a.contains_key("pipelines/pipeline/results.md"));
 }
 
 #[test]
@@ -137,7 +149,7 @@ fn kill_9_at_any_moment_loses_nothing_and_changes_nothing() {
     let scratch = Scratch::new();
     scratch.write("pipeline.yaml", SMALL);
     // Fixed delays spread over the run: before the first publish, mid-run, near the end.
-    for delay_ms in [5u64, 40, 90, 150, 230, 330, 460] {
+    for delay_ms in [5u64, 40, 90, 150, 230, 330, 460, 620, 800, 1000] {
         let mut child = std::process::Command::new(DRIVER)
             .args(["run", "--no-progress", "--jobs", "2"])
             .current_dir(scratch.path())
@@ -172,7 +184,8 @@ fn bad_pipelines_get_located_errors_before_any_work() {
         ("seed: 1\nsweep: {}\nsimulate:\n  dt: 0\n", "pipeline.yaml:4:7: `simulate.dt` = 0: allowed"),
         ("seed: 1\nsweep:\n  fractions: [[0.7, 0.4]]\n", "`sweep.fractions[0]` = [0.7, 0.4] (sum 1.1"),
         ("seed: 1\nsweep:\n  j_oo: []\n", "`sweep.j_oo` = []: allowed a non-empty list"),
-        ("seed: 1\nsweep: {}\nsimulate:\n  n_cells: 100000\n  half_width: 5\n", "simulate"),
+        // π/(2√3) × 10² / (π · 1² / 4) = 115.5: discs of diameter 1 hexagonally packed in a 10 × 10 box.
+        ("seed: 1\nsweep: {}\nsimulate:\n  n_cells: 100000\n  half_width: 5\n", "pipeline.yaml:4:12: `simulate.n_cells` = 100000: allowed <= 115: the box [-5, 5)"),
     ];
     for (text, expected) in cases {
         scratch.write("pipeline.yaml", text);

@@ -277,16 +277,26 @@ fn validation_names_the_field() {
 
 #[test]
 fn placement_failure_is_a_clear_error() {
+    // 400 unit-spaced cells fit a 20 × 20 box hexagonally (up to 461) but not by random
+    // placement, which jams near 0.547 × 400 / (π/4) ≈ 278 cells.
     let params = ModelParams {
-        n_cells: 2_000,
+        n_cells: 400,
         half_width: 10.0,
         ..small()
     };
     let message = simulate(&params, 1, &mut |_| {}).unwrap_err().to_string();
     assert!(
-        message.contains("2000 cells") && message.contains("[-10, 10)"),
+        message.contains("400 cells") && message.contains("[-10, 10)"),
         "{message}"
     );
+}
+
+#[test]
+fn more_cells_than_the_box_can_hold_are_refused_before_any_work() {
+    // π/(2√3) × 20² / (π/4) = 461.9: the hexagonal packing of unit-spaced cells in a 20 × 20 box.
+    let params = ModelParams { n_cells: 2_000, half_width: 10.0, ..small() };
+    let message = params.validate().unwrap_err().to_string();
+    assert!(message.contains("`n_cells` = 2000") && message.contains("<= 461"), "{message}");
 }
 
 #[test]

@@ -117,6 +117,9 @@ impl Default for ModelParams {
     }
 }
 
+/// The densest packing of equal discs in the plane (hexagonal): π / (2√3) of the area.
+const HEXAGONAL_PACKING_COVERAGE: f64 = 0.906_899_682_117_108_9;
+
 /// Largest population a simulation may hold (cell indices are stored as `u32`).
 pub const MAX_CELLS_LIMIT: usize = 10_000_000;
 /// Largest number of cell types (types are stored as `u8`).
@@ -262,6 +265,25 @@ impl ModelParams {
                 self.min_separation,
                 format!("< box width 2·half_width = {}", 2.0 * self.half_width),
             ));
+        }
+        // No placement can pack discs of diameter min_separation beyond the hexagonal packing
+        // coverage π/(2√3) of the area: refuse such a request before any work. (Between random
+        // jamming, ≈ 55 %, and this bound, placement may still fail, with its own error.)
+        if self.min_separation > 0.0 {
+            let side = 2.0 * (self.half_width - self.edge_margin);
+            let disc = std::f64::consts::PI * self.min_separation * self.min_separation / 4.0;
+            let capacity = (HEXAGONAL_PACKING_COVERAGE * side * side / disc).floor() as usize;
+            if self.n_cells > capacity {
+                return Err(ModelError::invalid(
+                    "n_cells",
+                    self.n_cells,
+                    format!(
+                        "<= {capacity}: the box [-{L}, {L})² less the edge margin holds at most that many cells {d} apart",
+                        L = self.half_width,
+                        d = self.min_separation
+                    ),
+                ));
+            }
         }
         if let Some(p) = &self.proliferation {
             if p.cycle_steps == 0 {

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::StageError;
 use crate::cluster::{cut_maxclust, ward_linkage};
+use crate::embed::{Matrix, Method, Preprocess, embed_blocks, preprocess};
 use crate::labels::{self, Conflicts, Population, SimPoint};
 use crate::score::score_clustering;
 use crate::table::{self, Table};
@@ -74,8 +75,11 @@ pub struct AnalysisSection {
     /// Features per family (default all three): images and curves `h0`, `h1`, `h0+h1`;
     /// orderparams `rdf`, `adf`, `rdf+adf`.
     pub features: Option<Vec<String>>,
-    /// Reductions: `none` (the raw features).
-    pub reductions: Vec<Reduction>,
+    /// Reductions, each `{method: none | pca | umap | phate | autoencoder, …its parameters}`
+    /// (see the `embed` module for every parameter and its default).
+    pub reductions: Vec<Method>,
+    /// Applied to every block before its reduction.
+    pub preprocess: Preprocess,
     /// Dimensions per block for the reductions (paper: 20).
     pub dims: usize,
     /// Clusters; `null` = the number of distinct phases among labelled simulations (the paper).
@@ -88,7 +92,8 @@ impl Default for AnalysisSection {
             families: vec!["images".into(), "curves".into(), "orderparams".into()],
             cell_types: vec!["both".into(), "blue".into(), "orange".into()],
             features: None,
-            reductions: vec![Reduction::None],
+            reductions: vec![Method::None],
+            preprocess: Preprocess::default(),
             dims: 20,
             clusters: None,
         }
@@ -116,7 +121,9 @@ pub struct LabelsParams {
 /// Writes `sim, phase` (phase null where unlabelled) for every simulation of the catalog.
 pub fn labels(catalog: &Table, params: &LabelsParams, label_file: Option<&Path>) -> Result<(RecordBatch, Vec<String>, Vec<String>), StageError> {
     let sims = catalog.string_column("sim")?;
-    let (j_bb, j_oo, j_bo) = (catalog.f64_column("j_bb")?, catalog.f64_column("j_oo")?, catalog.f64_column("j_bo")?);
+    // Grid coordinates exist for two cell types only; K-type sweeps are labelled by `sim`.
+    let grid = |name: &str| if catalog.has_column(name) { catalog.f64_column(name) } else { Ok(vec![f64::NAN; sims.len()]) };
+    let (j_bb, j_oo, j_bo) = (grid("j_bb")?, grid("j_oo")?, grid("j_bo")?);
     let proliferation: Vec<bool> = match catalog.column("proliferation")?.as_any().downcast_ref::<arrow_array::BooleanArray>() {
         Some(flags) => flags.values().iter().collect(),
         None => return Err(StageError::Input { path: catalog.path.clone(), message: "proliferation is not a boolean column".into() }),
@@ -154,63 +161,60 @@ pub struct Block {
 pub struct EmbedParams {
     pub blocks: Vec<Block>,
     /// The reduction; `none` concatenates the raw blocks.
-    pub reduction: Reduction,
+    pub reduction: Method,
+    /// Applied to each block before the reduction.
+    pub preprocess: Preprocess,
     /// Dimensions per block.
     pub dims: usize,
     pub seed: u64,
 }
 
-/// The reduction methods available.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Reduction {
-    /// The raw concatenated features (the paper's "N/A" rows).
-    None,
-}
-
-impl Reduction {
-    /// The name used in results tables.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Reduction::None => "none",
-        }
+/// The name of a reduction in results tables: the method's tag.
+pub fn reduction_name(method: &Method) -> &'static str {
+    match method {
+        Method::None => "none",
+        Method::Pca(_) => "pca",
+        Method::Umap(_) => "umap",
+        Method::Phate(_) => "phate",
+        Method::Autoencoder(_) => "autoencoder",
     }
 }
 
-/// Reads each simulation's blocks (one row per simulation, blocks concatenated).
-fn feature_rows(inputs: &[&Path], blocks: &[Block]) -> Result<(Vec<String>, usize, Vec<f32>), StageError> {
+/// Reads each simulation's blocks: one matrix per block, one row per simulation.
+fn feature_blocks(inputs: &[&Path], blocks: &[Block]) -> Result<(Vec<String>, Vec<Matrix>), StageError> {
     let mut sims = Vec::with_capacity(inputs.len());
-    let mut width = None;
-    let mut data = Vec::new();
+    let mut matrices: Vec<Matrix> = blocks.iter().map(|_| Matrix { rows: 0, cols: 0, data: Vec::new() }).collect();
     for path in inputs {
         let table = Table::read(path)?;
         let subsets = table.string_column("subset")?;
-        let sim_column = table.string_column("sim")?;
-        let mut row_width = 0;
-        for block in blocks {
+        for (block, matrix) in blocks.iter().zip(matrices.iter_mut()) {
             let rows: Vec<usize> = (0..subsets.len()).filter(|&r| subsets[r] == block.subset).collect();
             let [row] = rows.as_slice() else {
                 return Err(StageError::Input { path: path.to_path_buf(), message: format!("expected one row of subset {:?}, found {}", block.subset, rows.len()) });
             };
-            let (w, values) = table.vector_column(&block.column)?;
-            data.extend_from_slice(&values[row * w..(row + 1) * w]);
-            row_width += w;
+            let (width, values) = table.vector_column(&block.column)?;
+            if matrix.rows > 0 && matrix.cols != width {
+                return Err(StageError::Input { path: path.to_path_buf(), message: format!("{} has width {width}, the other simulations' {}", block.column, matrix.cols) });
+            }
+            matrix.cols = width;
+            matrix.rows += 1;
+            matrix.data.extend_from_slice(&values[row * width..(row + 1) * width]);
         }
-        if *width.get_or_insert(row_width) != row_width {
-            return Err(StageError::Input { path: path.to_path_buf(), message: format!("feature width {row_width} differs from the other simulations' {}", width.unwrap_or(0)) });
-        }
-        sims.push(sim_column.first().cloned().unwrap_or_default());
+        sims.push(table.string_column("sim")?.first().cloned().unwrap_or_default());
     }
-    Ok((sims, width.unwrap_or(0), data))
+    Ok((sims, matrices))
 }
 
+/// Reduces each block on its own (after `preprocess`) and concatenates the results: the
+/// paper's "3 × 20 × 2" layout.
 pub fn embed(inputs: &[&Path], params: &EmbedParams) -> Result<(RecordBatch, serde_json::Value), StageError> {
-    let (sims, width, data) = feature_rows(inputs, &params.blocks)?;
-    let (width, data, info) = match params.reduction {
-        Reduction::None => (width, data, serde_json::json!({"method": "none", "width": width})),
-    };
-    let vectors = table::vector_array(width, data)?;
+    let (sims, blocks) = feature_blocks(inputs, &params.blocks)?;
+    let error = |e: crate::embed::EmbedError| StageError::Params { stage: "embed".into(), message: e.to_string() };
+    let prepared: Vec<Matrix> = blocks.iter().map(|b| preprocess(b, &params.preprocess)).collect::<Result<_, _>>().map_err(error)?;
+    let embedding = embed_blocks(&prepared, &params.reduction, params.dims, params.seed).map_err(error)?;
+    let vectors = table::vector_array(embedding.dims, embedding.data)?;
     let schema = Schema::new(vec![Field::new("sim", DataType::Utf8, false), Field::new("embedding", vectors.data_type().clone(), false)]);
+    let info = serde_json::json!({"method": reduction_name(&params.reduction), "blocks": embedding.info});
     Ok((RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(sims)), Arc::new(vectors)])?, info))
 }
 
@@ -337,10 +341,11 @@ fn paper_key(c: &Combination) -> Option<(String, String, String, String, String)
         _ => return None,
     };
     let reduction = match c.reduction.as_str() {
-        "none" => "N/A",
-        other => return Some((table.into(), c.population.clone(), cells.into(), c.feature.to_uppercase(), other.to_uppercase())),
+        "none" => "N/A".to_string(),
+        "autoencoder" => "AE".to_string(),
+        other => other.to_uppercase(),
     };
-    Some((table.into(), c.population.clone(), cells.into(), c.feature.to_uppercase(), reduction.into()))
+    Some((table.into(), c.population.clone(), cells.into(), c.feature.to_uppercase(), reduction))
 }
 
 /// Gathers every score row into one table, with the paper's accuracy, precision, recall and F1
@@ -411,7 +416,10 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
         let cells: Vec<String> = reductions.iter().map(|r| row.get(r).cloned().unwrap_or_else(|| "–".into())).collect();
         out.push_str(&format!("| {p} | {f} | {c} | {x} | {} |\n", cells.join(" | ")));
     }
-    out.push_str("\nClustering accuracy (Ward, cut at the number of phases); the paper's value in brackets where it reports the combination.\n");
+    out.push_str(
+        "\nClustering accuracy (Ward, cut at the number of phases among the labelled simulations); in brackets the paper's \
+         value for the same combination on its full sweep (12 phases; a smaller sweep is an easier or different task).\n",
+    );
     Ok(out)
 }
 

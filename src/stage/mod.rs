@@ -154,6 +154,14 @@ pub fn run_in_process(graph: &crate::pipeline::Graph, store: &crate::store::Stor
             let params: analysis::LabelsParams = serde_json::from_value(task.params.clone()).map_err(|e| StageError::Params { stage: "labels".into(), message: e.to_string() })?;
             let catalog = table::Table::read(&input_paths("catalog")[0])?;
             let file = task.external.iter().find(|(role, _)| role == "label_file").map(|(_, path)| path.as_path());
+            if let Some(path) = file {
+                // The key holds the file's hash from planning; refuse a file edited since.
+                let now = crate::store::hash_file(path).map_err(|e| StageError::Input { path: path.into(), message: e.to_string() })?.0.blake3;
+                let planned = task.preimage.inputs.iter().find(|i| i.role == "label_file").map(|i| i.key);
+                if planned != Some(now) {
+                    return Err(StageError::Input { path: path.into(), message: "changed since the run was planned; run again".into() });
+                }
+            }
             let (batch, unmatched, dropped) = analysis::labels(&catalog, &params, file)?;
             footer.insert(analysis::META_UNMATCHED.into(), serde_json::to_string(&unmatched).expect("strings serialise"));
             footer.insert(analysis::META_DROPPED.into(), serde_json::to_string(&dropped).expect("strings serialise"));
