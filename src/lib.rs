@@ -12,6 +12,7 @@ pub mod exec;
 pub mod features;
 pub mod gc;
 pub mod labels;
+mod lanes;
 pub mod model;
 pub mod pipeline;
 pub mod report;

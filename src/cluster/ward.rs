@@ -17,6 +17,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::ClusterError;
+use crate::lanes::{LANES, LanePacked};
 
 /// A dendrogram in scipy's linkage-matrix format.
 ///
@@ -114,50 +115,10 @@ fn condensed_euclidean(points: &[Vec<f64>]) -> Vec<f64> {
     distances
 }
 
-/// Number of point pairs whose distance sums run side by side.
-const LANES: usize = 8;
 
 /// Rows of the distance matrix sharing one pass over the packed points.
 const TILE: usize = 16;
 
-/// The points in blocks of [`LANES`], coordinate-major inside a block
-/// (`values[(block * dimension + k) * LANES + lane]`), the last block padded with 0.
-struct LanePacked {
-    blocks: usize,
-    dimension: usize,
-    values: Vec<f64>,
-}
-
-impl LanePacked {
-    fn new(points: &[Vec<f64>]) -> Self {
-        let dimension = points[0].len();
-        let blocks = points.len().div_ceil(LANES);
-        let mut values = vec![0.0; blocks * dimension * LANES];
-        for (j, point) in points.iter().enumerate() {
-            let (block, lane) = (j / LANES, j % LANES);
-            for (k, &value) in point.iter().enumerate() {
-                values[(block * dimension + k) * LANES + lane] = value;
-            }
-        }
-        Self { blocks, dimension, values }
-    }
-
-    /// Sequential (coordinate-order) sums of squared differences between `anchor`
-    /// and the points of `block`.
-    #[inline]
-    fn squared_distances(&self, anchor: &[f64], block: usize) -> [f64; LANES] {
-        let start = block * self.dimension * LANES;
-        let (columns, _) = self.values[start..start + self.dimension * LANES].as_chunks::<LANES>();
-        let mut sums = [0.0; LANES];
-        for (column, &a) in columns.iter().zip(anchor) {
-            for lane in 0..LANES {
-                let difference = a - column[lane];
-                sums[lane] += difference * difference;
-            }
-        }
-        sums
-    }
-}
 
 /// Lance–Williams update for Ward, in scipy's operation order (`_ward` in
 /// `_hierarchy_distance_update.pxi`) so that results are bit-identical.

@@ -128,66 +128,11 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0, |sum, (u, v)| sum + u * v)
 }
 
-/// Number of dot products computed side by side in the Gram matrix.
-const LANES: usize = 8;
+use crate::lanes::{LANES, LanePacked};
 
 /// Rows (or test points) sharing one pass over the packed training rows.
 const TILE: usize = 16;
 
-/// Rows in blocks of [`LANES`], coordinate-major inside a block
-/// (`values[(block * dimension + k) * LANES + lane]`), the last block padded with 0,
-/// so that [`LANES`] dot products or distances run side by side and vectorise.
-#[derive(Debug, Clone, PartialEq)]
-struct LanePacked {
-    blocks: usize,
-    dimension: usize,
-    values: Vec<f64>,
-}
-
-impl LanePacked {
-    fn new(rows: &[Vec<f64>]) -> Self {
-        let dimension = rows[0].len();
-        let blocks = rows.len().div_ceil(LANES);
-        let mut values = vec![0.0; blocks * dimension * LANES];
-        for (j, row) in rows.iter().enumerate() {
-            let (block, lane) = (j / LANES, j % LANES);
-            for (k, &value) in row.iter().enumerate() {
-                values[(block * dimension + k) * LANES + lane] = value;
-            }
-        }
-        Self { blocks, dimension, values }
-    }
-
-    /// `dot(anchor, row)` for the rows of `block`, each summed sequentially
-    /// (bit-identical to [`dot`], libsvm's order).
-    #[inline]
-    fn dots(&self, anchor: &[f64], block: usize) -> [f64; LANES] {
-        let start = block * self.dimension * LANES;
-        let (columns, _) = self.values[start..start + self.dimension * LANES].as_chunks::<LANES>();
-        let mut sums = [0.0; LANES];
-        for (column, &a) in columns.iter().zip(anchor) {
-            for lane in 0..LANES {
-                sums[lane] += a * column[lane];
-            }
-        }
-        sums
-    }
-
-    /// `Σₖ (anchor[k] − row[k])²` for the rows of `block`, each summed sequentially.
-    #[inline]
-    fn squared_distances(&self, anchor: &[f64], block: usize) -> [f64; LANES] {
-        let start = block * self.dimension * LANES;
-        let (columns, _) = self.values[start..start + self.dimension * LANES].as_chunks::<LANES>();
-        let mut sums = [0.0; LANES];
-        for (column, &a) in columns.iter().zip(anchor) {
-            for lane in 0..LANES {
-                let difference = a - column[lane];
-                sums[lane] += difference * difference;
-            }
-        }
-        sums
-    }
-}
 
 /// `X.var()` over all entries (population variance, mean first).
 fn scale_gamma(x: &[Vec<f64>], dimension: usize) -> f64 {
