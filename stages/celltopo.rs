@@ -125,7 +125,7 @@ fn parse_shard(text: &str, points: usize) -> Result<Vec<usize>> {
 }
 
 fn main() -> ExitCode {
-    celltopo::cli::exit_status(run())
+    celltopo::cli::run(run)
 }
 
 fn run() -> Result<ExitCode> {

@@ -53,7 +53,7 @@ struct Args {
 }
 
 fn main() -> ExitCode {
-    celltopo::cli::exit_status(diagrams(Args::parse()))
+    celltopo::cli::run(|| diagrams(Args::parse()))
 }
 
 fn diagrams(args: Args) -> Result<ExitCode> {

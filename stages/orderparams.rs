@@ -51,7 +51,7 @@ struct Args {
 }
 
 fn main() -> ExitCode {
-    celltopo::cli::exit_status(run(Args::parse()))
+    celltopo::cli::run(|| run(Args::parse()))
 }
 
 fn run(args: Args) -> Result<ExitCode> {

@@ -93,7 +93,7 @@ struct Args {
 }
 
 fn main() -> ExitCode {
-    celltopo::cli::exit_status(simulate(Args::parse()))
+    celltopo::cli::run(|| simulate(Args::parse()))
 }
 
 fn simulate(args: Args) -> Result<ExitCode> {
