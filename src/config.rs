@@ -432,6 +432,21 @@ fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) 
     if analysis.dims == 0 {
         return Err(map.invalid("analysis.dims", 0, ">= 1"));
     }
+    if let Some(svm) = &analysis.svm {
+        for (index, &c) in svm.c.iter().enumerate() {
+            if !(c.is_finite() && c > 0.0) {
+                return Err(map.invalid(format!("analysis.svm.c[{index}]"), c, "a finite penalty > 0"));
+            }
+        }
+        if svm.folds < 2 {
+            return Err(map.invalid("analysis.svm.folds", svm.folds, ">= 2"));
+        }
+        for (index, family) in svm.families.iter().enumerate() {
+            if !analysis.families.contains(family) {
+                return Err(map.invalid(format!("analysis.svm.families[{index}]"), format!("{family:?}"), "one of analysis.families"));
+            }
+        }
+    }
     if let Some(k) = analysis.clusters
         && k < 2
     {

@@ -16,7 +16,7 @@ use crate::config::{Pipeline, SweepPoint};
 use crate::stage::StageKind;
 use crate::stage::diagrams::{DiagramsParams, FrameSelection};
 use crate::labels::Population;
-use crate::stage::analysis::{Block, ClusterParams, Combination, EmbedParams, LabelSource, LabelsParams, ScoreParams, family_features, reduction_name};
+use crate::stage::analysis::{Block, ClusterParams, Combination, EmbedParams, LabelSource, LabelsParams, ScoreParams, SvmTaskParams, family_features, reduction_name};
 use crate::stage::features::{CurvesParams, ImagesParams, OrderparamsParams};
 use crate::stage::report::ReportParams;
 use crate::stage::simulate::{SimulateParams, derive_seed};
@@ -165,6 +165,17 @@ impl Graph {
                         let embed = self.push(format!("embed[{id}]"), StageKind::Embed, to_value(&embed), inputs, None)?;
                         let cluster = ClusterParams { k: analysis.clusters };
                         let cluster = self.push(format!("cluster[{id}]"), StageKind::Cluster, to_value(&cluster), vec![("embedding".into(), embed), ("labels".into(), labels)], None)?;
+                        if let Some(svm) = analysis.svm.as_ref().filter(|svm| svm.families.contains(family)) {
+                            let params = SvmTaskParams {
+                                combination: combination.clone(),
+                                c: svm.c.clone(),
+                                folds: svm.folds,
+                                seed: pipeline.seed,
+                                adjacent: pipeline.labels.adjacent.clone(),
+                            };
+                            let task = self.push(format!("svm[{id}]"), StageKind::Svm, to_value(&params), vec![("embedding".into(), embed), ("labels".into(), labels)], None)?;
+                            scores.push(("svm".to_string(), task));
+                        }
                         let score = ScoreParams { combination };
                         let score = self.push(format!("score[{id}]"), StageKind::Score, to_value(&score), vec![("clusters".into(), cluster), ("labels".into(), labels)], None)?;
                         scores.push(("scores".to_string(), score));

@@ -23,6 +23,7 @@ pub const EMBED_VERSION: u32 = 1;
 pub const CLUSTER_VERSION: u32 = 1;
 pub const SCORE_VERSION: u32 = 1;
 pub const RESULTS_VERSION: u32 = 1;
+pub const SVM_VERSION: u32 = 1;
 
 /// Footer keys of the collection artifacts.
 pub const META_UNMATCHED: &str = "celltopo.unmatched_labels";
@@ -32,6 +33,8 @@ pub const META_INFO: &str = "celltopo.info";
 
 /// The paper's Tables S1–S6, built into the binary (see `reference/extract_paper_tables.py`).
 pub const PAPER_TABLES: &str = include_str!("../../reference/paper_tables_clustering.csv");
+/// The paper's Tables S7–S8 (SVM accuracy at C = 0.5, 1, 2; its lenient scorer).
+pub const PAPER_SVM_TABLES: &str = include_str!("../../reference/paper_tables_svm.csv");
 
 /// Where the ground truth comes from (`labels:` in pipeline.yaml).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -46,11 +49,14 @@ pub struct LabelsSection {
     /// A CSV or Parquet file (`sim, phase` or `j_bb, j_oo, j_bo, [proliferation], phase`),
     /// relative to the pipeline file.
     pub file: Option<std::path::PathBuf>,
+    /// Pairs of phases whose confusion the SVM's lenient score forgives (Note S1). The paper
+    /// does not list them; with none, the lenient score equals the strict one.
+    pub adjacent: Vec<(String, String)>,
 }
 
 impl Default for LabelsSection {
     fn default() -> Self {
-        LabelsSection { source: LabelSource::Paper, population: None, conflicts: Conflicts::Drop, file: None }
+        LabelsSection { source: LabelSource::Paper, population: None, conflicts: Conflicts::Drop, file: None, adjacent: Vec::new() }
     }
 }
 
@@ -84,6 +90,26 @@ pub struct AnalysisSection {
     pub dims: usize,
     /// Clusters; `null` = the number of distinct phases among labelled simulations (the paper).
     pub clusters: Option<usize>,
+    /// The supervised check of the paper's Note S1 (Tables S7–S8); `null` to skip it.
+    pub svm: Option<SvmSection>,
+}
+
+/// RBF soft-margin SVM, stratified k-fold cross-validation, strict and lenient accuracy.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SvmSection {
+    /// Soft-margin penalties (paper: 0.5, 1, 2).
+    pub c: Vec<f64>,
+    /// Folds (paper: 5).
+    pub folds: usize,
+    /// Families the SVM runs on (paper: images).
+    pub families: Vec<String>,
+}
+
+impl Default for SvmSection {
+    fn default() -> Self {
+        SvmSection { c: vec![0.5, 1.0, 2.0], folds: 5, families: vec!["images".into()] }
+    }
 }
 
 impl Default for AnalysisSection {
@@ -96,6 +122,7 @@ impl Default for AnalysisSection {
             preprocess: Preprocess::default(),
             dims: 20,
             clusters: None,
+            svm: Some(SvmSection::default()),
         }
     }
 }
@@ -317,6 +344,81 @@ pub fn score(clusters: &Table, labels: &Table, params: &ScoreParams) -> Result<R
     Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
 }
 
+/// Parameters of an `svm` task; inputs: the embedding and the labels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SvmTaskParams {
+    pub combination: Combination,
+    pub c: Vec<f64>,
+    pub folds: usize,
+    pub seed: u64,
+    pub adjacent: Vec<(String, String)>,
+}
+
+/// Cross-validated SVM accuracy on the labelled simulations, one row per C.
+pub fn svm(embedding: &Table, labels: &Table, params: &SvmTaskParams) -> Result<RecordBatch, StageError> {
+    let sims = embedding.string_column("sim")?;
+    let (width, values) = embedding.vector_column("embedding")?;
+    let phase_of: BTreeMap<String, Option<String>> = labels.string_column("sim")?.into_iter().zip(phase_column(labels)?).collect();
+    let mut names: Vec<String> = phase_of.values().flatten().cloned().collect();
+    names.sort_by_key(|p| roman(p));
+    names.dedup();
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for (row, sim) in sims.iter().enumerate() {
+        if let Some(Some(phase)) = phase_of.get(sim) {
+            x.push(values[row * width..(row + 1) * width].iter().map(|&v| v as f64).collect::<Vec<f64>>());
+            y.push(names.iter().position(|n| n == phase).expect("phase listed") as u32);
+        }
+    }
+    let index = |name: &str| names.iter().position(|n| n == name).map(|i| i as u32);
+    let adjacent: Vec<(u32, u32)> = params.adjacent.iter().filter_map(|(a, b)| Some((index(a)?, index(b)?))).collect();
+    let c = &params.combination;
+    // A sweep with fewer labelled simulations than folds gets leave-one-out instead (recorded
+    // in the `folds` column); fewer than two cannot be cross-validated at all (NaN).
+    let folds = params.folds.min(x.len());
+    let (mut cs, mut strict, mut lenient) = (Vec::new(), Vec::new(), Vec::new());
+    for &penalty in &params.c {
+        cs.push(penalty);
+        if folds < 2 {
+            strict.push(f64::NAN);
+            lenient.push(f64::NAN);
+            continue;
+        }
+        let svm_params = crate::score::SvmParams { c: penalty, ..Default::default() };
+        let result = crate::score::cross_validate_svm(&x, &y, &svm_params, folds, params.seed, &adjacent)
+            .map_err(|e| StageError::Params { stage: "svm".into(), message: e.to_string() })?;
+        strict.push(result.mean_strict_accuracy);
+        lenient.push(result.mean_lenient_accuracy);
+    }
+    let n = cs.len();
+    let text = |v: &str| -> ArrayRef { Arc::new(StringArray::from(vec![v; n])) };
+    let schema = Schema::new(vec![
+        Field::new("population", DataType::Utf8, false),
+        Field::new("family", DataType::Utf8, false),
+        Field::new("cell_types", DataType::Utf8, false),
+        Field::new("feature", DataType::Utf8, false),
+        Field::new("reduction", DataType::Utf8, false),
+        Field::new("c", DataType::Float64, false),
+        Field::new("n_scored", DataType::UInt64, false),
+        Field::new("folds", DataType::UInt64, false),
+        Field::new("strict_accuracy", DataType::Float64, false),
+        Field::new("lenient_accuracy", DataType::Float64, false),
+    ]);
+    let columns: Vec<ArrayRef> = vec![
+        text(&c.population),
+        text(&c.family),
+        text(&c.cell_types),
+        text(&c.feature),
+        text(&c.reduction),
+        Arc::new(Float64Array::from(cs)),
+        Arc::new(UInt64Array::from(vec![x.len() as u64; n])),
+        Arc::new(UInt64Array::from(vec![folds as u64; n])),
+        Arc::new(Float64Array::from(strict)),
+        Arc::new(Float64Array::from(lenient)),
+    ];
+    Ok(RecordBatch::try_new(Arc::new(schema), columns)?)
+}
+
 /// Orders phase names i, ii, …, xv numerically (other names after them, alphabetically).
 fn roman(name: &str) -> (usize, String) {
     const NUMERALS: [&str; 15] = ["i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii", "xiii", "xiv", "xv"];
@@ -349,8 +451,9 @@ fn paper_key(c: &Combination) -> Option<(String, String, String, String, String)
 }
 
 /// Gathers every score row into one table, with the paper's accuracy, precision, recall and F1
-/// beside ours where the paper reports that combination.
-pub fn results(scores: &[&Path]) -> Result<RecordBatch, StageError> {
+/// beside ours where the paper reports that combination; with SVM rows, one strict and one
+/// lenient accuracy column per C (`svm_strict_c0.5`, …) and the paper's (lenient) value beside.
+pub fn results(scores: &[&Path], svms: &[&Path]) -> Result<RecordBatch, StageError> {
     let paper = Table::parse_csv(Path::new("paper_tables_clustering.csv"), PAPER_TABLES.as_bytes())?;
     let key = |t: &Table, r: usize| -> Result<(String, String, String, String, String), StageError> {
         Ok((
@@ -390,6 +493,53 @@ pub fn results(scores: &[&Path]) -> Result<RecordBatch, StageError> {
         fields.push(Field::new(format!("paper_{name}"), DataType::Float64, true));
         columns.push(Arc::new(Float64Array::from(beside)));
     }
+    if !svms.is_empty() {
+        let paper_svm = Table::parse_csv(Path::new("paper_tables_svm.csv"), PAPER_SVM_TABLES.as_bytes())?;
+        let mut paper_svm_rows = BTreeMap::new();
+        for r in 0..paper_svm.num_rows() {
+            paper_svm_rows.insert(key(&paper_svm, r)?, r);
+        }
+        // (combination, C) → (strict, lenient)
+        let mut by_combination: BTreeMap<(Combination, String), (f64, f64)> = BTreeMap::new();
+        let mut penalties: Vec<String> = Vec::new();
+        for path in svms {
+            let t = Table::read(path)?;
+            let (c, strict, lenient) = (t.f64_column("c")?, t.f64_column("strict_accuracy")?, t.f64_column("lenient_accuracy")?);
+            for r in 0..t.num_rows() {
+                let combination = Combination {
+                    population: t.string_column("population")?[r].clone(),
+                    family: t.string_column("family")?[r].clone(),
+                    cell_types: t.string_column("cell_types")?[r].clone(),
+                    feature: t.string_column("feature")?[r].clone(),
+                    reduction: t.string_column("reduction")?[r].clone(),
+                };
+                let penalty = format!("{:?}", c[r]);
+                if !penalties.contains(&penalty) {
+                    penalties.push(penalty.clone());
+                }
+                by_combination.insert((combination, penalty), (strict[r], lenient[r]));
+            }
+        }
+        for penalty in &penalties {
+            let lookup = |c: &Combination| by_combination.get(&(c.clone(), penalty.clone())).copied();
+            fields.push(Field::new(format!("svm_strict_c{penalty}"), DataType::Float64, true));
+            columns.push(Arc::new(Float64Array::from(combinations.iter().map(|c| lookup(c).map(|v| v.0)).collect::<Vec<_>>())));
+            fields.push(Field::new(format!("svm_lenient_c{penalty}"), DataType::Float64, true));
+            columns.push(Arc::new(Float64Array::from(combinations.iter().map(|c| lookup(c).map(|v| v.1)).collect::<Vec<_>>())));
+            let paper_column = format!("acc_C{penalty}");
+            let paper_values = if paper_svm.has_column(&paper_column) { Some(paper_svm.f64_column(&paper_column)?) } else { None };
+            let beside: Vec<Option<f64>> = combinations
+                .iter()
+                .map(|c| {
+                    let mut k = paper_key(c)?;
+                    k.0 = if c.population == "constant" { "S7".into() } else { "S8".into() };
+                    paper_values.as_ref().zip(paper_svm_rows.get(&k)).map(|(v, &r)| v[r])
+                })
+                .collect();
+            fields.push(Field::new(format!("paper_svm_c{penalty}"), DataType::Float64, true));
+            columns.push(Arc::new(Float64Array::from(beside)));
+        }
+    }
     Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
 }
 
@@ -420,10 +570,38 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
         "\nClustering accuracy (Ward, cut at the number of phases among the labelled simulations); in brackets the paper's \
          value for the same combination on its full sweep (12 phases; a smaller sweep is an easier or different task).\n",
     );
+    let svm_columns: Vec<String> = results.batch.schema().fields().iter().map(|f| f.name().clone()).filter(|n| n.starts_with("svm_lenient_c")).collect();
+    if !svm_columns.is_empty() {
+        let penalties: Vec<String> = svm_columns.iter().map(|n| n.trim_start_matches("svm_lenient_c").to_string()).collect();
+        out.push_str(&format!(
+            "\n| population | family | cell types | feature | reduction | {} |\n|---|---|---|---|---|{}\n",
+            penalties.iter().map(|p| format!("SVM C={p}")).collect::<Vec<_>>().join(" | "),
+            "---|".repeat(penalties.len())
+        ));
+        let column = |name: &str| -> Vec<Option<f64>> {
+            results.column(name).ok().and_then(|c| c.as_any().downcast_ref::<Float64Array>().map(|a| a.iter().collect())).unwrap_or_default()
+        };
+        let lenient: Vec<Vec<Option<f64>>> = penalties.iter().map(|p| column(&format!("svm_lenient_c{p}"))).collect();
+        let paper: Vec<Vec<Option<f64>>> = penalties.iter().map(|p| column(&format!("paper_svm_c{p}"))).collect();
+        for r in 0..results.num_rows() {
+            if lenient.iter().all(|l| l.get(r).copied().flatten().is_none()) {
+                continue;
+            }
+            let accuracies: Vec<String> = (0..penalties.len())
+                .map(|k| match (lenient[k].get(r).copied().flatten(), paper[k].get(r).copied().flatten()) {
+                    (Some(v), Some(p)) => format!("{v:.2} ({p:.2})"),
+                    (Some(v), None) => format!("{v:.2}"),
+                    _ => "–".into(),
+                })
+                .collect();
+            out.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", population[r], family[r], cells[r], feature[r], reduction[r], accuracies.join(" | ")));
+        }
+        out.push_str("\nSVM: stratified k-fold cross-validated accuracy on the labelled simulations, lenient scoring (confusions between `labels.adjacent` phases forgiven; none listed = strict); the paper's Tables S7–S8 in brackets.\n");
+    }
     Ok(out)
 }
 
-/// Runs an embed, cluster or score task file from the driver.
+/// Runs an embed, cluster, score or svm task file from the driver.
 pub fn run_task(stage: super::StageKind, task: &super::TaskSpec, out: &Path) -> Result<(), StageError> {
     let mut footer = task.footer();
     let batch = match stage {
@@ -440,6 +618,7 @@ pub fn run_task(stage: super::StageKind, task: &super::TaskSpec, out: &Path) -> 
             footer.insert(META_LINKAGE.into(), linkage);
             batch
         }
+        super::StageKind::Svm => svm(&Table::read(&task.input("embedding")?.path)?, &Table::read(&task.input("labels")?.path)?, &task.params(stage)?)?,
         _ => score(&Table::read(&task.input("clusters")?.path)?, &Table::read(&task.input("labels")?.path)?, &task.params(stage)?)?,
     };
     table::write_parquet(out, &batch, &footer)?;

@@ -58,6 +58,8 @@ pub enum StageKind {
     Embed,
     Cluster,
     Score,
+    /// Supervised check: RBF SVM with stratified k-fold CV (Tables S7–S8).
+    Svm,
     /// Every combination's scores in one table; in-process.
     Results,
     /// Figures and an HTML page, as a table of files.
@@ -65,7 +67,7 @@ pub enum StageKind {
 }
 
 /// Every stage, in pipeline order.
-pub const ALL_STAGES: [StageKind; 12] = [
+pub const ALL_STAGES: [StageKind; 13] = [
     StageKind::Simulate,
     StageKind::Diagrams,
     StageKind::Images,
@@ -76,6 +78,7 @@ pub const ALL_STAGES: [StageKind; 12] = [
     StageKind::Embed,
     StageKind::Cluster,
     StageKind::Score,
+    StageKind::Svm,
     StageKind::Results,
     StageKind::Report,
 ];
@@ -93,6 +96,7 @@ impl StageKind {
             StageKind::Embed => "embed",
             StageKind::Cluster => "cluster",
             StageKind::Score => "score",
+            StageKind::Svm => "svm",
             StageKind::Results => "results",
             StageKind::Report => "report",
         }
@@ -110,6 +114,7 @@ impl StageKind {
             StageKind::Embed => analysis::EMBED_VERSION,
             StageKind::Cluster => analysis::CLUSTER_VERSION,
             StageKind::Score => analysis::SCORE_VERSION,
+            StageKind::Svm => analysis::SVM_VERSION,
             StageKind::Results => analysis::RESULTS_VERSION,
             StageKind::Report => report::VERSION,
         }
@@ -134,7 +139,7 @@ pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(
         StageKind::Simulate => simulate::run_task(&task, out),
         StageKind::Diagrams => diagrams::run_task(&task, out),
         StageKind::Images | StageKind::Curves | StageKind::Orderparams => features::run_task(stage, &task, out),
-        StageKind::Embed | StageKind::Cluster | StageKind::Score => analysis::run_task(stage, &task, out),
+        StageKind::Embed | StageKind::Cluster | StageKind::Score | StageKind::Svm => analysis::run_task(stage, &task, out),
         StageKind::Report => report::run_task(&task, out),
         StageKind::Catalog | StageKind::Labels | StageKind::Results => {
             Err(StageError::Params { stage: stage.name().into(), message: "this stage is computed by the driver".into() })
@@ -168,8 +173,8 @@ pub fn run_in_process(graph: &crate::pipeline::Graph, store: &crate::store::Stor
             batch
         }
         StageKind::Results => {
-            let paths = input_paths("scores");
-            analysis::results(&paths.iter().map(PathBuf::as_path).collect::<Vec<_>>())?
+            let (scores, svms) = (input_paths("scores"), input_paths("svm"));
+            analysis::results(&scores.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &svms.iter().map(PathBuf::as_path).collect::<Vec<_>>())?
         }
         other => return Err(StageError::Params { stage: other.name().into(), message: "runs as its own process".into() }),
     };

@@ -29,7 +29,8 @@ EXPECTED = {
     "embed": {"sim": pl.String},
     "cluster": {"sim": pl.String, "cluster": pl.UInt32},
     "score": {"accuracy": pl.Float64, "ari": pl.Float64, "n_scored": pl.UInt64},
-    "results": {"accuracy": pl.Float64, "paper_accuracy": pl.Float64},
+    "results": {"accuracy": pl.Float64, "paper_accuracy": pl.Float64, "svm_lenient_c0.5": pl.Float64},
+    "svm": {"c": pl.Float64, "strict_accuracy": pl.Float64, "lenient_accuracy": pl.Float64},
     "report": {"path": pl.String, "bytes": pl.Binary},
     "catalog": {"sim": pl.String, "replicate": pl.UInt32, "seed": pl.UInt64, "label": pl.String},
 }
