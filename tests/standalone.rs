@@ -1,0 +1,88 @@
+//! The stage binaries on their own, as Snakemake, a SLURM array or a user with their own data
+//! would call them: explicit paths, flags, clear errors.
+
+mod common;
+
+use std::process::Command;
+
+use celltopo::table::Table;
+use common::{Scratch, stderr};
+
+fn run(binary: &str, args: &[&str], scratch: &Scratch) -> std::process::Output {
+    Command::new(binary).args(args).current_dir(scratch.path()).output().expect("the stage starts")
+}
+
+fn ok(binary: &str, args: &[&str], scratch: &Scratch) {
+    let output = run(binary, args, scratch);
+    assert!(output.status.success(), "{binary} {args:?}: {}", stderr(&output));
+}
+
+#[test]
+fn the_per_simulation_stages_chain_on_their_own() {
+    let scratch = Scratch::new();
+    let simulate = env!("CARGO_BIN_EXE_simulate");
+    ok(simulate, &["--n-cells", "30", "--half-width", "6", "--j-bb", "0.25", "--steps", "2000", "--snapshot-every", "1000", "--seed", "5", "--out", "sim.parquet", "--png", "sim.png"], &scratch);
+    ok(env!("CARGO_BIN_EXE_diagrams"), &["--input", "sim.parquet", "--frame", "final", "--out", "d.parquet"], &scratch);
+    ok(env!("CARGO_BIN_EXE_images"), &["--input", "d.parquet", "--out", "i.parquet"], &scratch);
+    ok(env!("CARGO_BIN_EXE_curves"), &["--input", "d.parquet", "--kind", "betti", "--out", "c.parquet"], &scratch);
+    ok(env!("CARGO_BIN_EXE_orderparams"), &["--input", "sim.parquet", "--frame", "final", "--out", "o.parquet"], &scratch);
+
+    let positions = Table::read(&scratch.path().join("sim.parquet")).unwrap();
+    // Frames at steps 0, 1000 and 2000, 30 cells each; 60 % blue by the largest-remainder rule.
+    assert_eq!(positions.num_rows(), 3 * 30);
+    assert_eq!(positions.u64_column("cell_type").unwrap().iter().filter(|&&t| t == 0).count(), 3 * 18);
+
+    // H0 of all 30 cells in a 12 × 12 box with threshold 20: every cell is a component at 0 and
+    // all merge below 20 (the box diagonal is 17), so 29 finite bars and one infinite.
+    let diagrams = Table::read(&scratch.path().join("d.parquet")).unwrap();
+    let (subset, dim, death) = (diagrams.string_column("subset").unwrap(), diagrams.u64_column("dim").unwrap(), diagrams.f64_column("death").unwrap());
+    let h0_all: Vec<f64> = (0..diagrams.num_rows()).filter(|&r| subset[r] == "all" && dim[r] == 0).map(|r| death[r]).collect();
+    assert_eq!(h0_all.len(), 30);
+    assert_eq!(h0_all.iter().filter(|d| d.is_infinite()).count(), 1);
+    assert_eq!(diagrams.u64_column("step").unwrap().iter().max(), Some(&2000), "--frame final keeps the last frame only");
+
+    let images = Table::read(&scratch.path().join("i.parquet")).unwrap();
+    assert_eq!(images.string_column("subset").unwrap(), ["all", "blue", "orange"]);
+    assert_eq!(images.vector_column("h1").unwrap().0, 200 * 100);
+    // Betti-0 curve at t = 0: all 30 bars are alive ([0, d) with d > 0), normalised by 30 bars.
+    let curves = Table::read(&scratch.path().join("c.parquet")).unwrap();
+    let (width, h0) = curves.vector_column("h0").unwrap();
+    assert_eq!(width, 200);
+    assert_eq!(h0[0], 1.0);
+    let op = Table::read(&scratch.path().join("o.parquet")).unwrap();
+    assert_eq!((op.vector_column("rdf").unwrap().0, op.vector_column("adf").unwrap().0), (200, 100));
+
+    let png = std::fs::read(scratch.path().join("sim.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+#[test]
+fn csv_positions_from_microscopy_work_and_bad_rows_are_named() {
+    let scratch = Scratch::new();
+    let diagrams = env!("CARGO_BIN_EXE_diagrams");
+    scratch.write("cells.csv", "x,y,cell_type\n0,0,blue\n1,0,blue\n0,1,orange\n1,1,orange\n");
+    ok(diagrams, &["--input", "cells.csv", "--out", "d.parquet"], &scratch);
+    let table = Table::read(&scratch.path().join("d.parquet")).unwrap();
+    // The unit square: 4 components merging at 1, and one loop born at 1 dying at √2.
+    let (dim, birth, death) = (table.u64_column("dim").unwrap(), table.f64_column("birth").unwrap(), table.f64_column("death").unwrap());
+    let loops: Vec<(f64, f64)> = (0..table.num_rows()).filter(|&r| dim[r] == 1).map(|r| (birth[r], death[r])).collect();
+    assert_eq!(loops.len(), 1, "only the 'all' subset has a loop");
+    assert!((loops[0].0 - 1.0).abs() < 1e-12 && (loops[0].1 - 2f64.sqrt()).abs() < 1e-12, "{loops:?}");
+
+    scratch.write("bad.csv", "x,y,cell_type\n0,0,blue\n1,0,green\n");
+    let output = run(diagrams, &["--input", "bad.csv", "--out", "bad.parquet"], &scratch);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("bad.csv: column `cell_type`, row 1: unknown cell type \"green\""), "{}", stderr(&output));
+    assert!(!scratch.path().join("bad.parquet").exists(), "no partial output");
+}
+
+#[test]
+fn invalid_simulation_parameters_are_refused_before_any_work() {
+    let scratch = Scratch::new();
+    let output = run(env!("CARGO_BIN_EXE_simulate"), &["--fractions", "0.5,0.6", "--seed", "1", "--out", "x.parquet"], &scratch);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("`fractions` = [0.5, 0.6] (sum 1.1)"), "{}", stderr(&output));
+    let output = run(env!("CARGO_BIN_EXE_simulate"), &["--adhesion", "0.1,0.2;0,0.1", "--seed", "1", "--out", "x.parquet"], &scratch);
+    assert!(stderr(&output).contains("symmetric"), "{}", stderr(&output));
+    assert!(!scratch.path().join("x.parquet").exists());
+}
