@@ -1,6 +1,5 @@
 //! `curves`: persistence curves of diagrams.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
@@ -8,7 +7,7 @@ use clap::Parser;
 
 use celltopo::features::curves::{CurveKind, CurveParams};
 use celltopo::stage::features::{CurvesParams, META_SHAPES, curves};
-use celltopo::stage::{StageKind, run_task_file, write_standalone};
+use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
 
 /// Persistence curves of every (sim, frame, subset) diagram of a `diagrams` table: the
@@ -19,15 +18,8 @@ use celltopo::table::Table;
 #[derive(Parser)]
 #[command(name = "curves", version, about, long_about, verbatim_doc_comment)]
 struct Args {
-    /// Output Parquet file (written atomically).
-    #[arg(long)]
-    out: PathBuf,
-    /// A task file from the driver.
-    #[arg(long, conflicts_with = "input")]
-    task: Option<PathBuf>,
-    /// A diagrams table (`sim, frame, step, subset, dim, birth, death`).
-    #[arg(long, required_unless_present = "task")]
-    input: Option<PathBuf>,
+    #[command(flatten)]
+    io: celltopo::cli::StageIo,
     /// Homology dimensions.
     #[arg(long, value_delimiter = ',', default_value = "0,1")]
     dims: Vec<u8>,
@@ -53,10 +45,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
-    if let Some(task) = &args.task {
-        run_task_file(StageKind::Curves, task, &args.out)?;
-        return Ok(ExitCode::SUCCESS);
-    }
+    let Some(input) = args.io.dispatch(StageKind::Curves)? else { return Ok(ExitCode::SUCCESS) };
     let kind = match args.kind.as_str() {
         "gaussian" => CurveKind::GaussianPersistence,
         "betti" => CurveKind::Betti,
@@ -64,10 +53,9 @@ fn run(args: Args) -> Result<ExitCode> {
         other => anyhow::bail!("--kind {other:?}: allowed gaussian, betti or life"),
     };
     let curve = CurveParams { max_eps: args.max_eps, step: args.step, sigma: args.sigma, kind, normalise: !args.no_normalise };
-    let input = args.input.as_ref().expect("clap requires --input without --task");
     let params = CurvesParams { dims: args.dims.clone(), subsets: None, curve };
     let (batch, shapes) = curves(&Table::read(input)?, &params)?;
-    write_standalone(StageKind::Curves, &params, &[("diagrams", input)], &batch, &[(META_SHAPES, shapes)], &args.out)?;
-    eprintln!("wrote {} ({} rows)", args.out.display(), batch.num_rows());
+    write_standalone(StageKind::Curves, &params, &[("diagrams", input)], &batch, &[(META_SHAPES, shapes)], &args.io.out)?;
+    eprintln!("wrote {} ({} rows)", args.io.out.display(), batch.num_rows());
     Ok(ExitCode::SUCCESS)
 }

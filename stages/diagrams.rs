@@ -1,6 +1,5 @@
 //! `diagrams`: Vietoris–Rips persistence diagrams of cell positions, per cell-type subset.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 
@@ -9,7 +8,7 @@ use clap::Parser;
 
 use celltopo::config::default_type_names;
 use celltopo::stage::diagrams::{DiagramsParams, FrameSelection, default_subset_names, resolve_subsets, run};
-use celltopo::stage::{StageKind, run_task_file, write_standalone};
+use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
 
 /// Persistence diagrams (H0, H1) of the Vietoris–Rips filtration of cell positions: for all
@@ -23,15 +22,8 @@ use celltopo::table::Table;
 #[derive(Parser)]
 #[command(name = "diagrams", version, about, long_about, verbatim_doc_comment)]
 struct Args {
-    /// Output Parquet file (written atomically).
-    #[arg(long)]
-    out: PathBuf,
-    /// A task file from the driver.
-    #[arg(long, conflicts_with = "input")]
-    task: Option<PathBuf>,
-    /// Positions: Parquet, or CSV (`x,y,cell_type`).
-    #[arg(long, required_unless_present = "task")]
-    input: Option<PathBuf>,
+    #[command(flatten)]
+    io: celltopo::cli::StageIo,
     /// Which frames: `all`, `final` (the last of each sim), or a step number.
     #[arg(long, default_value = "all")]
     frame: String,
@@ -57,11 +49,7 @@ fn main() -> ExitCode {
 }
 
 fn diagrams(args: Args) -> Result<ExitCode> {
-    if let Some(task) = &args.task {
-        run_task_file(StageKind::Diagrams, task, &args.out)?;
-        return Ok(ExitCode::SUCCESS);
-    }
-    let input = args.input.as_ref().expect("clap requires --input without --task");
+    let Some(input) = args.io.dispatch(StageKind::Diagrams)? else { return Ok(ExitCode::SUCCESS) };
     let mut positions = Table::read_any(input)?;
     let mut cell_types = args.cell_types.clone();
     if positions.column("cell_type")?.data_type() == &arrow_schema::DataType::Utf8 {
@@ -90,11 +78,7 @@ fn diagrams(args: Args) -> Result<ExitCode> {
             cell_types = default_type_names(largest + 1);
         }
     }
-    let frames = match args.frame.as_str() {
-        "all" => FrameSelection::All,
-        "final" => FrameSelection::Final,
-        step => FrameSelection::Step(step.parse().with_context(|| format!("--frame {step:?}: expected all, final or a step number"))?),
-    };
+    let frames: FrameSelection = args.frame.parse().map_err(|e| anyhow::anyhow!("--frame {e}"))?;
     if !args.threshold.is_finite() || args.threshold <= 0.0 {
         bail!("--threshold {}: allowed a finite value > 0", args.threshold);
     }
@@ -102,7 +86,7 @@ fn diagrams(args: Args) -> Result<ExitCode> {
     let subsets = resolve_subsets(&subset_names, &cell_types).map_err(|e| anyhow::anyhow!("--subsets{e}"))?;
     let params = DiagramsParams { frames, max_dim: args.max_dim, threshold: args.threshold, torus_half_width: args.torus_half_width, subsets };
     let batch = run(&positions, &params)?;
-    write_standalone(StageKind::Diagrams, &params, &[("positions", input)], &batch, &[], &args.out)?;
-    eprintln!("wrote {} ({} pairs)", args.out.display(), batch.num_rows());
+    write_standalone(StageKind::Diagrams, &params, &[("positions", input)], &batch, &[], &args.io.out)?;
+    eprintln!("wrote {} ({} pairs)", args.io.out.display(), batch.num_rows());
     Ok(ExitCode::SUCCESS)
 }

@@ -1,6 +1,5 @@
 //! `images`: persistence images of diagrams.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
@@ -8,7 +7,7 @@ use clap::Parser;
 
 use celltopo::features::images::{H0Variant, ImageParams, InfiniteDeaths};
 use celltopo::stage::features::{ImagesParams, META_SHAPES, images};
-use celltopo::stage::{StageKind, run_task_file, write_standalone};
+use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
 
 /// Persistence images (persim's semantics) of every (sim, frame, subset) diagram of a
@@ -20,15 +19,8 @@ use celltopo::table::Table;
 #[derive(Parser)]
 #[command(name = "images", version, about, long_about, verbatim_doc_comment)]
 struct Args {
-    /// Output Parquet file (written atomically).
-    #[arg(long)]
-    out: PathBuf,
-    /// A task file from the driver.
-    #[arg(long, conflicts_with = "input")]
-    task: Option<PathBuf>,
-    /// A diagrams table (`sim, frame, step, subset, dim, birth, death`).
-    #[arg(long, required_unless_present = "task")]
-    input: Option<PathBuf>,
+    #[command(flatten)]
+    io: celltopo::cli::StageIo,
     /// Homology dimensions to image.
     #[arg(long, value_delimiter = ',', default_value = "0,1")]
     dims: Vec<u8>,
@@ -60,10 +52,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
-    if let Some(task) = &args.task {
-        run_task_file(StageKind::Images, task, &args.out)?;
-        return Ok(ExitCode::SUCCESS);
-    }
+    let Some(input) = args.io.dispatch(StageKind::Images)? else { return Ok(ExitCode::SUCCESS) };
     let infinite_deaths = match args.infinite_deaths.as_str() {
         "drop" => InfiniteDeaths::Drop,
         "clip" => InfiniteDeaths::Clip,
@@ -78,10 +67,9 @@ fn run(args: Args) -> Result<ExitCode> {
         normalise_max: args.normalise_max,
         h0_variant: if args.authors_h0 { H0Variant::AuthorsBirthAveraged } else { H0Variant::PersistenceMass },
     };
-    let input = args.input.as_ref().expect("clap requires --input without --task");
     let params = ImagesParams { dims: args.dims.clone(), subsets: None, image };
     let (batch, shapes) = images(&Table::read(input)?, &params)?;
-    write_standalone(StageKind::Images, &params, &[("diagrams", input)], &batch, &[(META_SHAPES, shapes)], &args.out)?;
-    eprintln!("wrote {} ({} rows)", args.out.display(), batch.num_rows());
+    write_standalone(StageKind::Images, &params, &[("diagrams", input)], &batch, &[(META_SHAPES, shapes)], &args.io.out)?;
+    eprintln!("wrote {} ({} rows)", args.io.out.display(), batch.num_rows());
     Ok(ExitCode::SUCCESS)
 }

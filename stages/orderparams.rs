@@ -1,6 +1,5 @@
 //! `orderparams`: radial and angular distribution functions of cell positions.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
@@ -10,7 +9,7 @@ use celltopo::config::default_type_names;
 use celltopo::features::orderparams::{AngularBins, OrderParams};
 use celltopo::stage::diagrams::{FrameSelection, resolve_subsets};
 use celltopo::stage::features::{META_SHAPES, OrderparamsParams, orderparams};
-use celltopo::stage::{StageKind, run_task_file, write_standalone};
+use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
 
 /// The authors' classical order parameters of every (sim, frame): per subset, the radial block
@@ -21,15 +20,8 @@ use celltopo::table::Table;
 #[derive(Parser)]
 #[command(name = "orderparams", version, about, long_about, verbatim_doc_comment)]
 struct Args {
-    /// Output Parquet file (written atomically).
-    #[arg(long)]
-    out: PathBuf,
-    /// A task file from the driver.
-    #[arg(long, conflicts_with = "input")]
-    task: Option<PathBuf>,
-    /// Positions (Parquet with `x, y, cell_type` as indices).
-    #[arg(long, required_unless_present = "task")]
-    input: Option<PathBuf>,
+    #[command(flatten)]
+    io: celltopo::cli::StageIo,
     /// Which frames: `all`, `final` (the last of each sim), or a step number.
     #[arg(long, default_value = "all")]
     frame: String,
@@ -55,15 +47,8 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
-    if let Some(task) = &args.task {
-        run_task_file(StageKind::Orderparams, task, &args.out)?;
-        return Ok(ExitCode::SUCCESS);
-    }
-    let frames = match args.frame.as_str() {
-        "all" => FrameSelection::All,
-        "final" => FrameSelection::Final,
-        step => FrameSelection::Step(step.parse().map_err(|_| anyhow::anyhow!("--frame {step:?}: expected all, final or a step number"))?),
-    };
+    let Some(input) = args.io.dispatch(StageKind::Orderparams)? else { return Ok(ExitCode::SUCCESS) };
+    let frames: FrameSelection = args.frame.parse().map_err(|e| anyhow::anyhow!("--frame {e}"))?;
     let names = default_type_names(args.types);
     let mut subset_names = vec!["all".to_string()];
     subset_names.extend(names.iter().cloned());
@@ -75,10 +60,9 @@ fn run(args: Args) -> Result<ExitCode> {
         periodic: args.periodic,
         angular_bins: if args.authors_angular_bins { AngularBins::AuthorsLinspace } else { AngularBins::Centred },
     };
-    let input = args.input.as_ref().expect("clap requires --input without --task");
     let params = OrderparamsParams { frames, subsets, order };
     let (batch, shapes) = orderparams(&Table::read(input)?, &params)?;
-    write_standalone(StageKind::Orderparams, &params, &[("positions", input)], &batch, &[(META_SHAPES, shapes)], &args.out)?;
-    eprintln!("wrote {} ({} rows)", args.out.display(), batch.num_rows());
+    write_standalone(StageKind::Orderparams, &params, &[("positions", input)], &batch, &[(META_SHAPES, shapes)], &args.io.out)?;
+    eprintln!("wrote {} ({} rows)", args.io.out.display(), batch.num_rows());
     Ok(ExitCode::SUCCESS)
 }

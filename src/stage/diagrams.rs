@@ -75,6 +75,19 @@ pub enum FrameSelection {
     Step(u64),
 }
 
+impl std::str::FromStr for FrameSelection {
+    type Err = String;
+
+    /// The `--frame` flag of the standalone binaries: `all`, `final` or a step number.
+    fn from_str(text: &str) -> Result<FrameSelection, String> {
+        match text {
+            "all" => Ok(FrameSelection::All),
+            "final" => Ok(FrameSelection::Final),
+            step => step.parse().map(FrameSelection::Step).map_err(|_| format!("{step:?}: expected all, final or a step number")),
+        }
+    }
+}
+
 /// Resolves subset names against the cell type names; errors name the offending entry.
 pub fn resolve_subsets(names: &[String], cell_types: &[String]) -> Result<Vec<Subset>, String> {
     let mut subsets = Vec::with_capacity(names.len());
