@@ -27,8 +27,16 @@ pub enum ExecError {
     Pipeline(#[from] PipelineError),
     #[error(transparent)]
     Store(#[from] StoreError),
+    #[error(transparent)]
+    Stage(#[from] crate::stage::StageError),
     #[error("{count} task(s) failed; first: {first}")]
     Failed { count: usize, first: String },
+    #[error("pipeline `{pipeline}` has no task with key {key}: the pipeline file changed since the workflow was exported; export it again")]
+    UnknownTask { pipeline: String, key: String },
+    #[error("{task}: its input(s) {missing} are not in the store yet; the engine must run them first")]
+    InputsMissing { task: String, missing: String },
+    #[error("{task} failed: {message}")]
+    TaskFailed { task: String, message: String },
 }
 
 /// How to run.
@@ -163,6 +171,87 @@ fn save_state(graph: &Graph, store: &Store, complete: &[bool]) -> Result<(), Exe
         }
     }
     Ok(())
+}
+
+/// What running one task for an external engine did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SingleOutcome {
+    /// This call computed and published the artifact.
+    Ran,
+    /// The artifact was already in the store (cached, or finished by a concurrent run).
+    Present,
+}
+
+/// Runs the task whose key is `key`, exactly as `run` would run it, for an engine that does its
+/// own scheduling (Snakemake, SLURM): its inputs must already be in the store. Afterwards the
+/// catalog's job writes the catalog view, and the report's job (the last task) writes the run
+/// state, the results text and the report folder, so a store filled task by task ends
+/// byte-identical to one filled by `run`.
+pub fn run_single(graph: &Graph, store: &Store, driver: &Path, key: &crate::canonical::Key) -> Result<(SingleOutcome, Option<Finished>), ExecError> {
+    let _no_gc_meanwhile = store.run_guard()?;
+    let index = graph
+        .tasks
+        .iter()
+        .position(|t| t.key == *key)
+        .ok_or_else(|| ExecError::UnknownTask { pipeline: graph.pipeline.name.clone(), key: key.to_string() })?;
+    let task = &graph.tasks[index];
+    let mut missing = Vec::new();
+    for (_, upstream) in &task.inputs {
+        let upstream = &graph.tasks[*upstream];
+        if store.lookup(&upstream.key)? != Lookup::Valid {
+            missing.push(upstream.id.clone());
+        }
+    }
+    if !missing.is_empty() {
+        return Err(ExecError::InputsMissing { task: task.id.clone(), missing: missing.join(", ") });
+    }
+    let options = RunOptions { jobs: 1, driver: driver.to_path_buf(), progress: false, verbose: false, only_points: None };
+    let outcome = match execute(graph, store, &options, task).map_err(|message| ExecError::TaskFailed { task: task.id.clone(), message })? {
+        Outcome::Ran => SingleOutcome::Ran,
+        Outcome::DoneElsewhere => SingleOutcome::Present,
+    };
+    // The run state and catalog view are per-pipeline files: rewriting them after every task
+    // would make 10^5 engine jobs queue on one file. The catalog's job writes the view; the
+    // report's job (the last task) records every complete task, as the end of `run` does.
+    let finished = if index == graph.catalog {
+        let mut complete = vec![false; graph.tasks.len()];
+        complete[index] = true;
+        save_state(graph, store, &complete)?;
+        None
+    } else if index == graph.report {
+        let complete: Vec<bool> = plan(graph, store)?.iter().map(|s| *s == TaskState::Cached).collect();
+        save_state(graph, store, &complete)?;
+        Some(finish(graph, store)?)
+    } else {
+        None
+    };
+    Ok((outcome, finished))
+}
+
+/// What a complete pipeline leaves beside its artifacts, for people.
+#[derive(Clone, Debug)]
+pub struct Finished {
+    /// The results table as text, and the file it was written to (pipelines that score).
+    pub results: Option<(String, PathBuf)>,
+    /// The report's `index.html`.
+    pub report: PathBuf,
+}
+
+/// Writes `results.md` and the report folder into the pipeline's directory of the store. Call
+/// it once every task is complete.
+pub fn finish(graph: &Graph, store: &Store) -> Result<Finished, ExecError> {
+    let dir = crate::pipeline::pipeline_dir(store, &graph.pipeline);
+    let _lock = crate::pipeline::lock_pipeline_dir(store, &graph.pipeline)?;
+    let results = match crate::stage::analysis::run_summary(graph, store)? {
+        Some(text) => {
+            let path = dir.join("results.md");
+            crate::store::write_atomically(&path, text.as_bytes(), false)?;
+            Some((text, path))
+        }
+        None => None,
+    };
+    let report = crate::stage::report::materialise(&store.artifact_path(&graph.tasks[graph.report].key), &dir.join("report"))?;
+    Ok(Finished { results, report })
 }
 
 fn progress_bar(len: u64, show: bool) -> ProgressBar {

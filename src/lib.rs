@@ -9,6 +9,7 @@ pub mod cluster;
 pub mod config;
 pub mod embed;
 pub mod exec;
+pub mod export;
 pub mod features;
 pub mod gc;
 pub mod labels;

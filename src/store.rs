@@ -36,10 +36,23 @@ pub enum StoreError {
     Missing { key: Key },
     #[error("artifact {key} is corrupt: {reason}")]
     Corrupt { key: Key, reason: String },
+    #[error(
+        "{path}: this filesystem refuses file locks ({source}); celltopo needs them to share a store between processes (NFS: lockd running or NFSv4; Lustre: mount with -o flock; GPFS and BeeGFS support them)"
+    )]
+    LocksUnsupported { path: PathBuf, source: io::Error },
 }
 
 fn io_err(path: &Path) -> impl FnOnce(io::Error) -> StoreError + '_ {
     move |source| StoreError::Io { path: path.to_path_buf(), source }
+}
+
+/// Like `io_err`, for taking a lock: a filesystem without lock support gets an error that says
+/// so and what to do, instead of a bare errno.
+fn lock_err(path: &Path) -> impl FnOnce(io::Error) -> StoreError + '_ {
+    move |source| {
+        let unsupported = source.kind() == io::ErrorKind::Unsupported || matches!(source.raw_os_error(), Some(libc::ENOLCK | libc::ENOSYS | libc::EOPNOTSUPP));
+        if unsupported { StoreError::LocksUnsupported { path: path.to_path_buf(), source } } else { StoreError::Io { path: path.to_path_buf(), source } }
+    }
 }
 
 /// One input of an artifact, as it appears in the key's preimage.
@@ -198,6 +211,12 @@ impl Store {
         self.shard(key).join(format!("{key}.run.json"))
     }
 
+    /// How this host produced `key`'s artifact, if it did and the note is readable (it only
+    /// informs resource estimates, so an unreadable one is simply absent).
+    pub fn run_info(&self, key: &Key) -> Option<RunInfo> {
+        fs::read(self.run_info_path(key)).ok().and_then(|bytes| serde_json::from_slice(&bytes).ok())
+    }
+
     fn fingerprint_path(&self, key: &Key) -> PathBuf {
         self.shard(key).join(format!("{key}.stat"))
     }
@@ -219,7 +238,7 @@ impl Store {
     /// Takes the key's lock, waiting while another process or thread holds it.
     pub fn lock(&self, key: &Key) -> Result<KeyLock, StoreError> {
         let file = self.lock_file(key)?;
-        file.lock().map_err(io_err(&self.shard(key)))?;
+        file.lock().map_err(lock_err(&self.shard(key)))?;
         Ok(KeyLock { _file: file })
     }
 
@@ -248,7 +267,7 @@ impl Store {
         match file.try_lock() {
             Ok(()) => Ok(Some(KeyLock { _file: file })),
             Err(std::fs::TryLockError::WouldBlock) => Ok(None),
-            Err(std::fs::TryLockError::Error(e)) => Err(io_err(&self.shard(key))(e)),
+            Err(std::fs::TryLockError::Error(e)) => Err(lock_err(&self.shard(key))(e)),
         }
     }
 
@@ -280,7 +299,7 @@ impl Store {
     /// Holds off `gc` while a run is publishing (shared: any number of runs at once).
     pub fn run_guard(&self) -> Result<KeyLock, StoreError> {
         let file = self.store_lock_file()?;
-        file.lock_shared().map_err(io_err(self.root()))?;
+        file.lock_shared().map_err(lock_err(self.root()))?;
         Ok(KeyLock { _file: file })
     }
 
@@ -288,7 +307,7 @@ impl Store {
     /// but not yet recorded in its state must not be collected.
     pub fn gc_guard(&self) -> Result<KeyLock, StoreError> {
         let file = self.store_lock_file()?;
-        file.lock().map_err(io_err(self.root()))?;
+        file.lock().map_err(lock_err(self.root()))?;
         Ok(KeyLock { _file: file })
     }
 

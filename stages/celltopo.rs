@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 use celltopo::config::Pipeline;
 use celltopo::exec::{self, RunOptions};
+use celltopo::export::Workflow;
 use celltopo::pipeline::{Graph, TaskState, plan};
 use celltopo::stage::{StageKind, run_task_file};
 use celltopo::store::Store;
@@ -97,6 +98,23 @@ enum Command {
         #[arg(long, default_value = "data")]
         store: PathBuf,
     },
+    /// Compute one task, given by its key, into the store; for engines that schedule tasks
+    /// themselves (the workflow `export snakemake` writes calls this). Its inputs must be there.
+    Task {
+        #[command(flatten)]
+        target: Target,
+        /// The task's key (64 hex digits).
+        #[arg(long)]
+        key: String,
+        /// Write this file (containing the key) once the artifact is in the store.
+        #[arg(long)]
+        receipt: Option<PathBuf>,
+    },
+    /// Write a workflow that runs this pipeline on another engine, into the same store.
+    Export {
+        #[command(subcommand)]
+        engine: Engine,
+    },
     /// Run one stage on a task file (what `run` spawns for each task).
     #[command(hide = true)]
     Stage {
@@ -106,6 +124,48 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+#[derive(Subcommand)]
+enum Engine {
+    /// A Snakefile (one rule per stage), its task table, and local and SLURM profiles.
+    Snakemake {
+        #[command(flatten)]
+        target: Target,
+        /// The folder to write (run Snakemake from there).
+        #[arg(long, default_value = "workflow")]
+        out: PathBuf,
+    },
+    /// sbatch scripts: a job array of `run --shard I/N`, then the gather step.
+    Slurm {
+        #[command(flatten)]
+        target: Target,
+        /// The folder to write.
+        #[arg(long, default_value = "slurm")]
+        out: PathBuf,
+        /// Array tasks (shards of the simulations).
+        #[arg(long, default_value_t = 64)]
+        shards: usize,
+        /// At most this many array tasks at once.
+        #[arg(long)]
+        throttle: Option<usize>,
+        /// Cores per array task.
+        #[arg(long, default_value_t = 1)]
+        cpus_per_task: usize,
+        /// SLURM partition.
+        #[arg(long)]
+        partition: Option<String>,
+        /// SLURM account.
+        #[arg(long)]
+        account: Option<String>,
+    },
+}
+
+fn print_finished(finished: &exec::Finished) {
+    if let Some((text, path)) = &finished.results {
+        println!("\n{text}\nresults: {}", path.display());
+    }
+    println!("report: {}", finished.report.display());
 }
 
 fn load(target: &Target) -> Result<(Graph, Store)> {
@@ -153,15 +213,7 @@ fn run() -> Result<ExitCode> {
             );
             if summary.skipped == 0 {
                 println!("catalog: {}", catalog::view_path(&store, &graph.pipeline).display());
-                let _lock = celltopo::pipeline::lock_pipeline_dir(&store, &graph.pipeline)?;
-                if let Some(results) = celltopo::stage::analysis::run_summary(&graph, &store)? {
-                    let path = celltopo::pipeline::pipeline_dir(&store, &graph.pipeline).join("results.md");
-                    celltopo::store::write_atomically(&path, results.as_bytes(), false)?;
-                    println!("\n{results}\nresults: {}", path.display());
-                }
-                let folder = celltopo::pipeline::pipeline_dir(&store, &graph.pipeline).join("report");
-                let page = celltopo::stage::report::materialise(&store.artifact_path(&graph.tasks[graph.report].key), &folder)?;
-                println!("report: {}", page.display());
+                print_finished(&exec::finish(&graph, &store)?);
             }
         }
         Command::Plan { target, explain } => {
@@ -243,6 +295,47 @@ fn run() -> Result<ExitCode> {
             let store = Store::open(&store)?;
             let files = archive::restore(&archive, &store)?;
             println!("restored {files} files into {}", store.root().display());
+        }
+        Command::Task { target, key, receipt } => {
+            let (graph, store) = load(&target)?;
+            let key: celltopo::canonical::Key = key.parse().map_err(|e| anyhow::anyhow!("--key {key}: {e}"))?;
+            let driver = std::env::current_exe().context("cannot find the celltopo executable")?;
+            let (outcome, finished) = exec::run_single(&graph, &store, &driver, &key)?;
+            let task = graph.tasks.iter().find(|t| t.key == key).expect("run_single found it");
+            match outcome {
+                exec::SingleOutcome::Ran => eprintln!("{}: computed {}", task.id, store.relative_artifact_path(&key)),
+                exec::SingleOutcome::Present => eprintln!("{}: already in the store", task.id),
+            }
+            if let Some(finished) = finished {
+                print_finished(&finished);
+            }
+            if let Some(receipt) = receipt {
+                if let Some(parent) = receipt.parent().filter(|p| !p.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(parent).with_context(|| format!("{}", parent.display()))?;
+                }
+                celltopo::store::write_atomically(&receipt, format!("{key}\n").as_bytes(), false)?;
+            }
+        }
+        Command::Export { engine: Engine::Snakemake { target, out } } => {
+            let (graph, store) = load(&target)?;
+            let executable = std::env::current_exe().context("cannot find the celltopo executable")?;
+            let workflow = Workflow { graph: &graph, store: &store, pipeline_file: &target.pipeline, executable: &executable, out: &out };
+            celltopo::export::snakemake::export(&workflow)?;
+            println!("wrote {}/Snakefile ({} tasks); run it with: cd {} && snakemake --profile profiles/local", out.display(), graph.tasks.len(), out.display());
+        }
+        Command::Export { engine: Engine::Slurm { target, out, shards, throttle, cpus_per_task, partition, account } } => {
+            let (graph, store) = load(&target)?;
+            let executable = std::env::current_exe().context("cannot find the celltopo executable")?;
+            let spec = celltopo::export::slurm::SlurmExport {
+                workflow: Workflow { graph: &graph, store: &store, pipeline_file: &target.pipeline, executable: &executable, out: &out },
+                shards,
+                throttle,
+                cpus_per_task,
+                partition,
+                account,
+            };
+            celltopo::export::slurm::export(&spec)?;
+            println!("wrote {0}/shards.sbatch, {0}/gather.sbatch; submit both with: bash {0}/submit.sh", out.display());
         }
         Command::Stage { name, task, out } => {
             let stage = StageKind::from_name(&name).with_context(|| format!("unknown stage `{name}`"))?;
