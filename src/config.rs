@@ -452,6 +452,18 @@ fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) 
     {
         return Err(map.invalid("analysis.clusters", k, ">= 2, or null for the number of phases"));
     }
+    if let Some(scatter) = &analysis.scatter {
+        let Some(features) = family_features(&scatter.family) else {
+            return Err(map.invalid("analysis.scatter.family", format!("{:?}", scatter.family), "images, curves or orderparams"));
+        };
+        if !features.iter().any(|(name, _)| *name == scatter.feature) {
+            let names: Vec<&str> = features.iter().map(|(name, _)| *name).collect();
+            return Err(map.invalid("analysis.scatter.feature", format!("{:?}", scatter.feature), format!("one of {} (for {})", names.join(", "), scatter.family)));
+        }
+        if scatter.cell_types != "both" && !cell_types.contains(&scatter.cell_types) {
+            return Err(map.invalid("analysis.scatter.cell_types", format!("{:?}", scatter.cell_types), format!("both, {}", cell_types.join(", "))));
+        }
+    }
     Ok(())
 }
 
@@ -654,6 +666,16 @@ mod tests {
         assert_eq!(pipeline.points[7].model.adhesion, vec![vec![0.25, 0.05], vec![0.05, 0.01]]);
         assert_eq!(pipeline.points[0].model.dt, 0.02);
         assert_eq!(pipeline.cell_types, ["blue", "orange"]);
+    }
+
+    #[test]
+    fn scatter_features_must_exist_in_their_family() {
+        let error = parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: {family: orderparams, feature: h0}\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:4:"), "{error}");
+        assert!(error.contains("`analysis.scatter.feature` = \"h0\": allowed one of rdf, adf, rdf+adf (for orderparams)"), "{error}");
+        let error = parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: {cell_types: green}\n").unwrap_err().to_string();
+        assert!(error.contains("`analysis.scatter.cell_types` = \"green\": allowed both, blue, orange"), "{error}");
+        assert!(parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: null\n").unwrap().analysis.scatter.is_none());
     }
 
     #[test]

@@ -187,6 +187,41 @@ pub struct Assignment {
 /// adhesion value in different ways (0.05 vs 5e-2 vs 0.050000001 from a spreadsheet).
 const GRID_TOLERANCE: f64 = 1e-9;
 
+/// The phases the SI figure captions list for each constant-population J_BO slice (L723–L772 of
+/// the paper; reference/paper_phase_regions.md). The captions list labels, not positions, so
+/// they are a check on the Results-text claims (and on a user's or the annotator's labels)
+/// rather than labels themselves.
+pub const SI_CAPTION_PHASES: [(f64, &[&str]); 8] = [
+    (0.00, &["i", "ii", "iii", "iv"]),
+    (0.01, &["i", "ii", "iii", "iv", "v"]),
+    (0.05, &["iv", "v", "vi", "vii", "viii", "ix"]),
+    (0.09, &["iv", "v", "vi", "vii", "viii", "ix"]),
+    (0.13, &["v", "vi", "vii", "viii", "ix", "x", "xi", "xii"]),
+    (0.17, &["v", "vi", "vii", "viii", "ix", "x", "xi", "xii"]),
+    (0.21, &["v", "vi", "vii", "viii", "ix", "x", "xi", "xii"]),
+    (0.25, &["v", "vi", "viii", "x", "xi", "xii"]),
+];
+
+/// Labelled constant-population simulations on one of the paper's J_BO slices whose phase that
+/// slice's SI caption does not list, one line per grid point (replicates share a line).
+pub fn caption_disagreements(sims: &[SimPoint], phases: &[Option<String>]) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for (sim, phase) in sims.iter().zip(phases) {
+        let Some(phase) = phase else { continue };
+        if sim.proliferation {
+            continue;
+        }
+        let Some((slice, listed)) = SI_CAPTION_PHASES.iter().find(|(j_bo, _)| (j_bo - sim.j_bo).abs() <= GRID_TOLERANCE) else { continue };
+        if !listed.contains(&phase.as_str()) {
+            let line = format!("j_bb={}, j_oo={}, j_bo={slice}: phase {phase}, which the SI caption of that slice does not list ({})", sim.j_bb, sim.j_oo, listed.join(", "));
+            if !lines.contains(&line) {
+                lines.push(line);
+            }
+        }
+    }
+    lines
+}
+
 pub fn assign(labels: &LabelSet, sims: &[SimPoint]) -> Assignment {
     let close = |a: f64, b: f64| (a - b).abs() <= GRID_TOLERANCE;
     let mut phase = vec![None; sims.len()];
@@ -261,5 +296,28 @@ mod tests {
         let assignment = assign(&labels, &sims);
         assert_eq!(assignment.phase, vec![Some("ii".into()), Some("ii".into()), Some("i".into()), None]);
         assert_eq!(assignment.unmatched, vec!["j_bb=0.5, j_oo=0.5, j_bo=0.5: v".to_string()]);
+    }
+
+    #[test]
+    fn the_results_text_claims_agree_with_the_si_captions_and_a_stray_label_is_caught() {
+        // Every constant-population claim of the shipped map, conflicting ones included, against
+        // the caption of its slice: the two parts of the paper agree point by point.
+        let set = claims(Conflicts::First);
+        let mut sims = Vec::new();
+        let mut phases = Vec::new();
+        for (index, (target, phase)) in set.rows.iter().enumerate() {
+            let Target::Grid { j_bb, j_oo, j_bo, .. } = target else { unreachable!("the paper map is by grid point") };
+            sims.push(SimPoint { sim: format!("s{index}"), j_bb: *j_bb, j_oo: *j_oo, j_bo: *j_bo, proliferation: false });
+            phases.push(Some(phase.clone()));
+        }
+        assert_eq!(caption_disagreements(&sims, &phases), Vec::<String>::new());
+        // J_BO = 0.25's caption has no vii (L772); proliferating runs and unlabelled ones are not checked.
+        let stray = vec![
+            SimPoint { sim: "a".into(), j_bb: 0.1, j_oo: 0.2, j_bo: 0.25, proliferation: false },
+            SimPoint { sim: "b".into(), j_bb: 0.1, j_oo: 0.2, j_bo: 0.25, proliferation: true },
+            SimPoint { sim: "c".into(), j_bb: 0.1, j_oo: 0.2, j_bo: 0.25, proliferation: false },
+        ];
+        let lines = caption_disagreements(&stray, &[Some("vii".into()), Some("vii".into()), None]);
+        assert_eq!(lines, ["j_bb=0.1, j_oo=0.2, j_bo=0.25: phase vii, which the SI caption of that slice does not list (v, vi, viii, x, xi, xii)"]);
     }
 }

@@ -110,8 +110,32 @@ impl Graph {
         });
         graph.catalog = graph.push("catalog".into(), StageKind::Catalog, catalog_params, per_simulation.clone(), None)?;
         let labels = graph.add_analysis(&per_simulation)?;
-        graph.add_report(&per_simulation, labels)?;
+        let scatter = graph.add_scatter(&per_simulation)?;
+        graph.add_report(&per_simulation, labels, &scatter)?;
         Ok(graph)
+    }
+
+    /// The blocks of `columns` for `cells` (`both`: every subset's, the paper's B+O layout).
+    fn blocks(&self, cells: &str, columns: &[&str]) -> Vec<Block> {
+        let subsets: Vec<String> = if cells == "both" { self.pipeline.subsets.iter().map(|s| s.name.clone()).collect() } else { vec![cells.to_string()] };
+        subsets.iter().flat_map(|subset| columns.iter().map(move |column| Block { subset: subset.clone(), column: column.to_string() })).collect()
+    }
+
+    /// The report's 2-d embeddings: one joint embedding of the `analysis.scatter` features per
+    /// reduction (`none` has no 2-d form).
+    fn add_scatter(&mut self, per_simulation: &[(String, usize)]) -> Result<Vec<usize>, PipelineError> {
+        let analysis = self.pipeline.analysis.clone();
+        let Some(scatter) = &analysis.scatter else { return Ok(Vec::new()) };
+        let columns = family_features(&scatter.family).expect("validated family").into_iter().find(|(name, _)| *name == scatter.feature).expect("validated feature").1;
+        let blocks = self.blocks(&scatter.cell_types, columns);
+        let inputs: Vec<(String, usize)> = per_simulation.iter().filter(|(role, _)| *role == scatter.family).map(|(_, task)| ("features".to_string(), *task)).collect();
+        let mut tasks = Vec::new();
+        for reduction in analysis.reductions.iter().filter(|r| !matches!(r, crate::embed::Method::None)) {
+            let params = EmbedParams { blocks: blocks.clone(), reduction: reduction.clone(), preprocess: analysis.preprocess, dims: 2, seed: self.pipeline.seed, joint: true };
+            let id = format!("embed2d[{},{},{},{}]", scatter.family, scatter.cell_types, scatter.feature, reduction_name(reduction));
+            tasks.push(self.push(id, StageKind::Embed, to_value(&params), inputs.clone(), None)?);
+        }
+        Ok(tasks)
     }
 
     /// Labels, and for every combination of the experiment grid: embed → cluster → score; then
@@ -136,15 +160,11 @@ impl Graph {
             let features_of_family: Vec<(String, usize)> = per_simulation.iter().filter(|(role, _)| role == family).cloned().collect();
             let offered = family_features(family).expect("validated family");
             for cells in &analysis.cell_types {
-                let subsets: Vec<String> = if cells == "both" { pipeline.subsets.iter().map(|s| s.name.clone()).collect() } else { vec![cells.clone()] };
                 for (feature, columns) in offered {
                     if analysis.features.as_ref().is_some_and(|wanted| !wanted.iter().any(|w| w == feature)) {
                         continue;
                     }
-                    let blocks: Vec<Block> = subsets
-                        .iter()
-                        .flat_map(|subset| columns.iter().map(move |column| Block { subset: subset.clone(), column: column.to_string() }))
-                        .collect();
+                    let blocks = self.blocks(cells, columns);
                     for reduction in &analysis.reductions {
                         let combination = Combination {
                             population: population_name.into(),
@@ -160,6 +180,7 @@ impl Graph {
                             preprocess: analysis.preprocess,
                             dims: analysis.dims,
                             seed: pipeline.seed,
+                            joint: false,
                         };
                         let inputs = features_of_family.iter().map(|(_, task)| ("features".to_string(), *task)).collect();
                         let embed = self.push(format!("embed[{id}]"), StageKind::Embed, to_value(&embed), inputs, None)?;
@@ -190,7 +211,7 @@ impl Graph {
     }
 
     /// The report: every final frame, a few representative simulations in detail, the scores.
-    fn add_report(&mut self, per_simulation: &[(String, usize)], labels: Option<usize>) -> Result<(), PipelineError> {
+    fn add_report(&mut self, per_simulation: &[(String, usize)], labels: Option<usize>, scatter: &[usize]) -> Result<(), PipelineError> {
         const REPRESENTATIVES: usize = 4;
         let first_replicates: Vec<usize> = (0..self.pipeline.points.len()).filter(|&p| self.pipeline.points[p].replicate == 0).collect();
         let step = first_replicates.len().div_ceil(REPRESENTATIVES).max(1);
@@ -198,6 +219,7 @@ impl Graph {
         let mut inputs = vec![("catalog".to_string(), self.catalog)];
         inputs.extend(labels.map(|l| ("labels".to_string(), l)));
         inputs.extend(self.results.map(|r| ("results".to_string(), r)));
+        inputs.extend(scatter.iter().map(|&task| ("scatter".to_string(), task)));
         let mut representatives = Vec::new();
         for (role, task) in per_simulation {
             let point = self.tasks[*task].point.expect("per-simulation tasks have a point");
@@ -443,5 +465,31 @@ fn diff_values(path: &str, old: &Value, new: &Value, out: &mut Vec<String>) {
             };
             out.push(format!("parameter {path} changed from {} to {}", show(old), show(new)));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_reduction_but_none_gets_a_joint_2d_embedding_for_the_report() {
+        let text = "seed: 3\nsweep:\n  j_bb: [0.0, 0.25]\nanalysis:\n  families: [curves]\n  svm: null\n  reductions:\n    - method: none\n    - method: pca\n    - method: umap\n";
+        let graph = Graph::build(&Pipeline::parse(text, "p.yaml", "p").unwrap()).unwrap();
+        let joint: Vec<&Task> = graph.tasks.iter().filter(|t| t.id.starts_with("embed2d[")).collect();
+        let ids: Vec<&str> = joint.iter().map(|t| t.id.as_str()).collect();
+        assert_eq!(ids, ["embed2d[images,both,h0+h1,pca]", "embed2d[images,both,h0+h1,umap]"]);
+        for task in &joint {
+            assert_eq!(task.params["dims"], 2);
+            assert_eq!(task.params["joint"], true);
+            assert_eq!(task.params["blocks"].as_array().unwrap().len(), 6, "all, blue, orange × h0, h1");
+            assert!(task.inputs.iter().all(|(role, i)| role == "features" && graph.tasks[*i].stage == StageKind::Images));
+        }
+        let report = &graph.tasks[graph.report];
+        let scatter: Vec<usize> = report.inputs.iter().filter(|(role, _)| role == "scatter").map(|(_, i)| *i).collect();
+        assert_eq!(scatter.len(), 2);
+        // The per-block embeddings do not carry the flag, so their keys did not change with it.
+        let per_block = graph.tasks.iter().find(|t| t.id == "embed[curves,both,h0,pca]").unwrap();
+        assert!(per_block.params.get("joint").is_none(), "{}", per_block.params);
     }
 }

@@ -5,22 +5,33 @@ mod common;
 
 use common::*;
 
+/// SMALL with a second reduction, so the report also has 2-d embeddings and a confusion matrix.
+fn pipeline() -> String {
+    format!("{SMALL}  dims: 3\n  reductions:\n    - method: none\n    - method: pca\n")
+}
+
 #[test]
 fn the_report_opens_in_chromium_and_every_figure_decodes() {
     let scratch = Scratch::new();
-    scratch.write("pipeline.yaml", SMALL);
+    scratch.write("pipeline.yaml", &pipeline());
     let run = scratch.ok(&["run", "--no-progress"]);
     assert!(run.contains("report: data/pipelines/pipeline/report/index.html"), "{run}");
     let folder = scratch.path().join("data/pipelines/pipeline/report");
     let screenshot = scratch.path().join("screenshot.png");
     let report = python_script("check_report.py", &[folder.as_os_str(), screenshot.as_os_str()]);
     let checked: usize = report.split_whitespace().next().unwrap().parse().unwrap();
-    // 2 contact sheets, 1 accuracy chart, 4 representatives × 8 figures.
-    assert_eq!(checked, 2 + 1 + 4 * 8, "{report}");
+    // 2 contact sheets; 2 accuracy charts (one per reduction); the 2-d PCA embedding coloured by
+    // phase, J_BB, J_OO and J_BO; 1 confusion matrix; 4 representatives × 9 figures (positions,
+    // diagram, 2 images, curves, RDF, ADF, linear and log time-lapse strips) and 1 animation.
+    assert_eq!(checked, 2 + 2 + 4 + 1 + 4 * 9 + 1, "{report}");
+    let page = std::fs::read_to_string(folder.join("index.html")).unwrap();
+    for heading in ["Phase diagrams", "2-D embeddings", "Classification scores", "Confusion matrices", "Representative simulations"] {
+        assert!(page.contains(heading), "no {heading:?} section");
+    }
 
     // A second store built from scratch gives the same report, byte for byte.
     let again = Scratch::new();
-    again.write("pipeline.yaml", SMALL);
+    again.write("pipeline.yaml", &pipeline());
     again.ok(&["run", "--no-progress", "--jobs", "1"]);
     let a = deterministic_files(&folder);
     let b = deterministic_files(&again.path().join("data/pipelines/pipeline/report"));

@@ -18,16 +18,17 @@ use crate::labels::{self, Conflicts, Population, SimPoint};
 use crate::score::score_clustering;
 use crate::table::{self, Table};
 
-pub const LABELS_VERSION: u32 = 1;
+pub const LABELS_VERSION: u32 = 2;
 pub const EMBED_VERSION: u32 = 1;
 pub const CLUSTER_VERSION: u32 = 1;
-pub const SCORE_VERSION: u32 = 1;
+pub const SCORE_VERSION: u32 = 2;
 pub const RESULTS_VERSION: u32 = 1;
 pub const SVM_VERSION: u32 = 1;
 
 /// Footer keys of the collection artifacts.
 pub const META_UNMATCHED: &str = "celltopo.unmatched_labels";
 pub const META_DROPPED: &str = "celltopo.dropped_labels";
+pub const META_OUTSIDE_CAPTIONS: &str = "celltopo.labels_outside_si_captions";
 pub const META_LINKAGE: &str = "celltopo.linkage";
 pub const META_INFO: &str = "celltopo.info";
 
@@ -92,6 +93,28 @@ pub struct AnalysisSection {
     pub clusters: Option<usize>,
     /// The supervised check of the paper's Note S1 (Tables S7–S8); `null` to skip it.
     pub svm: Option<SvmSection>,
+    /// The feature set of the report's 2-d embeddings (the paper's Figs 4/7): one joint 2-d
+    /// embedding per reduction but `none`; `null` to skip them.
+    pub scatter: Option<ScatterSection>,
+}
+
+/// Which features the report's 2-d embeddings reduce.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScatterSection {
+    /// images, curves or orderparams.
+    pub family: String,
+    /// `both` or one cell type.
+    pub cell_types: String,
+    /// One of the family's features (e.g. `h0+h1`, `rdf+adf`).
+    pub feature: String,
+}
+
+impl Default for ScatterSection {
+    /// The paper's best-separating features: both types' H0 and H1 persistence images.
+    fn default() -> Self {
+        ScatterSection { family: "images".into(), cell_types: "both".into(), feature: "h0+h1".into() }
+    }
 }
 
 /// RBF soft-margin SVM, stratified k-fold cross-validation, strict and lenient accuracy.
@@ -123,6 +146,7 @@ impl Default for AnalysisSection {
             dims: 20,
             clusters: None,
             svm: Some(SvmSection::default()),
+            scatter: Some(ScatterSection::default()),
         }
     }
 }
@@ -146,7 +170,15 @@ pub struct LabelsParams {
 }
 
 /// Writes `sim, phase` (phase null where unlabelled) for every simulation of the catalog.
-pub fn labels(catalog: &Table, params: &LabelsParams, label_file: Option<&Path>) -> Result<(RecordBatch, Vec<String>, Vec<String>), StageError> {
+/// What the labels stage found besides the labels: rows matching no simulation, paper claims
+/// left out, and labels their slice's SI caption does not list.
+pub struct LabelNotes {
+    pub unmatched: Vec<String>,
+    pub dropped: Vec<String>,
+    pub outside_captions: Vec<String>,
+}
+
+pub fn labels(catalog: &Table, params: &LabelsParams, label_file: Option<&Path>) -> Result<(RecordBatch, LabelNotes), StageError> {
     let sims = catalog.string_column("sim")?;
     // Grid coordinates exist for two cell types only; K-type sweeps are labelled by `sim`.
     let grid = |name: &str| if catalog.has_column(name) { catalog.f64_column(name) } else { Ok(vec![f64::NAN; sims.len()]) };
@@ -171,7 +203,8 @@ pub fn labels(catalog: &Table, params: &LabelsParams, label_file: Option<&Path>)
         Arc::new(schema),
         vec![Arc::new(StringArray::from(sims)), Arc::new(StringArray::from(assignment.phase.clone()))],
     )?;
-    Ok((batch, assignment.unmatched, set.dropped))
+    let outside_captions = labels::caption_disagreements(&points, &assignment.phase);
+    Ok((batch, LabelNotes { unmatched: assignment.unmatched, dropped: set.dropped, outside_captions }))
 }
 
 /// One block of an embedding's input: a subset's vector column.
@@ -194,6 +227,15 @@ pub struct EmbedParams {
     /// Dimensions per block.
     pub dims: usize,
     pub seed: u64,
+    /// Reduce the blocks together (concatenated after preprocessing) to `dims` in all, instead
+    /// of each block on its own: the 2-d embeddings of the report's scatter plots. Left out of
+    /// the key when false, so the per-block embeddings keep their keys.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub joint: bool,
+}
+
+fn is_false(value: &bool) -> bool {
+    !*value
 }
 
 /// The name of a reduction in results tables: the method's tag.
@@ -237,12 +279,28 @@ fn feature_blocks(inputs: &[&Path], blocks: &[Block]) -> Result<(Vec<String>, Ve
 pub fn embed(inputs: &[&Path], params: &EmbedParams) -> Result<(RecordBatch, serde_json::Value), StageError> {
     let (sims, blocks) = feature_blocks(inputs, &params.blocks)?;
     let error = |e: crate::embed::EmbedError| StageError::Params { stage: "embed".into(), message: e.to_string() };
-    let prepared: Vec<Matrix> = blocks.iter().map(|b| preprocess(b, &params.preprocess)).collect::<Result<_, _>>().map_err(error)?;
+    let mut prepared: Vec<Matrix> = blocks.iter().map(|b| preprocess(b, &params.preprocess)).collect::<Result<_, _>>().map_err(error)?;
+    if params.joint {
+        prepared = vec![concatenate_columns(&prepared)];
+    }
     let embedding = embed_blocks(&prepared, &params.reduction, params.dims, params.seed).map_err(error)?;
     let vectors = table::vector_array(embedding.dims, embedding.data)?;
     let schema = Schema::new(vec![Field::new("sim", DataType::Utf8, false), Field::new("embedding", vectors.data_type().clone(), false)]);
     let info = serde_json::json!({"method": reduction_name(&params.reduction), "blocks": embedding.info});
     Ok((RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(sims)), Arc::new(vectors)])?, info))
+}
+
+/// The blocks side by side: row r is every block's row r, in block order.
+fn concatenate_columns(blocks: &[Matrix]) -> Matrix {
+    let rows = blocks.first().map_or(0, |b| b.rows);
+    let cols = blocks.iter().map(|b| b.cols).sum();
+    let mut data = Vec::with_capacity(rows * cols);
+    for r in 0..rows {
+        for block in blocks {
+            data.extend_from_slice(&block.data[r * block.cols..(r + 1) * block.cols]);
+        }
+    }
+    Matrix { rows, cols, data }
 }
 
 /// Parameters of a `cluster` task; inputs: the embedding and the labels.
@@ -331,16 +389,22 @@ pub fn score(clusters: &Table, labels: &Table, params: &ScoreParams) -> Result<R
         fields.push(Field::new(name, DataType::UInt64, false));
         columns.push(Arc::new(UInt64Array::from(vec![value as u64])));
     }
-    let values: Vec<f64> = if truth.is_empty() {
-        vec![f64::NAN; SCORE_COLUMNS.len()]
+    let (values, confusion): (Vec<f64>, serde_json::Value) = if truth.is_empty() {
+        (vec![f64::NAN; SCORE_COLUMNS.len()], serde_json::json!({"phases": [], "counts": []}))
     } else {
         let s = score_clustering(&truth, &predicted).map_err(|e| StageError::Params { stage: "score".into(), message: e.to_string() })?;
-        vec![s.accuracy, s.precision_macro, s.recall_macro, s.f1_of_macro_means, s.precision_weighted, s.recall_weighted, s.f1_weighted, s.f1_macro, s.ari, s.nmi, s.majority_vote.precision_macro]
+        // Rows: true phase; columns: the phase each matched cluster stands for ("unmatched"
+        // for clusters beyond the number of phases).
+        let phases: Vec<String> = s.labels.iter().map(|&l| names.get(l as usize).cloned().unwrap_or_else(|| "unmatched".into())).collect();
+        let confusion = serde_json::json!({"phases": phases, "counts": s.confusion});
+        (vec![s.accuracy, s.precision_macro, s.recall_macro, s.f1_of_macro_means, s.precision_weighted, s.recall_weighted, s.f1_weighted, s.f1_macro, s.ari, s.nmi, s.majority_vote.precision_macro], confusion)
     };
     for (name, value) in SCORE_COLUMNS.iter().zip(values) {
         fields.push(Field::new(*name, DataType::Float64, false));
         columns.push(Arc::new(Float64Array::from(vec![value])));
     }
+    fields.push(Field::new("confusion", DataType::Utf8, false));
+    columns.push(Arc::new(StringArray::from(vec![confusion.to_string()])));
     Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
 }
 
@@ -442,12 +506,16 @@ fn paper_key(c: &Combination) -> Option<(String, String, String, String, String)
         "orange" => "O",
         _ => return None,
     };
-    let reduction = match c.reduction.as_str() {
+    Some((table.into(), c.population.clone(), cells.into(), c.feature.to_uppercase(), reduction_display(&c.reduction)))
+}
+
+/// A reduction's name as the paper's tables print it: N/A, PCA, UMAP, PHATE, AE.
+pub fn reduction_display(reduction: &str) -> String {
+    match reduction {
         "none" => "N/A".to_string(),
         "autoencoder" => "AE".to_string(),
         other => other.to_uppercase(),
-    };
-    Some((table.into(), c.population.clone(), cells.into(), c.feature.to_uppercase(), reduction))
+    }
 }
 
 /// Gathers every score row into one table, with the paper's accuracy, precision, recall and F1
@@ -636,11 +704,13 @@ pub fn run_summary(graph: &crate::pipeline::Graph, store: &crate::store::Store) 
     let labelled = phases.iter().filter(|p| p.is_some()).count();
     let unmatched: Vec<String> = labels.metadata.get(META_UNMATCHED).and_then(|m| serde_json::from_str(m).ok()).unwrap_or_default();
     let dropped: Vec<String> = labels.metadata.get(META_DROPPED).and_then(|m| serde_json::from_str(m).ok()).unwrap_or_default();
+    let outside: Vec<String> = labels.metadata.get(META_OUTSIDE_CAPTIONS).and_then(|m| serde_json::from_str(m).ok()).unwrap_or_default();
     let mut out = format!(
-        "labels: {labelled} of {} simulations labelled; {} label rows match no simulation; {} conflicting points left unlabelled\n\n",
+        "labels: {labelled} of {} simulations labelled; {} label rows match no simulation; {} conflicting points left unlabelled; {} grid points labelled with a phase their slice's SI caption does not list\n\n",
         phases.len(),
         unmatched.len(),
-        dropped.len()
+        dropped.len(),
+        outside.len()
     );
     out.push_str(&format_results(&Table::read(&store.artifact_path(&graph.tasks[results].key))?)?);
     Ok(Some(out))

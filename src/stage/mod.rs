@@ -167,9 +167,10 @@ pub fn run_in_process(graph: &crate::pipeline::Graph, store: &crate::store::Stor
                     return Err(StageError::Input { path: path.into(), message: "changed since the run was planned; run again".into() });
                 }
             }
-            let (batch, unmatched, dropped) = analysis::labels(&catalog, &params, file)?;
-            footer.insert(analysis::META_UNMATCHED.into(), serde_json::to_string(&unmatched).expect("strings serialise"));
-            footer.insert(analysis::META_DROPPED.into(), serde_json::to_string(&dropped).expect("strings serialise"));
+            let (batch, notes) = analysis::labels(&catalog, &params, file)?;
+            for (key, lines) in [(analysis::META_UNMATCHED, &notes.unmatched), (analysis::META_DROPPED, &notes.dropped), (analysis::META_OUTSIDE_CAPTIONS, &notes.outside_captions)] {
+                footer.insert(key.into(), serde_json::to_string(lines).expect("strings serialise"));
+            }
             batch
         }
         StageKind::Results => {

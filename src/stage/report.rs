@@ -17,7 +17,7 @@ use crate::report::{self, SheetCell, Snapshot};
 use crate::stage::diagrams::{FrameSelection, frames};
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// Parameters of the report task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -31,8 +31,8 @@ pub struct ReportParams {
 }
 
 /// The report's inputs, by role: `catalog`, `labels` (optional), `results` (optional),
-/// `positions` (every simulation), and `diagrams`, `images`, `curves`, `orderparams` (the
-/// representatives).
+/// `positions` (every simulation), `diagrams`, `images`, `curves`, `orderparams` (the
+/// representatives), and `scatter` (the joint 2-d embeddings, one per reduction).
 pub struct ReportInputs<'a> {
     pub by_role: BTreeMap<&'a str, Vec<&'a Path>>,
 }
@@ -133,8 +133,16 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
         });
     }
 
+    if !inputs.all("scatter").is_empty() {
+        sections.push(embeddings_section(inputs.all("scatter"), &catalog, &labels, &mut files)?);
+    }
+
     if let Some(path) = inputs.one("results") {
-        sections.push(scores_section(&Table::read(path)?, &mut files)?);
+        let results = Table::read(path)?;
+        sections.push(scores_section(&results, &mut files)?);
+        if let Some(section) = confusion_section(&results, &mut files)? {
+            sections.push(section);
+        }
     }
 
     sections.push(representatives_section(inputs, params, &finals, &catalog, &labels, &mut files)?);
@@ -211,6 +219,79 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
     Ok(Section { heading: "Classification scores".into(), blocks: vec![Block::Figures(charts), Block::Table(table)] })
 }
 
+/// The joint 2-d embeddings, each coloured by phase and by every adhesion parameter (Figs 4/7).
+fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String, String>, files: &mut Files) -> Result<Section, StageError> {
+    let sims = catalog.string_column("sim")?;
+    let parameters: Vec<(&str, Vec<f64>)> =
+        ["j_bb", "j_oo", "j_bo"].into_iter().filter(|name| catalog.has_column(name)).map(|name| Ok((name, catalog.f64_column(name)?))).collect::<Result<_, StageError>>()?;
+    let row_of: BTreeMap<&str, usize> = sims.iter().enumerate().map(|(r, s)| (s.as_str(), r)).collect();
+    let mut figures = Vec::new();
+    for path in paths {
+        let table = Table::read(path)?;
+        let method = table.metadata.get(super::analysis::META_INFO).and_then(|info| serde_json::from_str::<serde_json::Value>(info).ok()).and_then(|v| v["method"].as_str().map(str::to_string)).unwrap_or_else(|| "embedding".into());
+        let name = super::analysis::reduction_display(&method);
+        let embedded = table.string_column("sim")?;
+        let (width, values) = table.vector_column("embedding")?;
+        if width != 2 {
+            return Err(StageError::Input { path: path.to_path_buf(), message: format!("embedding has {width} dimensions, the scatter plots need 2") });
+        }
+        let points: Vec<[f32; 2]> = values.chunks(2).map(|p| [p[0], p[1]]).collect();
+        let phases: Vec<String> = embedded.iter().map(|s| labels.get(s).cloned().unwrap_or_else(|| "unlabelled".into())).collect();
+        let f = files.add(format!("figures/embedding_{method}_phase.png"), report::scatter_png(&points, report::ColourBy::Categorical(phases), &format!("{name}: coloured by phase")))?;
+        figures.push(figure(f, format!("2-d {name} embedding, coloured by ground-truth phase")));
+        for (parameter, column) in &parameters {
+            let colour: Vec<f64> = embedded.iter().map(|s| row_of.get(s.as_str()).map_or(f64::NAN, |&r| column[r])).collect();
+            let label = parameter.to_uppercase();
+            let f = files.add(
+                format!("figures/embedding_{method}_{parameter}.png"),
+                report::scatter_png(&points, report::ColourBy::Continuous(colour, label.clone()), &format!("{name}: coloured by {label}")),
+            )?;
+            figures.push(figure(f, format!("2-d {name} embedding, coloured by {label}")));
+        }
+    }
+    Ok(Section {
+        heading: "2-D embeddings".into(),
+        blocks: vec![
+            Block::Paragraph("Each reduction applied jointly to the whole feature set (`analysis.scatter`, default: both cell types' H0 and H1 persistence images) down to 2 dimensions, one point per simulation (the paper's Figs 4/7).".into()),
+            Block::Figures(figures),
+        ],
+    })
+}
+
+/// The confusion matrix of the best-scoring combination of each feature family.
+fn confusion_section(results: &Table, files: &mut Files) -> Result<Option<Section>, StageError> {
+    if !results.has_column("confusion") {
+        return Ok(None);
+    }
+    let get = |name: &str| results.string_column(name);
+    let (family, cells, feature, reduction, confusion) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("confusion")?);
+    let accuracy = results.f64_column("accuracy")?;
+    let mut best: BTreeMap<&str, usize> = BTreeMap::new();
+    for r in 0..results.num_rows() {
+        if accuracy[r].is_nan() {
+            continue;
+        }
+        // Ties go to the first row, so the choice is deterministic.
+        let entry = best.entry(family[r].as_str()).or_insert(r);
+        if accuracy[r] > accuracy[*entry] {
+            *entry = r;
+        }
+    }
+    let mut figures = Vec::new();
+    for (fam, r) in best {
+        let parsed: serde_json::Value = serde_json::from_str(&confusion[r]).map_err(|e| StageError::Input { path: results.path.clone(), message: format!("confusion of row {r}: {e}") })?;
+        let phases: Vec<String> = parsed["phases"].as_array().map(|a| a.iter().filter_map(|p| p.as_str().map(String::from)).collect()).unwrap_or_default();
+        let counts: Vec<Vec<u64>> = parsed["counts"].as_array().map(|rows| rows.iter().map(|row| row.as_array().map(|c| c.iter().filter_map(|v| v.as_u64()).collect()).unwrap_or_default()).collect()).unwrap_or_default();
+        if phases.is_empty() {
+            continue;
+        }
+        let title = format!("{fam}, {} {}, {}: accuracy {:.2}", cells[r], feature[r], super::analysis::reduction_display(&reduction[r]), accuracy[r]);
+        let f = files.add(format!("figures/confusion_{fam}.png"), report::confusion_png(&counts, &phases, &phases, &title))?;
+        figures.push(figure(f, format!("Confusion matrix of the best {fam} combination: true phase (rows) against the phase of the matched cluster (columns)")));
+    }
+    Ok(Some(Section { heading: "Confusion matrices".into(), blocks: vec![Block::Figures(figures)] }))
+}
+
 /// Positions, diagrams, images, curves and order parameters of a few simulations (Figs S11–S13).
 fn representatives_section(
     inputs: &ReportInputs,
@@ -285,23 +366,60 @@ fn representatives_section(
         // A time-lapse strip from the simulation's own snapshots (up to six, evenly spaced).
         if let Some(path) = inputs.all("positions").iter().find(|p| Table::read(p).is_ok_and(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim)))) {
             let all_frames = frames(&Table::read(path)?, &FrameSelection::All)?;
-            let picks: Vec<usize> = if all_frames.len() <= 6 { (0..all_frames.len()).collect() } else { (0..6).map(|k| k * (all_frames.len() - 1) / 5).collect() };
-            let columns: Vec<(Vec<f64>, Vec<f64>, Vec<u8>, u64)> = picks
+            let columns: Vec<(Vec<f64>, Vec<f64>, Vec<u8>, u64)> = all_frames
                 .iter()
-                .map(|&k| {
-                    let f = &all_frames[k];
-                    (f.points.iter().map(|p| p.0[0]).collect(), f.points.iter().map(|p| p.0[1]).collect(), f.points.iter().map(|p| p.1).collect(), f.step)
-                })
+                .map(|f| (f.points.iter().map(|p| p.0[0]).collect(), f.points.iter().map(|p| p.0[1]).collect(), f.points.iter().map(|p| p.1).collect(), f.step))
                 .collect();
             let snapshots: Vec<Snapshot> = columns.iter().map(|(x, y, t, step)| Snapshot { x, y, cell_type: t, half_width: half_width[row], title: format!("step {step}") }).collect();
-            if !snapshots.is_empty() {
-                figures.push(figure(files.add(format!("figures/sim{n}_strip.png"), report::strip_png(&snapshots, 160, &format!("{name}: time lapse")))?, "snapshots over time"));
+            let steps: Vec<u64> = all_frames.iter().map(|f| f.step).collect();
+            for (spacing, picks) in [("linear", linear_picks(steps.len(), STRIP_FRAMES)), ("log", log_picks(&steps, STRIP_FRAMES))] {
+                let chosen: Vec<Snapshot> = picks.iter().map(|&k| snapshots[k].clone()).collect();
+                if !chosen.is_empty() {
+                    let f = files.add(format!("figures/sim{n}_strip_{spacing}.png"), report::strip_png(&chosen, 160, &format!("{name}: time lapse, {spacing} time")))?;
+                    figures.push(figure(f, format!("snapshots over time, {spacing}ly spaced (Figs S1/S2)")));
+                }
+            }
+            if n == 0 && !snapshots.is_empty() {
+                let f = files.add(format!("figures/sim{n}_animation.png"), report::animation_png(&snapshots, 240, ANIMATION_FRAME_MS))?;
+                figures.push(figure(f, "every stored snapshot as an animation (animated PNG)"));
             }
         }
         blocks.push(Block::Paragraph(name));
         blocks.push(Block::Figures(figures));
     }
     Ok(Section { heading: "Representative simulations".into(), blocks })
+}
+
+/// Snapshots per time-lapse strip.
+const STRIP_FRAMES: usize = 6;
+/// Display time of each animation frame.
+const ANIMATION_FRAME_MS: u16 = 120;
+
+/// `count` indices spread evenly over `0..len`, first and last included.
+fn linear_picks(len: usize, count: usize) -> Vec<usize> {
+    if len <= count {
+        return (0..len).collect();
+    }
+    (0..count).map(|k| k * (len - 1) / (count - 1)).collect()
+}
+
+/// Indices of the stored frames nearest (in log time) to `count` log-spaced times between the
+/// first non-zero step and the last, after the initial frame: early rearrangements get as
+/// many panels as the slow late coarsening. With linearly stored snapshots the earliest
+/// panels can coincide; duplicates are dropped.
+fn log_picks(steps: &[u64], count: usize) -> Vec<usize> {
+    let Some(first) = steps.iter().position(|&s| s > 0) else { return (0..steps.len().min(1)).collect() };
+    let (low, high) = ((steps[first] as f64).ln(), (*steps.last().expect("non-empty") as f64).ln());
+    let mut picks: Vec<usize> = if first > 0 { vec![0] } else { Vec::new() };
+    let targets = count.saturating_sub(picks.len()).max(1);
+    for k in 0..targets {
+        let target = if targets == 1 { high } else { low + (high - low) * k as f64 / (targets - 1) as f64 };
+        let nearest = (first..steps.len()).min_by(|&a, &b| ((steps[a] as f64).ln() - target).abs().total_cmp(&((steps[b] as f64).ln() - target).abs())).expect("non-empty range");
+        if picks.last() != Some(&nearest) {
+            picks.push(nearest);
+        }
+    }
+    picks
 }
 
 /// Runs a report task file from the driver.
@@ -348,4 +466,25 @@ pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError
     std::fs::rename(&staged, folder).map_err(io(folder))?;
     let _ = std::fs::remove_dir_all(&old);
     Ok(folder.join("index.html"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{linear_picks, log_picks};
+
+    #[test]
+    fn linear_picks_include_both_ends() {
+        assert_eq!(linear_picks(101, 6), vec![0, 20, 40, 60, 80, 100]);
+        assert_eq!(linear_picks(3, 6), vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn log_picks_follow_log_time() {
+        // Steps 0, 10, 20, …, 10000 (1001 frames): targets 10, 10^1.75, 10^2.5, 10^3.25, 10^4
+        // after the initial frame, i.e. steps 10, 56→60, 316→320, 1778→1780, 10000.
+        let steps: Vec<u64> = (0..=1000).map(|i| i * 10).collect();
+        let picks = log_picks(&steps, 6);
+        let chosen: Vec<u64> = picks.iter().map(|&i| steps[i]).collect();
+        assert_eq!(chosen, vec![0, 10, 60, 320, 1780, 10000]);
+    }
 }
