@@ -191,6 +191,8 @@ struct RawPipeline {
     #[serde(default)]
     orderparams: OrderParams,
     #[serde(default)]
+    phases: crate::phases::PhaseParams,
+    #[serde(default)]
     labels: LabelsSection,
     #[serde(default)]
     analysis: AnalysisSection,
@@ -214,6 +216,8 @@ pub struct Pipeline {
     pub images: ImageParams,
     pub curves: CurveParams,
     pub orderparams: OrderParams,
+    /// The phase annotator's thresholds; the annotator runs on two-type sweeps only.
+    pub phases: crate::phases::PhaseParams,
     pub labels: LabelsSection,
     /// The label file, resolved against the pipeline file's directory.
     pub label_file: Option<PathBuf>,
@@ -338,6 +342,10 @@ impl Pipeline {
             map.invalid(format!("diagrams.subsets{index}]"), rest, "\"all\", a cell type name, or cell type names joined by '+'")
         })?;
         validate_features(&raw, &map)?;
+        raw.phases.validate().map_err(|e| match e {
+            crate::phases::PhasesError::InvalidParameter { name, value, allowed } => map.invalid(format!("phases.{name}"), value, allowed),
+            other => map.invalid("phases", "these thresholds", other.to_string()),
+        })?;
         let mut raw = raw;
         // The paper's phase map is the default ground truth of two-type sweeps only.
         if cell_types.len() != 2 && !map.positions.contains_key("labels.source") {
@@ -357,6 +365,7 @@ impl Pipeline {
             images: raw.images,
             curves: raw.curves,
             orderparams: raw.orderparams,
+            phases: raw.phases,
             labels: raw.labels,
             label_file: None,
             analysis: raw.analysis,
@@ -395,11 +404,12 @@ fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) 
     let labels = &raw.labels;
     match (labels.source, &labels.file) {
         (LabelSource::File, None) => return Err(map.invalid("labels.file", "null", "a label file when labels.source is file")),
-        (LabelSource::Paper | LabelSource::None, Some(_)) => return Err(map.invalid("labels.file", "a file", "unset unless labels.source is file")),
+        (LabelSource::Paper | LabelSource::Phases | LabelSource::None, Some(_)) => return Err(map.invalid("labels.file", "a file", "unset unless labels.source is file")),
         _ => {}
     }
-    if labels.source == LabelSource::Paper && cell_types.len() != 2 {
-        return Err(map.invalid("labels.source", "paper", "file or none: the paper's phase map is for two cell types"));
+    if matches!(labels.source, LabelSource::Paper | LabelSource::Phases) && cell_types.len() != 2 {
+        let source = if labels.source == LabelSource::Paper { "paper" } else { "phases" };
+        return Err(map.invalid("labels.source", source, "file or none: the paper's phases are for two cell types"));
     }
     let analysis = &raw.analysis;
     for (index, family) in analysis.families.iter().enumerate() {

@@ -18,6 +18,7 @@ use crate::stage::diagrams::{DiagramsParams, FrameSelection};
 use crate::labels::Population;
 use crate::stage::analysis::{Block, ClusterParams, Combination, EmbedParams, LabelSource, LabelsParams, ScoreParams, SvmTaskParams, family_features, reduction_name};
 use crate::stage::features::{CurvesParams, ImagesParams, OrderparamsParams};
+use crate::stage::phases::PhasesParams;
 use crate::stage::report::ReportParams;
 use crate::stage::simulate::{SimulateParams, derive_seed};
 use crate::store::{InputRef, Lookup, Preimage, Store, StoreError};
@@ -103,6 +104,12 @@ impl Graph {
             };
             let orderparams = graph.push(format!("orderparams[{label}]"), StageKind::Orderparams, to_value(&orderparams), vec![("positions".into(), simulation)], Some(index))?;
             per_simulation.push(("orderparams".to_string(), orderparams));
+            // The annotator names the paper's two-type phases.
+            if pipeline.cell_types.len() == 2 {
+                let params = PhasesParams { half_width: point.model.half_width, annotator: pipeline.phases.clone() };
+                let phases = graph.push(format!("phases[{label}]"), StageKind::Phases, to_value(&params), vec![("positions".into(), simulation)], Some(index))?;
+                per_simulation.push(("phases".to_string(), phases));
+            }
         }
         let catalog_params = json!({
             "cell_types": pipeline.cell_types,
@@ -149,7 +156,11 @@ impl Graph {
         let population = pipeline.labels.population.unwrap_or(if proliferating { Population::Proliferating } else { Population::Constant });
         let params = LabelsParams { source: pipeline.labels.source, population, conflicts: pipeline.labels.conflicts };
         let external: Vec<(String, PathBuf)> = pipeline.label_file.iter().map(|f| ("label_file".to_string(), f.clone())).collect();
-        let labels = self.push_with("labels".into(), StageKind::Labels, to_value(&params), vec![("catalog".into(), self.catalog)], None, external)?;
+        let mut inputs = vec![("catalog".to_string(), self.catalog)];
+        if pipeline.labels.source == LabelSource::Phases {
+            inputs.extend(per_simulation.iter().filter(|(role, _)| role == "phases").cloned());
+        }
+        let labels = self.push_with("labels".into(), StageKind::Labels, to_value(&params), inputs, None, external)?;
         let population_name = match population {
             Population::Constant => "constant",
             Population::Proliferating => "proliferating",
@@ -223,7 +234,9 @@ impl Graph {
         let mut representatives = Vec::new();
         for (role, task) in per_simulation {
             let point = self.tasks[*task].point.expect("per-simulation tasks have a point");
-            if role == "positions" {
+            if role == "phases" {
+                inputs.push((role.clone(), *task));
+            } else if role == "positions" {
                 inputs.push((role.clone(), *task));
                 if chosen.contains(&point) {
                     let params: SimulateParams = serde_json::from_value(self.tasks[*task].params.clone()).expect("simulate parameters");

@@ -61,7 +61,7 @@ fn run(args: Args) -> Result<ExitCode> {
         angular_bins: if args.authors_angular_bins { AngularBins::AuthorsLinspace } else { AngularBins::Centred },
     };
     let params = OrderparamsParams { frames, subsets, order };
-    let (batch, shapes) = orderparams(&Table::read(input)?, &params)?;
+    let (batch, shapes) = orderparams(&Table::read_any(input)?, &params)?;
     write_standalone(StageKind::Orderparams, &params, &[("positions", input)], &batch, &[(META_SHAPES, shapes)], &args.io.out)?;
     eprintln!("wrote {} ({} rows)", args.io.out.display(), batch.num_rows());
     Ok(ExitCode::SUCCESS)

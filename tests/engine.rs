@@ -5,12 +5,12 @@ mod common;
 use common::*;
 
 /// Tasks of the SMALL pipeline: 8 simulations × (simulate, diagrams, images, curves,
-/// orderparams), the catalog, the analysis (labels, embed, cluster, score, svm, results) and the report.
+/// orderparams, phases), the catalog, the analysis (labels, embed, cluster, score, svm, results) and the report.
 const TASKS: usize = 8 * PER_SIM + 1 + GATHER;
 /// Tasks that gather the whole sweep after the catalog.
 const GATHER: usize = 7;
 /// Tasks per simulation.
-const PER_SIM: usize = 5;
+const PER_SIM: usize = 6;
 
 #[test]
 fn second_run_executes_nothing() {
@@ -34,7 +34,7 @@ fn changing_one_sweep_value_reruns_exactly_its_simulations() {
     scratch.write("pipeline.yaml", &SMALL.replace("j_bb: [0.0, 0.25]", "j_bb: [0.0, 0.21]"));
     let plan = scratch.ok(&["plan", "--explain"]);
     assert!(plan.contains(&format!("{} of {TASKS} tasks would run", 4 * PER_SIM + 1 + GATHER)), "{plan}");
-    assert!(plan.contains("4 diagrams inputs changed; 4 images inputs changed; 4 orderparams inputs changed; 4 positions inputs changed"), "{plan}");
+    assert!(plan.contains("4 diagrams inputs changed; 4 images inputs changed; 4 orderparams inputs changed; 4 phases inputs changed; 4 positions inputs changed"), "{plan}");
     assert!(plan.contains("parameter points[2].j_bb changed from 0.25 to 0.21"), "{plan}");
     assert_eq!(plan.lines().filter(|l| l.starts_with("run simulate[j_bb=0.21")).count(), 4, "{plan}");
     assert_eq!(plan.lines().filter(|l| l.starts_with("run diagrams[j_bb=0.21")).count(), 4, "{plan}");

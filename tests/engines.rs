@@ -10,8 +10,10 @@ use std::process::{Command, Stdio};
 
 use common::*;
 
-/// Tasks of the SMALL pipeline (see tests/engine.rs): 8 simulations × 5, the catalog, 7 gathering.
-const TASKS: usize = 8 * 5 + 1 + 7;
+/// Tasks of the SMALL pipeline (see tests/engine.rs): 8 simulations × PER_SIM, the catalog, 7 gathering.
+const TASKS: usize = 8 * PER_SIM + 1 + 7;
+/// simulate, diagrams, images, curves, orderparams, phases.
+const PER_SIM: usize = 6;
 
 /// A reference store made by a plain `celltopo run` of `pipeline`.
 fn reference(pipeline: &str) -> std::collections::BTreeMap<String, Vec<u8>> {
@@ -91,11 +93,11 @@ fn snakemake_resumes_a_partial_celltopo_run_and_reruns_only_what_a_change_touche
     let scratch = Scratch::new();
     scratch.write("pipeline.yaml", SMALL);
     let first_shard = scratch.ok(&["run", "--no-progress", "--shard", "0/2"]);
-    assert_eq!(counts(&first_shard).1, 4 * 5, "{first_shard}");
+    assert_eq!(counts(&first_shard).1, 4 * PER_SIM, "{first_shard}");
     scratch.ok(&["export", "snakemake", "--out", "workflow"]);
     snakemake(&scratch, &[]);
     let workflow = scratch.path().join("workflow");
-    assert_eq!(computed_jobs(&workflow), TASKS - 4 * 5, "Snakemake computes only what the shard left");
+    assert_eq!(computed_jobs(&workflow), TASKS - 4 * PER_SIM, "Snakemake computes only what the shard left");
     same_store(&scratch.path().join("data"), &reference(SMALL));
 
     // One sweep value changes: its 4 simulations (× 5 tasks), the catalog and the 7 gathering
@@ -104,7 +106,7 @@ fn snakemake_resumes_a_partial_celltopo_run_and_reruns_only_what_a_change_touche
     scratch.write("pipeline.yaml", &changed);
     scratch.ok(&["export", "snakemake", "--out", "workflow"]);
     snakemake(&scratch, &[]);
-    assert_eq!(computed_jobs(&workflow), TASKS - 4 * 5 + 4 * 5 + 1 + 7);
+    assert_eq!(computed_jobs(&workflow), TASKS - 4 * PER_SIM + 4 * PER_SIM + 1 + 7);
     let summary = scratch.ok(&["run", "--no-progress"]);
     assert_eq!(counts(&summary).1, 0, "{summary}");
 }
@@ -125,7 +127,7 @@ fn the_slurm_profile_is_accepted_by_snakemake_and_its_slurm_plugin() {
         let line = text.lines().find(|l| l.split_whitespace().next() == Some(rule)).unwrap_or_else(|| panic!("no `{rule}` row in\n{text}"));
         line.split_whitespace().nth(1).unwrap().parse().unwrap()
     };
-    for (rule, count) in [("simulate", 8), ("diagrams", 8), ("images", 8), ("curves", 8), ("orderparams", 8), ("catalog", 1), ("report", 1)] {
+    for (rule, count) in [("simulate", 8), ("diagrams", 8), ("images", 8), ("curves", 8), ("orderparams", 8), ("phases", 8), ("catalog", 1), ("report", 1)] {
         assert_eq!(jobs(rule), count, "{rule}");
     }
     assert_eq!(jobs("total"), TASKS + 1, "every task and the `all` target");
@@ -164,14 +166,14 @@ fn four_shards_some_concurrent_one_killed_then_the_gather_match_an_unsharded_run
     for child in [a, b] {
         let output = child.wait_with_output().unwrap();
         assert!(output.status.success(), "{}", stderr(&output));
-        assert_eq!(counts(&stdout(&output)).1, 2 * 5, "each shard runs its 2 simulations' tasks");
+        assert_eq!(counts(&stdout(&output)).1, 2 * PER_SIM, "each shard runs its 2 simulations' tasks");
     }
     scratch.ok(&["verify"]);
     let rerun = scratch.ok(&["run", "--no-progress", "--shard", "2/4"]);
-    assert!(counts(&rerun).1 <= 2 * 5, "{rerun}");
+    assert!(counts(&rerun).1 <= 2 * PER_SIM, "{rerun}");
     scratch.ok(&["run", "--no-progress", "--shard", "3/4"]);
     let gather = scratch.ok(&["run", "--no-progress"]);
-    assert_eq!(counts(&gather), (TASKS, 1 + 7, 8 * 5), "{gather}");
+    assert_eq!(counts(&gather), (TASKS, 1 + 7, 8 * PER_SIM), "{gather}");
     same_store(&scratch.path().join("data"), &reference(SMALL));
 }
 
@@ -203,7 +205,7 @@ fn the_exported_sbatch_scripts_run_as_array_tasks_then_gather() {
     }
     let output = Command::new("bash").arg(scratch.path().join("slurm/gather.sbatch")).current_dir(elsewhere.path()).output().unwrap();
     assert!(output.status.success(), "gather: {}", stderr(&output));
-    assert_eq!(counts(&stdout(&output)), (TASKS, 1 + 7, 8 * 5), "{}", stdout(&output));
+    assert_eq!(counts(&stdout(&output)), (TASKS, 1 + 7, 8 * PER_SIM), "{}", stdout(&output));
     same_store(&scratch.path().join("data"), &reference(SMALL));
 }
 

@@ -86,3 +86,35 @@ fn invalid_simulation_parameters_are_refused_before_any_work() {
     assert!(stderr(&output).contains("symmetric"), "{}", stderr(&output));
     assert!(!scratch.path().join("x.parquet").exists());
 }
+
+#[test]
+fn the_phase_annotator_runs_on_a_microscopy_csv_and_refuses_bad_thresholds() {
+    let scratch = Scratch::new();
+    // Two well-separated single-type clusters (3 × 3 hexagonal patches at spacing 1) in a
+    // 20 × 20 box: both types aggregate, never touch each other → the paper's phase iv.
+    let mut csv = String::from("x,y,cell_type\n");
+    for (type_index, (cx, cy)) in [(0u8, (-5.0, -5.0)), (1u8, (5.0, 5.0))] {
+        for row in 0..3 {
+            for col in 0..3 {
+                let x = cx + col as f64 + 0.5 * (row % 2) as f64;
+                let y = cy + row as f64 * 3f64.sqrt() / 2.0;
+                csv.push_str(&format!("{x},{y},{type_index}\n"));
+            }
+        }
+    }
+    scratch.write("cells.csv", &csv);
+    let phases = env!("CARGO_BIN_EXE_phases");
+    ok(phases, &["--input", "cells.csv", "--half-width", "10", "--out", "p.parquet"], &scratch);
+    let table = Table::read(&scratch.path().join("p.parquet")).unwrap();
+    assert_eq!(table.string_column("phase").unwrap(), ["iv"], "{:?}", table.string_column("reason").unwrap());
+    assert_eq!(table.f64_column("heterotypic_fraction").unwrap(), [0.0]);
+
+    scratch.write("t.yaml", "contact_distance: -1\n");
+    let output = run(phases, &["--input", "cells.csv", "--half-width", "10", "--thresholds", "t.yaml", "--out", "q.parquet"], &scratch);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("contact_distance"), "{}", stderr(&output));
+    assert!(!scratch.path().join("q.parquet").exists(), "no partial output");
+    scratch.write("t.yaml", "contact_distanse: 1.2\n");
+    let output = run(phases, &["--input", "cells.csv", "--half-width", "10", "--thresholds", "t.yaml", "--out", "q.parquet"], &scratch);
+    assert!(stderr(&output).contains("unknown field `contact_distanse`"), "{}", stderr(&output));
+}

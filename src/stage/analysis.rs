@@ -41,7 +41,8 @@ pub const PAPER_SVM_TABLES: &str = include_str!("../../reference/paper_tables_sv
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LabelsSection {
-    /// `paper`: the paper's phase map (built in); `file`: `file` below; `none`: no scoring.
+    /// `paper`: the paper's phase map (built in); `file`: `file` below; `phases`: the objective
+    /// annotator's names of each final frame (no hand labels needed); `none`: no scoring.
     pub source: LabelSource,
     /// Which of the paper's maps; default: `proliferating` if the sweep proliferates, else `constant`.
     pub population: Option<Population>,
@@ -66,6 +67,8 @@ impl Default for LabelsSection {
 pub enum LabelSource {
     Paper,
     File,
+    /// The objective annotator's phases (the `phases` stage) as ground truth.
+    Phases,
     None,
 }
 
@@ -170,6 +173,19 @@ pub struct LabelsParams {
 }
 
 /// Writes `sim, phase` (phase null where unlabelled) for every simulation of the catalog.
+/// Each simulation of the catalog as a point of the paper's grid (NaN coordinates for K-type
+/// sweeps, which are labelled by `sim`).
+pub fn sim_points(catalog: &Table) -> Result<Vec<SimPoint>, StageError> {
+    let sims = catalog.string_column("sim")?;
+    let grid = |name: &str| if catalog.has_column(name) { catalog.f64_column(name) } else { Ok(vec![f64::NAN; sims.len()]) };
+    let (j_bb, j_oo, j_bo) = (grid("j_bb")?, grid("j_oo")?, grid("j_bo")?);
+    let proliferation: Vec<bool> = match catalog.column("proliferation")?.as_any().downcast_ref::<arrow_array::BooleanArray>() {
+        Some(flags) => flags.values().iter().collect(),
+        None => return Err(StageError::Input { path: catalog.path.clone(), message: "proliferation is not a boolean column".into() }),
+    };
+    Ok((0..sims.len()).map(|i| SimPoint { sim: sims[i].clone(), j_bb: j_bb[i], j_oo: j_oo[i], j_bo: j_bo[i], proliferation: proliferation[i] }).collect())
+}
+
 /// What the labels stage found besides the labels: rows matching no simulation, paper claims
 /// left out, and labels their slice's SI caption does not list.
 pub struct LabelNotes {
@@ -178,23 +194,26 @@ pub struct LabelNotes {
     pub outside_captions: Vec<String>,
 }
 
-pub fn labels(catalog: &Table, params: &LabelsParams, label_file: Option<&Path>) -> Result<(RecordBatch, LabelNotes), StageError> {
-    let sims = catalog.string_column("sim")?;
-    // Grid coordinates exist for two cell types only; K-type sweeps are labelled by `sim`.
-    let grid = |name: &str| if catalog.has_column(name) { catalog.f64_column(name) } else { Ok(vec![f64::NAN; sims.len()]) };
-    let (j_bb, j_oo, j_bo) = (grid("j_bb")?, grid("j_oo")?, grid("j_bo")?);
-    let proliferation: Vec<bool> = match catalog.column("proliferation")?.as_any().downcast_ref::<arrow_array::BooleanArray>() {
-        Some(flags) => flags.values().iter().collect(),
-        None => return Err(StageError::Input { path: catalog.path.clone(), message: "proliferation is not a boolean column".into() }),
-    };
-    let points: Vec<SimPoint> = (0..sims.len())
-        .map(|i| SimPoint { sim: sims[i].clone(), j_bb: j_bb[i], j_oo: j_oo[i], j_bo: j_bo[i], proliferation: proliferation[i] })
-        .collect();
+/// The ground truth of every simulation in `catalog`, from `params.source`: the paper's map, a
+/// label file, or the annotator's `phases` artifacts.
+pub fn labels(catalog: &Table, params: &LabelsParams, label_file: Option<&Path>, phases: &[&Path]) -> Result<(RecordBatch, LabelNotes), StageError> {
+    let points = sim_points(catalog)?;
+    let sims: Vec<String> = points.iter().map(|p| p.sim.clone()).collect();
     let label_error = |e: labels::LabelError| StageError::Params { stage: "labels".into(), message: e.to_string() };
     let set = match (params.source, label_file) {
         (LabelSource::Paper, _) => labels::paper_claims(Path::new("paper_phase_claims.csv"), labels::PAPER_CLAIMS.as_bytes(), params.population, params.conflicts).map_err(label_error)?,
         (LabelSource::File, Some(path)) => labels::read_label_file(path).map_err(label_error)?,
         (LabelSource::File, None) => return Err(StageError::MissingInput { role: "label_file".into() }),
+        (LabelSource::Phases, _) => {
+            let mut rows = Vec::new();
+            for path in phases {
+                let table = Table::read(path)?;
+                for (sim, phase) in table.string_column("sim")?.into_iter().zip(table.string_column("phase")?) {
+                    rows.push((labels::Target::Sim(sim), phase));
+                }
+            }
+            labels::LabelSet { rows, dropped: vec![] }
+        }
         (LabelSource::None, _) => labels::LabelSet { rows: vec![], dropped: vec![] },
     };
     let assignment = labels::assign(&set, &points);
@@ -484,7 +503,8 @@ pub fn svm(embedding: &Table, labels: &Table, params: &SvmTaskParams) -> Result<
 }
 
 /// Orders phase names i, ii, …, xv numerically (other names after them, alphabetically).
-fn roman(name: &str) -> (usize, String) {
+/// Sort key of a phase name: the paper's numerals in order, anything else after them.
+pub fn roman(name: &str) -> (usize, String) {
     const NUMERALS: [&str; 15] = ["i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii", "xiii", "xiv", "xv"];
     (NUMERALS.iter().position(|n| *n == name).unwrap_or(NUMERALS.len()), name.to_string())
 }

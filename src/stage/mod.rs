@@ -10,6 +10,7 @@
 pub mod analysis;
 pub mod diagrams;
 pub mod features;
+pub mod phases;
 pub mod report;
 pub mod simulate;
 
@@ -51,6 +52,8 @@ pub enum StageKind {
     Images,
     Curves,
     Orderparams,
+    /// The objective phase annotator on the final frame.
+    Phases,
     /// The sweep's table of contents; computed in-process by the driver.
     Catalog,
     /// Ground-truth phases per simulation; in-process.
@@ -67,12 +70,13 @@ pub enum StageKind {
 }
 
 /// Every stage, in pipeline order.
-pub const ALL_STAGES: [StageKind; 13] = [
+pub const ALL_STAGES: [StageKind; 14] = [
     StageKind::Simulate,
     StageKind::Diagrams,
     StageKind::Images,
     StageKind::Curves,
     StageKind::Orderparams,
+    StageKind::Phases,
     StageKind::Catalog,
     StageKind::Labels,
     StageKind::Embed,
@@ -91,6 +95,7 @@ impl StageKind {
             StageKind::Images => "images",
             StageKind::Curves => "curves",
             StageKind::Orderparams => "orderparams",
+            StageKind::Phases => "phases",
             StageKind::Catalog => "catalog",
             StageKind::Labels => "labels",
             StageKind::Embed => "embed",
@@ -109,6 +114,7 @@ impl StageKind {
             StageKind::Images => features::IMAGES_VERSION,
             StageKind::Curves => features::CURVES_VERSION,
             StageKind::Orderparams => features::ORDERPARAMS_VERSION,
+            StageKind::Phases => phases::VERSION,
             StageKind::Catalog => 1,
             StageKind::Labels => analysis::LABELS_VERSION,
             StageKind::Embed => analysis::EMBED_VERSION,
@@ -139,6 +145,7 @@ pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(
         StageKind::Simulate => simulate::run_task(&task, out),
         StageKind::Diagrams => diagrams::run_task(&task, out),
         StageKind::Images | StageKind::Curves | StageKind::Orderparams => features::run_task(stage, &task, out),
+        StageKind::Phases => phases::run_task(&task, out),
         StageKind::Embed | StageKind::Cluster | StageKind::Score | StageKind::Svm => analysis::run_task(stage, &task, out),
         StageKind::Report => report::run_task(&task, out),
         StageKind::Catalog | StageKind::Labels | StageKind::Results => {
@@ -167,7 +174,8 @@ pub fn run_in_process(graph: &crate::pipeline::Graph, store: &crate::store::Stor
                     return Err(StageError::Input { path: path.into(), message: "changed since the run was planned; run again".into() });
                 }
             }
-            let (batch, notes) = analysis::labels(&catalog, &params, file)?;
+            let phases = input_paths("phases");
+            let (batch, notes) = analysis::labels(&catalog, &params, file, &phases.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
             for (key, lines) in [(analysis::META_UNMATCHED, &notes.unmatched), (analysis::META_DROPPED, &notes.dropped), (analysis::META_OUTSIDE_CAPTIONS, &notes.outside_captions)] {
                 footer.insert(key.into(), serde_json::to_string(lines).expect("strings serialise"));
             }

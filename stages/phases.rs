@@ -1,0 +1,52 @@
+//! `phases`: the objective phase annotator on final frames.
+
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+
+use celltopo::phases::PhaseParams;
+use celltopo::stage::phases::{PhasesParams, phases};
+use celltopo::stage::{StageKind, write_standalone};
+use celltopo::table::Table;
+
+/// Names the paper's phase (i–xv) of the final frame of every simulation in the input, from
+/// measured quantities: clusters at the contact distance, heterotypic contacts against random
+/// mixing, core/shell segregation, domain shape and packing. Two cell types (0 blue, 1 orange).
+/// Input: positions with `x, y, cell_type` (optional `sim, frame, step`; the last frame of each
+/// sim is used). Output: `sim, phase, reason`, then every measure. Example:
+///   phases --input sim.parquet --half-width 20 --out phases.parquet
+#[derive(Parser)]
+#[command(name = "phases", version, about, long_about, verbatim_doc_comment)]
+struct Args {
+    #[command(flatten)]
+    io: celltopo::cli::StageIo,
+    /// Half-width L of the periodic box [-L, L)^2.
+    #[arg(long, value_name = "L", required_unless_present = "task")]
+    half_width: Option<f64>,
+    /// A YAML or JSON file of thresholds (the fields of pipeline.yaml's `phases:` section);
+    /// those left out keep their defaults.
+    #[arg(long, value_name = "FILE")]
+    thresholds: Option<std::path::PathBuf>,
+}
+
+fn main() -> ExitCode {
+    celltopo::cli::run(|| run(Args::parse()))
+}
+
+fn run(args: Args) -> Result<ExitCode> {
+    let Some(input) = args.io.dispatch(StageKind::Phases)? else { return Ok(ExitCode::SUCCESS) };
+    let annotator: PhaseParams = match &args.thresholds {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+            serde_saphyr::from_str(&text).with_context(|| format!("{}: not a table of phase thresholds", path.display()))?
+        }
+        None => PhaseParams::default(),
+    };
+    let half_width = args.half_width.context("--half-width is required")?;
+    let params = PhasesParams { half_width, annotator };
+    let batch = phases(&Table::read_any(input)?, &params)?;
+    write_standalone(StageKind::Phases, &params, &[("positions", input)], &batch, &[], &args.io.out)?;
+    eprintln!("wrote {} ({} simulations)", args.io.out.display(), batch.num_rows());
+    Ok(ExitCode::SUCCESS)
+}
