@@ -16,6 +16,10 @@ fn the_report_opens_in_chromium_and_every_figure_decodes() {
     scratch.write("pipeline.yaml", &pipeline());
     let run = scratch.ok(&["run", "--no-progress"]);
     assert!(run.contains("report: data/pipelines/pipeline/report/index.html"), "{run}");
+    // The J_BO = 0 slice holds 2 J_BB values × 2 replicates, and the paper's map covers that
+    // whole slice: all 4 are compared with the annotator.
+    assert!(run.contains("The phase annotator (`phases`) against the paper's non-conflicting claims"), "{run}");
+    assert!(run.lines().any(|l| l.starts_with("| 0.00 | 4 | ")), "{run}");
     let folder = scratch.path().join("data/pipelines/pipeline/report");
     let screenshot = scratch.path().join("screenshot.png");
     let report = python_script("check_report.py", &[folder.as_os_str(), screenshot.as_os_str()]);

@@ -733,5 +733,12 @@ pub fn run_summary(graph: &crate::pipeline::Graph, store: &crate::store::Store) 
         outside.len()
     );
     out.push_str(&format_results(&Table::read(&store.artifact_path(&graph.tasks[results].key))?)?);
+    let phases: Vec<std::path::PathBuf> = graph.tasks.iter().filter(|t| t.stage == super::StageKind::Phases).map(|t| store.artifact_path(&t.key)).collect();
+    if !phases.is_empty() && graph.pipeline.labels.source != LabelSource::Phases {
+        let catalog = Table::read(&store.artifact_path(&graph.catalog().key))?;
+        let agreement = super::phases::agreement(&phases.iter().map(std::path::PathBuf::as_path).collect::<Vec<_>>(), &catalog)?;
+        out.push_str("\nThe phase annotator (`phases`) against the paper's non-conflicting claims:\n\n");
+        out.push_str(&agreement.markdown());
+    }
     Ok(Some(out))
 }

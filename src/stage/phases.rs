@@ -10,6 +10,7 @@ use arrow_schema::{DataType, Field, Schema};
 use serde::{Deserialize, Serialize};
 
 use super::StageError;
+use crate::labels::{self, Conflicts, Population};
 use crate::phases::{PhaseParams, classify, measure};
 use crate::stage::diagrams::{FrameSelection, frames};
 use crate::table::{self, Table};
@@ -56,6 +57,72 @@ pub fn phases(positions: &Table, params: &PhasesParams) -> Result<RecordBatch, S
         }
     }
     Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
+}
+
+/// The annotator's names against the paper's non-conflicting claims.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Agreement {
+    /// Simulations the annotator named.
+    pub annotated: usize,
+    /// (J_BO slice, simulations with a claim, of which the annotator agrees), by slice.
+    pub per_slice: Vec<(String, usize, usize)>,
+    /// Phase names in the paper's order, rows and columns of `confusion`.
+    pub names: Vec<String>,
+    /// `confusion[paper][annotator]` counts over the claimed simulations.
+    pub confusion: Vec<Vec<u64>>,
+}
+
+impl Agreement {
+    /// (claimed, agreed) over every slice.
+    pub fn total(&self) -> (usize, usize) {
+        self.per_slice.iter().fold((0, 0), |(n, a), (_, sn, sa)| (n + sn, a + sa))
+    }
+
+    /// A Markdown table: one row per slice and the total.
+    pub fn markdown(&self) -> String {
+        let fraction = |agreed: usize, n: usize| if n == 0 { "–".to_string() } else { format!("{:.2}", agreed as f64 / n as f64) };
+        let mut out = String::from("| J_BO | claimed | agreed | agreement |\n|---|---:|---:|---:|\n");
+        for (slice, n, a) in &self.per_slice {
+            out.push_str(&format!("| {slice} | {n} | {a} | {} |\n", fraction(*a, *n)));
+        }
+        let (n, a) = self.total();
+        out.push_str(&format!("| all | {n} | {a} | {} |\n", fraction(a, n)));
+        out
+    }
+}
+
+/// Compares the annotator's `phases` artifacts with the paper's phase map (the population of
+/// the catalog's sweep; conflicting claims left out).
+pub fn agreement(paths: &[&std::path::Path], catalog: &Table) -> Result<Agreement, StageError> {
+    let mut annotated: std::collections::BTreeMap<String, String> = Default::default();
+    for path in paths {
+        let table = Table::read(path)?;
+        annotated.extend(table.string_column("sim")?.into_iter().zip(table.string_column("phase")?));
+    }
+    let points = super::analysis::sim_points(catalog)?;
+    let population = if points.iter().any(|p| p.proliferation) { Population::Proliferating } else { Population::Constant };
+    let claims = labels::paper_claims(std::path::Path::new("paper_phase_claims.csv"), labels::PAPER_CLAIMS.as_bytes(), population, Conflicts::Drop)
+        .map_err(|e| StageError::Params { stage: "phases".into(), message: e.to_string() })?;
+    let paper = labels::assign(&claims, &points).phase;
+    let mut per_slice: std::collections::BTreeMap<String, (usize, usize)> = Default::default();
+    let mut pairs: Vec<(&str, &str)> = Vec::new();
+    for (point, claim) in points.iter().zip(&paper) {
+        let (Some(claim), Some(ours)) = (claim, annotated.get(&point.sim)) else { continue };
+        let entry = per_slice.entry(format!("{:.2}", point.j_bo)).or_default();
+        entry.0 += 1;
+        entry.1 += usize::from(claim == ours);
+        pairs.push((claim, ours));
+    }
+    let mut names: Vec<String> = pairs.iter().flat_map(|(a, b)| [a.to_string(), b.to_string()]).collect();
+    names.sort_by_key(|n| super::analysis::roman(n));
+    names.dedup();
+    let mut confusion = vec![vec![0u64; names.len()]; names.len()];
+    for (claim, ours) in &pairs {
+        let row = names.iter().position(|n| n == claim).expect("listed");
+        let col = names.iter().position(|n| n == ours).expect("listed");
+        confusion[row][col] += 1;
+    }
+    Ok(Agreement { annotated: annotated.len(), per_slice: per_slice.into_iter().map(|(s, (n, a))| (s, n, a)).collect(), names, confusion })
 }
 
 /// Runs a phases task file from the driver.

@@ -14,7 +14,6 @@ use serde::{Deserialize, Serialize};
 use super::StageError;
 use crate::report::html::{Block, Figure, Page, Section, Table as HtmlTable, render};
 use crate::report::{self, SheetCell, Snapshot};
-use crate::labels::{self, Conflicts, Population};
 use crate::stage::diagrams::{FrameSelection, frames};
 use crate::table::{self, Table};
 
@@ -228,28 +227,10 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
 /// The objective annotator against the paper's non-conflicting claims: agreement per J_BO
 /// slice, and the confusion of the two labellings.
 fn phases_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result<Section, StageError> {
-    let mut annotated: BTreeMap<String, String> = BTreeMap::new();
-    for path in paths {
-        let table = Table::read(path)?;
-        annotated.extend(table.string_column("sim")?.into_iter().zip(table.string_column("phase")?));
-    }
-    let points = super::analysis::sim_points(catalog)?;
-    let population = if points.iter().any(|p| p.proliferation) { Population::Proliferating } else { Population::Constant };
-    let claims = labels::paper_claims(Path::new("paper_phase_claims.csv"), labels::PAPER_CLAIMS.as_bytes(), population, Conflicts::Drop)
-        .map_err(|e| StageError::Params { stage: "report".into(), message: e.to_string() })?;
-    let paper = labels::assign(&claims, &points).phase;
-    let mut per_slice: BTreeMap<String, (usize, usize)> = BTreeMap::new();
-    let mut pairs: Vec<(String, String)> = Vec::new();
-    for (point, claim) in points.iter().zip(&paper) {
-        let (Some(claim), Some(ours)) = (claim, annotated.get(&point.sim)) else { continue };
-        let entry = per_slice.entry(format!("{:.2}", point.j_bo)).or_default();
-        entry.0 += 1;
-        entry.1 += usize::from(claim == ours);
-        pairs.push((claim.clone(), ours.clone()));
-    }
-    let (total, agreed) = per_slice.values().fold((0, 0), |(n, a), (sn, sa)| (n + sn, a + sa));
+    let agreement = super::phases::agreement(paths, catalog)?;
     let fraction = |agreed: usize, n: usize| if n == 0 { "–".to_string() } else { format!("{:.2}", agreed as f64 / n as f64) };
-    let mut rows: Vec<Vec<String>> = per_slice.iter().map(|(slice, (n, a))| vec![slice.clone(), n.to_string(), a.to_string(), fraction(*a, *n)]).collect();
+    let mut rows: Vec<Vec<String>> = agreement.per_slice.iter().map(|(slice, n, a)| vec![slice.clone(), n.to_string(), a.to_string(), fraction(*a, *n)]).collect();
+    let (total, agreed) = agreement.total();
     rows.push(vec!["all".into(), total.to_string(), agreed.to_string(), fraction(agreed, total)]);
     let table = HtmlTable {
         caption: "Simulations whose phase the paper's Results text pins down (conflicting claims left out), and how many of them the annotator names the same.".into(),
@@ -260,20 +241,12 @@ fn phases_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result
     let mut blocks = vec![
         Block::Paragraph(format!(
             "The `phases` stage names each final frame from measured quantities (clusters at the contact distance, heterotypic contacts against random mixing, core/shell segregation, domain shape and packing; thresholds in `src/phases/params.rs`). {} simulations annotated.",
-            annotated.len()
+            agreement.annotated
         )),
         Block::Table(table),
     ];
-    if !pairs.is_empty() {
-        let mut names: Vec<String> = pairs.iter().flat_map(|(a, b)| [a.clone(), b.clone()]).collect();
-        names.sort_by_key(|n| super::analysis::roman(n));
-        names.dedup();
-        let mut counts = vec![vec![0u64; names.len()]; names.len()];
-        for (claim, ours) in &pairs {
-            let (r, c) = (names.iter().position(|n| n == claim).expect("listed"), names.iter().position(|n| n == ours).expect("listed"));
-            counts[r][c] += 1;
-        }
-        let f = files.add("figures/phases_vs_paper.png".into(), report::confusion_png(&counts, &names, &names, "paper's claim (rows) vs annotator (columns)"))?;
+    if !agreement.names.is_empty() {
+        let f = files.add("figures/phases_vs_paper.png".into(), report::confusion_png(&agreement.confusion, &agreement.names, &agreement.names, "paper's claim (rows) vs annotator (columns)"))?;
         blocks.push(Block::Figures(vec![figure(f, "The paper's phase (rows) against the annotator's (columns), over every claimed simulation")]));
     }
     Ok(Section { heading: "Phase annotator vs the paper".into(), blocks })
