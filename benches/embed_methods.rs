@@ -5,11 +5,15 @@
 //!     EMBED_BENCH_COLS=600 cargo bench --bench embed_methods
 //!     EMBED_BENCH_AE_EPOCHS=100 ...                # autoencoder epochs (default 100 at ≤ 1,000
 //!                                                  # features, 5 above; the table gives s/epoch)
+//!     EMBED_BENCH_METHODS=pca ...                  # a subset of pca,umap,phate,autoencoder
+//!
+//! PCA runs twice, with the exact (`full`) and the randomised solver (what `auto` picks at both
+//! sizes, as sklearn's default does).
 //!
 //! Each input is also written to `$TMPDIR/celltopo_embed_bench_<cols>.f32` (row-major f32) so that
 //! bench/embed_reference.py can time sklearn, umap-learn and phate on identical data right after.
 
-use celltopo::embed::{AeParams, Matrix, Method, embed};
+use celltopo::embed::{AeParams, Matrix, Method, PcaParams, PcaSolver, embed};
 use rand::{RngExt, SeedableRng};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -65,6 +69,11 @@ fn main() {
         Ok(v) => v.split(',').map(|s| s.trim().parse().expect("EMBED_BENCH_COLS: comma-separated integers")).collect(),
         Err(_) => vec![600, 60_000],
     };
+    let wanted: Vec<String> = std::env::var("EMBED_BENCH_METHODS")
+        .unwrap_or_else(|_| "pca,umap,phate,autoencoder".into())
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .collect();
     let rows = 1536;
     // faer's matrix-product kernels allocate per-thread packing buffers sized from the cache
     // sizes on first use (~1 GB on a machine reporting a 480 MiB L3); warm them up so that the
@@ -84,13 +93,18 @@ fn main() {
             .ok()
             .map(|v| v.parse().expect("EMBED_BENCH_AE_EPOCHS: integer"))
             .unwrap_or(if cols <= 1000 { 100 } else { 5 });
+        let pca_with = |solver| Method::Pca(PcaParams { solver, ..PcaParams::default() });
         let methods = [
-            ("pca", Method::Pca(Default::default())),
+            ("pca (full)", pca_with(PcaSolver::Full)),
+            ("pca (randomized)", pca_with(PcaSolver::Randomized)),
             ("umap", Method::Umap(Default::default())),
             ("phate", Method::Phate(Default::default())),
             ("autoencoder", Method::Autoencoder(AeParams { epochs: ae_epochs, ..AeParams::default() })),
         ];
         for (name, method) in methods {
+            if !wanted.iter().any(|w| name.starts_with(w.as_str())) {
+                continue;
+            }
             let base = LIVE.load(Ordering::Relaxed);
             PEAK.store(base, Ordering::Relaxed);
             let start = Instant::now();

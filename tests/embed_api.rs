@@ -13,7 +13,7 @@ fn method_serialises_with_a_tag_and_defaults() {
     assert!(serde_json::from_str::<Method>(r#"{"method": "umap", "n_neighbours": 30}"#).is_err());
     assert!(serde_json::from_str::<Method>(r#"{"method": "tsne"}"#).is_err());
     let text = serde_json::to_string(&Method::Pca(PcaParams::default())).unwrap();
-    assert_eq!(text, r#"{"method":"pca","whiten":false}"#);
+    assert_eq!(text, r#"{"method":"pca","whiten":false,"solver":"auto","n_oversamples":10,"n_iter":null}"#);
 }
 
 #[test]

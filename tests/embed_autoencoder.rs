@@ -64,3 +64,16 @@ fn rejects_bad_parameters() {
     let bad = Method::Autoencoder(AeParams { hidden: vec![8, 0], ..AeParams::default() });
     assert!(matches!(embed(&x, &bad, 2, 0), Err(EmbedError::InvalidParam { field: "hidden", .. })));
 }
+
+#[test]
+fn snapshots_equal_shorter_runs() {
+    // No epoch-dependent schedule: the codes after 3 of 6 epochs are those of a 3-epoch run.
+    let f = fixture();
+    let long = AeParams { hidden: vec![16], epochs: 6, ..AeParams::default() };
+    let (full, snaps) = celltopo::embed::autoencoder_with_snapshots(&f.x, 3, &long, 4, &[3, 6, 9]).unwrap();
+    assert_eq!(snaps.iter().map(|s| s.0).collect::<Vec<_>>(), vec![3, 6], "epoch 9 is never reached");
+    let short = embed(&f.x, &Method::Autoencoder(AeParams { epochs: 3, ..long.clone() }), 3, 4).unwrap();
+    assert_eq!(snaps[0].1, short.data);
+    assert_eq!(snaps[1].1, full.data);
+    assert_ne!(snaps[0].1, full.data);
+}

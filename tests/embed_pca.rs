@@ -25,7 +25,7 @@ fn well_separated(variance: &[f64]) -> Vec<usize> {
 
 fn check_against(x: &Matrix, reference: &serde_json::Value) {
     let dims = reference["n_components"].as_u64().unwrap() as usize;
-    let fit = pca(x, dims, &PcaParams::default()).unwrap();
+    let fit = pca(x, dims, &PcaParams::default(), 0).unwrap();
     let ev = floats(&reference["explained_variance"]);
     assert_rel(&fit.explained_variance, &ev, 1e-6, "explained_variance");
     assert_rel(&fit.explained_variance_ratio, &floats(&reference["explained_variance_ratio"]), 1e-6, "explained_variance_ratio");
@@ -47,7 +47,7 @@ fn matches_sklearn_on_tall_data() {
     let f = fixture();
     check_against(&f.x, &f.json["pca"]);
     let sv = floats(&f.json["pca"]["singular_values"]);
-    let fit = pca(&f.x, 20, &PcaParams::default()).unwrap();
+    let fit = pca(&f.x, 20, &PcaParams::default(), 0).unwrap();
     assert_rel(&fit.singular_values, &sv, 1e-6, "singular_values");
     let first = floats(&f.json["pca"]["scores_first_row"]);
     for (k, &theirs) in first.iter().enumerate().take(3) {
@@ -68,7 +68,7 @@ fn hand_computed_two_points() {
     // Points (0,0) and (2,0): mean (1,0), one axis along x with variance 2 (n - 1 = 1),
     // scores -1 and +1 for the largest-|entry|-positive axis (1, 0).
     let x = Matrix::new(2, 2, vec![0.0, 0.0, 2.0, 0.0]).unwrap();
-    let fit = pca(&x, 1, &PcaParams::default()).unwrap();
+    let fit = pca(&x, 1, &PcaParams::default(), 0).unwrap();
     assert!((fit.explained_variance[0] - 2.0).abs() < 1e-12);
     assert!((fit.explained_variance_ratio[0] - 1.0).abs() < 1e-12);
     assert!((fit.components[0] - 1.0).abs() < 1e-12 && fit.components[1].abs() < 1e-12);
@@ -78,7 +78,7 @@ fn hand_computed_two_points() {
 #[test]
 fn whitening_gives_unit_variance_scores() {
     let f = fixture();
-    let fit = pca(&f.x, 5, &PcaParams { whiten: true }).unwrap();
+    let fit = pca(&f.x, 5, &PcaParams { whiten: true, ..PcaParams::default() }, 0).unwrap();
     for k in 0..5 {
         let col: Vec<f64> = (0..f.x.rows).map(|i| fit.scores[i * 5 + k]).collect();
         let var = col.iter().map(|v| v * v).sum::<f64>() / (f.x.rows - 1) as f64;
@@ -89,9 +89,9 @@ fn whitening_gives_unit_variance_scores() {
 #[test]
 fn rejects_too_many_dims_and_bad_input() {
     let x = Matrix::new(3, 2, vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]).unwrap();
-    assert!(matches!(pca(&x, 3, &PcaParams::default()), Err(EmbedError::InvalidParam { field: "dims", .. })));
+    assert!(matches!(pca(&x, 3, &PcaParams::default(), 0), Err(EmbedError::InvalidParam { field: "dims", .. })));
     let bad = Matrix { rows: 2, cols: 2, data: vec![0.0, f32::NAN, 1.0, 2.0] };
-    assert!(matches!(pca(&bad, 1, &PcaParams::default()), Err(EmbedError::NonFinite { row: 0, col: 1 })));
+    assert!(matches!(pca(&bad, 1, &PcaParams::default(), 0), Err(EmbedError::NonFinite { row: 0, col: 1 })));
     assert!(matches!(Matrix::new(2, 2, vec![0.0; 3]), Err(EmbedError::ShapeMismatch { .. })));
 }
 

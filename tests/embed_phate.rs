@@ -8,7 +8,7 @@ use embed_common::*;
 fn distance_correlation_helper_matches_numpy() {
     let f = fixture();
     let theirs = floats(&f.json["phate"]["embedding"]);
-    let pca2 = celltopo::embed::pca(&f.x, 2, &Default::default()).unwrap();
+    let pca2 = celltopo::embed::pca(&f.x, 2, &Default::default(), 0).unwrap();
     let d = distance_correlation(&theirs, 2, &pca2.scores, 2);
     let reference = f.json["phate"]["dcor_phate_vs_pca2"].as_f64().unwrap();
     assert!((d - reference).abs() < 1e-9, "helper {d}, numpy {reference}");

@@ -7,7 +7,8 @@ mod embed_common;
 use celltopo::embed::{Method, embed};
 use embed_common::*;
 
-/// Measured here: raw 0.885, PCA 0.885, UMAP 0.915, PHATE 0.871 (the clusters overlap a little
+/// Measured here: raw 0.885, PCA 0.885, UMAP 0.915, PHATE 0.871, AE 0.881 with the default 50
+/// epochs (0.890 with the earlier 100) (the clusters overlap a little
 /// by construction, so no method reaches 1).
 const FLOOR: f64 = 0.85;
 

@@ -7,10 +7,9 @@
 //! ChaCha stream; the products use faer's parallel matrix product, whose results do not depend on the thread count
 //! (faer splits the output, not the sum), so training is bit-identical across thread counts.
 //!
-//! Defaults (one hidden layer of 256, 100 epochs, batches of 64, learning rate 1e-3) are PyTorch's
-//! Adam defaults and a common shallow architecture. They are not yet tuned on paper-sized input:
-//! there an epoch costs ~5 GFLOP per 64-row batch (measured ~5 s per epoch at 1,536 × 60,000 on
-//! 2 shared cores, see benches/embed_methods.rs), so `epochs` is the knob to set for large inputs.
+//! Defaults (one hidden layer of 256, 50 epochs, batches of 64, learning rate 1e-3, no early
+//! stopping) were chosen by measurement on paper-sized synthetic blocks: see [`AeParams`] and
+//! bench/embed_ae_study.md.
 
 use super::linalg::matmul_par;
 use super::{EmbedError, Embedding, Matrix, invalid};
@@ -22,12 +21,30 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 /// Autoencoder options.
+///
+/// The defaults come from a one-factor-at-a-time study (bench/embed_ae_study.md; command
+/// `RAYON_NUM_THREADS=1 cargo bench --bench embed_ae_study`) on synthetic persistence-image-like
+/// blocks of the paper's size, 1,536 rows × 20,000 (H1 image) and × 200 (H0) features, 12
+/// clusters, scored by Ward accuracy on the 20-d codes:
+/// - on the H1 block the number of epochs matters, then plateaus: 0.61 after 25 epochs, 0.70
+///   after 50, 100 and 200 (one seed; PCA-20: 0.55); over seeds 0–2, 50 epochs give 0.665 on
+///   average (0.698, 0.675, 0.622);
+/// - batch 32 looked as good after 25 epochs on seed 0 (0.695, half the cost), but not over seeds
+///   0–2 (mean 0.618), so it was not adopted;
+/// - on the H0 block, no factor moved accuracy beyond the seed-to-seed spread (0.49–0.55 for
+///   every setting, PCA 0.51; 50 epochs: 0.519 over three seeds), and longer training did not
+///   help (200 epochs: 0.49);
+/// - hidden 64 or 512 were within the noise of 256 (512 at 2× the cost), learning rates 3e-4/3e-3 were
+///   within the noise, and early stopping (10 % held out, patience 10) stopped H0 after 61–78
+///   epochs at the same accuracy and did not stop H1 within 50.
+///
+/// Hence 50 epochs (before the study: 100; the same accuracy at half the time), the rest as before.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AeParams {
     /// Hidden layer widths of the encoder, input side first (default `[256]`); the decoder mirrors them.
     pub hidden: Vec<usize>,
-    /// Passes over the training rows (default 100).
+    /// Passes over the training rows (default 50).
     pub epochs: usize,
     /// Rows per Adam step (default 64).
     pub batch_size: usize,
@@ -43,7 +60,7 @@ pub struct AeParams {
 
 impl Default for AeParams {
     fn default() -> Self {
-        Self { hidden: vec![256], epochs: 100, batch_size: 64, learning_rate: 1e-3, validation_fraction: 0.0, patience: 10 }
+        Self { hidden: vec![256], epochs: 50, batch_size: 64, learning_rate: 1e-3, validation_fraction: 0.0, patience: 10 }
     }
 }
 
@@ -92,7 +109,10 @@ impl Layer {
 }
 
 /// Weights and biases of every layer, kept for the best held-out epoch.
-type Snapshot = Vec<(Mat<f32>, Vec<f32>)>;
+type Weights = Vec<(Mat<f32>, Vec<f32>)>;
+
+/// The latent codes after a given number of epochs: (epochs, rows × dims row-major codes).
+pub type Snapshot = (usize, Vec<f32>);
 
 struct Network {
     layers: Vec<Layer>,
@@ -117,6 +137,19 @@ impl Network {
             a = layer.forward(&a);
         }
         a
+    }
+
+    /// Latent codes of every row of `x`, rows × dims row-major.
+    fn encode_all(&self, x: &Matrix, dims: usize, batch_size: usize) -> Vec<f32> {
+        let all: Vec<usize> = (0..x.rows).collect();
+        let mut data = Vec::with_capacity(x.rows * dims);
+        for chunk in all.chunks(batch_size.max(256)) {
+            let codes = self.encode(gather(x, chunk));
+            for i in 0..codes.nrows() {
+                data.extend((0..dims).map(|k| codes[(i, k)]));
+            }
+        }
+        data
     }
 
     /// One Adam step on a batch; returns the batch's mean squared error.
@@ -193,7 +226,7 @@ impl Network {
     }
 
     /// Snapshot of the weights and biases, for restoring the best epoch.
-    fn parameters(&self) -> Snapshot {
+    fn parameters(&self) -> Weights {
         self.layers.iter().map(|l| (l.weight.clone(), l.bias.clone())).collect()
     }
 }
@@ -229,6 +262,22 @@ fn check_params(p: &AeParams, n: usize) -> Result<(), EmbedError> {
 /// Trains an autoencoder on `x` and returns the `dims`-d latent codes of all rows. `info` holds the
 /// architecture, the per-epoch training (and held-out) loss, and the epoch whose weights were kept.
 pub fn autoencoder(x: &Matrix, dims: usize, params: &AeParams, seed: u64) -> Result<Embedding, EmbedError> {
+    autoencoder_with_snapshots(x, dims, params, seed, &[]).map(|(embedding, _)| embedding)
+}
+
+/// Like [`autoencoder`], and also returns the latent codes of all rows (rows × dims, row-major)
+/// after each epoch count in `snapshot_epochs` that training reaches, in the order reached. The
+/// snapshots cost one forward pass each, so one long run shows the effect of the epoch budget
+/// (benches/embed_ae_study.rs); training itself is unchanged by them. Without early stopping, the
+/// run with `epochs = e` returns exactly the snapshot at `e` of a longer run (there is no
+/// epoch-dependent schedule); with it, the result holds the best held-out weights instead.
+pub fn autoencoder_with_snapshots(
+    x: &Matrix,
+    dims: usize,
+    params: &AeParams,
+    seed: u64,
+    snapshot_epochs: &[usize],
+) -> Result<(Embedding, Vec<Snapshot>), EmbedError> {
     x.validate()?;
     let n = x.rows;
     check_params(params, n)?;
@@ -260,7 +309,8 @@ pub fn autoencoder(x: &Matrix, dims: usize, params: &AeParams, seed: u64) -> Res
     let lr = params.learning_rate as f32;
     let mut train_curve = Vec::with_capacity(params.epochs);
     let mut validation_curve = Vec::new();
-    let mut best: Option<(f64, usize, Snapshot)> = None;
+    let mut best: Option<(f64, usize, Weights)> = None;
+    let mut snapshots = Vec::new();
     for epoch in 0..params.epochs {
         order.shuffle(&mut rng);
         let mut weighted = 0.0;
@@ -268,6 +318,9 @@ pub fn autoencoder(x: &Matrix, dims: usize, params: &AeParams, seed: u64) -> Res
             weighted += net.train_step(gather(x, chunk), lr) * chunk.len() as f64;
         }
         train_curve.push(weighted / order.len() as f64);
+        if snapshot_epochs.contains(&(epoch + 1)) {
+            snapshots.push((epoch + 1, net.encode_all(x, dims, params.batch_size)));
+        }
         if !validation.is_empty() {
             let loss = net.loss(x, &validation, params.batch_size);
             validation_curve.push(loss);
@@ -293,15 +346,8 @@ pub fn autoencoder(x: &Matrix, dims: usize, params: &AeParams, seed: u64) -> Res
         None => train_curve.len() - 1,
     };
 
-    let all: Vec<usize> = (0..n).collect();
-    let mut data = Vec::with_capacity(n * dims);
-    for chunk in all.chunks(params.batch_size.max(256)) {
-        let codes = net.encode(gather(x, chunk));
-        for i in 0..codes.nrows() {
-            data.extend((0..dims).map(|k| codes[(i, k)]));
-        }
-    }
-    Ok(Embedding {
+    let data = net.encode_all(x, dims, params.batch_size);
+    let embedding = Embedding {
         rows: n,
         dims,
         data,
@@ -312,5 +358,6 @@ pub fn autoencoder(x: &Matrix, dims: usize, params: &AeParams, seed: u64) -> Res
             "train_loss": train_curve,
             "validation_loss": validation_curve,
         }),
-    })
+    };
+    Ok((embedding, snapshots))
 }

@@ -178,3 +178,59 @@ pub(crate) fn knn(sq_dists: &Mat<f64>, k: usize) -> (Vec<usize>, Vec<f64>) {
     }
     (indices, dists)
 }
+
+/// The orthonormal factor `Q` (m × n, m ≥ n) of the thin QR decomposition of `a`, by faer's
+/// blocked Householder QR, run sequentially (see [`PAR`]).
+pub(crate) fn thin_q(mut a: Mat<f64>) -> Mat<f64> {
+    use faer::linalg::householder;
+    use faer::linalg::qr::no_pivoting::factor;
+    let (m, n) = a.shape();
+    debug_assert!(m >= n, "thin_q needs at least as many rows as columns");
+    let block_size = factor::recommended_block_size::<f64>(m, n);
+    let mut coeffs = Mat::<f64>::zeros(block_size, n);
+    let scratch = factor::qr_in_place_scratch::<f64>(m, n, block_size, PAR, Default::default());
+    factor::qr_in_place(a.as_mut(), coeffs.as_mut(), PAR, MemStack::new(&mut MemBuffer::new(scratch)), Default::default());
+    // The Householder basis is the unit lower-trapezoidal part of the factored matrix.
+    for j in 0..n {
+        for i in 0..j {
+            a[(i, j)] = 0.0;
+        }
+        a[(j, j)] = 1.0;
+    }
+    let mut q = Mat::<f64>::identity(m, n);
+    let scratch = householder::apply_block_householder_sequence_on_the_left_in_place_scratch::<f64>(m, block_size, n);
+    householder::apply_block_householder_sequence_on_the_left_in_place_with_conj(
+        a.as_ref(),
+        coeffs.as_ref(),
+        faer::Conj::No,
+        q.as_mut(),
+        PAR,
+        MemStack::new(&mut MemBuffer::new(scratch)),
+    );
+    q
+}
+
+/// A thin SVD: (U m × k, singular values descending, V n × k), k = min(m, n).
+pub(crate) type ThinSvd = (Mat<f64>, Vec<f64>, Mat<f64>);
+
+/// Thin SVD `a = U diag(s) V^T` of an m × n matrix.
+pub(crate) fn thin_svd(a: MatRef<'_, f64>, context: &'static str) -> Result<ThinSvd, EmbedError> {
+    use faer::linalg::svd::{self, ComputeSvdVectors};
+    let (m, n) = a.shape();
+    let size = m.min(n);
+    let mut u = Mat::<f64>::zeros(m, size);
+    let mut v = Mat::<f64>::zeros(n, size);
+    let mut values = Diag::<f64>::zeros(size);
+    let scratch = svd::svd_scratch::<f64>(m, n, ComputeSvdVectors::Thin, ComputeSvdVectors::Thin, PAR, Default::default());
+    svd::svd(
+        a,
+        values.as_mut(),
+        Some(u.as_mut()),
+        Some(v.as_mut()),
+        PAR,
+        MemStack::new(&mut MemBuffer::new(scratch)),
+        Default::default(),
+    )
+    .map_err(|e| EmbedError::Decomposition { context, message: format!("{e:?}") })?;
+    Ok((u, (0..size).map(|i| values[i]).collect(), v))
+}

@@ -5,8 +5,8 @@
 //! does exactly that, [`embed`] reduces one matrix (e.g. the whole feature set to 2-d for plots).
 //!
 //! Determinism: every method is a pure function of (input, method, dims, seed). The stochastic
-//! parts (UMAP's SGD, the autoencoder's initialisation and shuffling) run sequentially on a
-//! seeded ChaCha stream, faer's decompositions run sequentially and its matrix products split
+//! parts (UMAP's SGD, the autoencoder's initialisation and shuffling, the randomised PCA solver's
+//! Gaussian test matrix) run sequentially on a seeded ChaCha stream, faer's decompositions run sequentially and its matrix products split
 //! only the output among threads, so the output is bit-identical whatever the rayon thread count
 //! (the tests check 1 against 2 threads).
 //!
@@ -19,8 +19,8 @@ mod pca;
 mod phate;
 mod umap;
 
-pub use autoencoder::{AeParams, autoencoder};
-pub use pca::{PcaFit, PcaParams, pca};
+pub use autoencoder::{AeParams, Snapshot, autoencoder, autoencoder_with_snapshots};
+pub use pca::{PcaFit, PcaParams, PcaSolver, pca};
 pub use phate::{PhateParams, phate};
 pub use umap::{UmapParams, find_ab_params, umap};
 
@@ -185,7 +185,7 @@ pub fn embed(x: &Matrix, method: &Method, dims: usize, seed: u64) -> Result<Embe
             data: x.data.clone(),
             info: serde_json::json!({}),
         }),
-        Method::Pca(p) => Ok(pca(x, dims, p)?.into_embedding()),
+        Method::Pca(p) => Ok(pca(x, dims, p, seed)?.into_embedding()),
         Method::Umap(p) => umap(x, dims, p, seed),
         Method::Phate(p) => phate(x, dims, p),
         Method::Autoencoder(p) => autoencoder(x, dims, p, seed),

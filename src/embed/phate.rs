@@ -19,7 +19,7 @@
 //! independent work, so the output is bit-identical across thread counts.
 
 use super::linalg::{matmul_par, mul, pairwise_sq_dists, pairwise_sq_dists_mat, singular_values, sym_eigen};
-use super::pca::{PcaParams, pca};
+use super::pca::{PcaParams, PcaSolver, pca};
 use super::{EmbedError, Embedding, Matrix, invalid};
 use faer::Mat;
 use faer::linalg::matmul::matmul;
@@ -65,7 +65,8 @@ pub fn phate(x: &Matrix, dims: usize, params: &PhateParams) -> Result<Embedding,
     let reduced_to = params.n_pca.filter(|&m| m > 0 && m < n.min(x.cols));
     let sq = match reduced_to {
         Some(m) => {
-            let fit = pca(x, m, &PcaParams::default())?;
+            // Exact, so that PHATE's output does not depend on a seed.
+            let fit = pca(x, m, &PcaParams { solver: PcaSolver::Full, ..PcaParams::default() }, 0)?;
             pairwise_sq_dists_mat(Mat::from_fn(n, m, |i, k| fit.scores[i * m + k]).as_ref())
         }
         None => pairwise_sq_dists(x),

@@ -23,6 +23,38 @@ pub fn fixture() -> Fixture {
     Fixture { x: Matrix::new(rows, cols, data).unwrap(), labels, json }
 }
 
+/// The decaying-spectrum fixture (tests/fixtures/embed/randomized.json): its JSON and its data,
+/// decoded from int16 multiples of `quantum`, exactly the values sklearn saw.
+pub fn randomized_fixture() -> (Value, Matrix) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/embed/randomized.json");
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(path).expect("fixture file")).expect("fixture json");
+    let rows = json["rows"].as_u64().unwrap() as usize;
+    let cols = json["cols"].as_u64().unwrap() as usize;
+    let quantum = json["quantum"].as_f64().unwrap();
+    let bytes = base64_decode(json["data_int16_le_base64"].as_str().unwrap());
+    let data = bytes.chunks(2).map(|b| (i16::from_le_bytes([b[0], b[1]]) as f64 * quantum) as f32).collect();
+    (json, Matrix::new(rows, cols, data).unwrap())
+}
+
+/// Standard base64 (RFC 4648, with padding), for the fixture's packed data.
+fn base64_decode(text: &str) -> Vec<u8> {
+    let value = |c: u8| match c {
+        b'A'..=b'Z' => c - b'A',
+        b'a'..=b'z' => c - b'a' + 26,
+        b'0'..=b'9' => c - b'0' + 52,
+        b'+' => 62,
+        b'/' => 63,
+        _ => panic!("not base64: {c}"),
+    };
+    let mut out = Vec::with_capacity(text.len() / 4 * 3);
+    for quad in text.as_bytes().chunks(4) {
+        let used = quad.iter().take_while(|&&c| c != b'=').count();
+        let bits = quad[..used].iter().fold(0u32, |acc, &c| (acc << 6) | value(c) as u32) << (6 * (4 - used));
+        out.extend_from_slice(&bits.to_be_bytes()[1..used]);
+    }
+    out
+}
+
 pub fn floats(v: &Value) -> Vec<f64> {
     v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
 }
@@ -163,6 +195,13 @@ pub fn synthetic(n: usize, clusters: usize, features: usize, seed: u64) -> (Matr
         }
     }
     (Matrix::new(n, features, data).unwrap(), labels)
+}
+
+#[test]
+fn base64_by_hand() {
+    // "Man" -> "TWFu", "Ma" -> "TWE=", "M" -> "TQ==" (RFC 4648's examples).
+    assert_eq!(base64_decode("TWFuTWE="), b"ManMa");
+    assert_eq!(base64_decode("TQ=="), b"M");
 }
 
 #[test]
