@@ -111,10 +111,11 @@ pub struct Classification {
 ///
 /// 1. Neither type has most of its cells in clusters → i; only blue → ii; only orange → iii.
 /// 2. Both clustered, but mostly in single-type clusters → iv (separate clusters).
-/// 3. Mixed clusters with small domains (spots) of one type in a matrix of the other: orange spots in blue → vii, or x/xi when the blue matrix is
-///    tightly packed (xi: the orange spots are single sites, x: multi-cell spots); blue spots in
-///    orange → viii. (Before the core test: one orange spot in the middle of a small blue
-///    cluster is also "radially segregated".)
+/// 3. Mixed clusters with small domains (spots) of one type in a matrix of the other: orange
+///    spots in blue → xi when each spot is a single site (one cell or a stack), else x when the
+///    blue matrix is tightly packed and vii when not; blue spots in orange → viii. (Before the
+///    core test: one orange spot in the middle of a small blue cluster is also "radially
+///    segregated".)
 /// 4. Mixed clusters with an extended orange core (radial segregation ≥ threshold) → ix.
 /// 5. Both types in elongated domains: stripes 1–2 cells thick (almost every cell on an
 ///    interface) → vi; thicker fingers → xii.
@@ -174,29 +175,29 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
             "orange domain radius {:.2} <= {}, blue matrix {:.2} >= {}",
             m.orange_domain_radius, p.spot_max_radius, m.blue_matrix, p.matrix_min_fraction
         );
-        if m.blue_coordination < p.tight_min_coordination {
+        if m.orange_domain_radius <= p.single_spot_max_radius {
             return done(
-                Phase::Vii,
+                Phase::Xi,
                 format!(
-                    "{pattern}; {spots}; blue coordination {:.2} < {}",
-                    m.blue_coordination, p.tight_min_coordination
+                    "{pattern}; {spots}; single-site spots: orange domain radius {:.2} <= {}",
+                    m.orange_domain_radius, p.single_spot_max_radius
                 ),
             );
         }
-        let tight = format!(
-            "blue coordination {:.2} >= {}",
-            m.blue_coordination, p.tight_min_coordination
+        let multi = format!(
+            "multi-cell spots: orange domain radius {:.2} > {}",
+            m.orange_domain_radius, p.single_spot_max_radius
         );
-        let (phase, relation) = if m.orange_domain_radius <= p.single_spot_max_radius {
-            (Phase::Xi, "<=")
+        let (phase, relation) = if m.blue_coordination >= p.tight_min_coordination {
+            (Phase::X, ">=")
         } else {
-            (Phase::X, ">")
+            (Phase::Vii, "<")
         };
         return done(
             phase,
             format!(
-                "{pattern}; {spots}; {tight}; orange domain radius {:.2} {relation} {}",
-                m.orange_domain_radius, p.single_spot_max_radius
+                "{pattern}; {spots}; {multi}; blue coordination {:.2} {relation} {}",
+                m.blue_coordination, p.tight_min_coordination
             ),
         );
     }

@@ -53,8 +53,9 @@ pub struct Measures {
     /// heterotypic, negative when heterotypic contacts are favoured.
     pub segregation: f64,
     /// The segregation index over the contacts inside mixed clusters, h₀ from the pooled
-    /// composition of those clusters. This is what separates intermixed (≈ 0), sorted (> 0) and
-    /// striped/spotted (< 0) mixed clusters.
+    /// composition of those clusters: ≈ 0 intermixed, > 0 sorted, < 0 alternating. Reported in the
+    /// classification's reason but not a decision criterion (stacked cells of a J = 0 type
+    /// inflate the homotypic count).
     pub mixed_segregation: f64,
     /// Radial segregation inside mixed clusters: per cluster (mean blue distance − mean orange
     /// distance to the centroid) / mean distance of all its cells, averaged with weights = cluster

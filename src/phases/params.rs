@@ -36,10 +36,12 @@ pub struct PhaseParams {
     /// cells is in mixed clusters (default 0.5, majority again).
     pub separate_max_mixed_fraction: f64,
     /// Core/shell (phase ix, "core of orange cells, blue cells at the periphery") when the radial
-    /// segregation index of the mixed clusters is at least this (default 0.3). Why: the index is
+    /// segregation index of the mixed clusters is at least this (default 0.4). Why: the index is
     /// (mean blue distance − mean orange distance) / mean distance to the cluster centroid; it is
     /// 0 for random mixing and ≈ 0.61 for an ideal disc with the 40 % orange filling the core
-    /// (orange mean 0.42 R, blue mean 0.83 R, all 0.67 R); 0.3 is about halfway.
+    /// (orange mean 0.42 R, blue mean 0.83 R, all 0.67 R). The first choice was 0.3 (halfway);
+    /// on the J_BO = 0.05 calibration slice the paper's partially sorted clusters (v) reached
+    /// 0.37 while its ix clusters were ≥ 0.53, so it was raised to 0.4 (two thirds of the ideal).
     pub core_shell_min_radial: f64,
     /// A type forms "spots" ("hexagonal arrays", "dispersed in a hexagonal configuration") when
     /// the cell-weighted mean gyration radius of its domains inside mixed clusters is at most this
@@ -60,15 +62,20 @@ pub struct PhaseParams {
     /// domain gives 0, and the percolating majority domain of a randomly mixed cluster stays well
     /// below (it is not elongated), which is what keeps random mixing (v) out of vi/xii.
     pub stripe_min_elongation: f64,
-    /// "Tightly packed" when the mean number of contacts per cell of the type (inside mixed
-    /// clusters) is at least this (default 4.5). Why: a close-packed interior has 6 contacts
-    /// within `contact_distance`; a compact cluster of ~100 cells has about a third of its cells
-    /// on the rim with 3–4, giving ≈ 5; 4.5 leaves room for a rim but rejects open networks.
+    /// "Tightly packed" blue when the mean number of contacts per blue cell inside mixed clusters
+    /// is at least this (default 9.0). Why: an uncompressed close packing at the equilibrium
+    /// spacing r* ≈ 1.009 has at most 6 cells within 1.5; more than that means the matrix is
+    /// compressed below r* (at a spacing < 0.866 the second shell, √3 × spacing, comes inside
+    /// 1.5 and the count jumps to 12) or overlapping; 9 is halfway. First choice was 4.5 (an
+    /// uncompressed cluster with a rim of 3–4-contact cells); on the J_BO = 0.05 calibration slice
+    /// every cluster had 6–12 contacts per blue cell (the clusters are compressed, and a type with
+    /// J = 0 stacks), so 4.5 separated nothing and it was raised to 9.0.
     pub tight_min_coordination: f64,
-    /// In "tightly packed orange spots" (x) the orange spots are groups of cells; in xi the orange
-    /// cells are "dispersed", i.e. each spot is one site. Single-site spots when the orange domain
-    /// radius is at most this (default 0.35, halfway between one site, 0, and a touching pair,
-    /// 0.5; a stack of overlapping cells on one site stays well below).
+    /// xi ("orange cells dispersed in a hexagonal configuration") has single-site orange spots:
+    /// one cell, or a stack pressed onto one site. A spot counts as a single site when the orange
+    /// domain radius is at most this (default 0.25: halfway between one site, 0, and a touching
+    /// pair, 0.5). First choice 0.35; on the calibration slices the paper's xi spots
+    /// (J_BO = 0.13) had radii 0.06–0.26 and its vii spots (J_BO = 0.05) 0.26–0.59, so 0.25.
     pub single_spot_max_radius: f64,
 }
 
@@ -80,13 +87,13 @@ impl Default for PhaseParams {
             clustered_min_fraction: 0.5,
             mixed_min_per_type: 3,
             separate_max_mixed_fraction: 0.5,
-            core_shell_min_radial: 0.3,
+            core_shell_min_radial: 0.4,
             spot_max_radius: 0.6,
             matrix_min_fraction: 0.5,
             stripe_min_interface_fraction: 0.8,
             stripe_min_elongation: 0.8,
-            tight_min_coordination: 4.5,
-            single_spot_max_radius: 0.35,
+            tight_min_coordination: 9.0,
+            single_spot_max_radius: 0.25,
         }
     }
 }

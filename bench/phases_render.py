@@ -1,0 +1,47 @@
+#!/usr/bin/env python3
+"""Render the extracted final frames of one J_BO slice as an 8x8 grid of panels (J_BB rows,
+J_OO columns) for eyeballing the annotator's labels against the pictures.
+
+Usage: .venv/bin/python bench/phases_render.py J_BO [DATA_DIR] [LABELS_CSV]
+Writes DATA_DIR/render_jbo_<J_BO>.png. With LABELS_CSV (the `--csv` output of
+examples/phases_agreement.rs) each panel title shows paper label / our label.
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+CRATE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+j_bo = f"{float(sys.argv[1]):.2f}"
+data = sys.argv[2] if len(sys.argv) > 2 else os.path.join(CRATE, "data")
+labels = {}
+if len(sys.argv) > 3:
+    with open(sys.argv[3], newline="") as f:
+        for r in csv.DictReader(f):
+            labels[(r["j_bb"], r["j_oo"], r["j_bo"])] = (r["paper"], r["ours"])
+grid = ["0.00", "0.01", "0.05", "0.09", "0.13", "0.17", "0.21", "0.25"]
+with open(os.path.join(data, "index.csv"), newline="") as f:
+    rows = [r for r in csv.DictReader(f) if r["j_bo"] == j_bo]
+fig, axes = plt.subplots(8, 8, figsize=(24, 24))
+for ax in axes.flat:
+    ax.set_xticks([]); ax.set_yticks([])
+for r in rows:
+    ax = axes[grid.index(r["j_bb"]), grid.index(r["j_oo"])]
+    with open(os.path.join(data, r["file"]), newline="") as f:
+        cells = list(csv.DictReader(f))
+    L = float(r["half_width"])
+    for t, colour in (("0", "tab:blue"), ("1", "tab:orange")):
+        xs = [float(c["x"]) for c in cells if c["cell_type"] == t]
+        ys = [float(c["y"]) for c in cells if c["cell_type"] == t]
+        ax.scatter(xs, ys, s=9, c=colour, linewidths=0)
+    ax.set_xlim(-L, L); ax.set_ylim(-L, L); ax.set_aspect("equal")
+    paper, ours = labels.get((r["j_bb"], r["j_oo"], r["j_bo"]), ("", ""))
+    ax.set_title(f"BB {r['j_bb']} OO {r['j_oo']}  {paper}/{ours}", fontsize=11)
+fig.suptitle(f"J_BO = {j_bo}: rows J_BB, columns J_OO (title: paper/ours)", fontsize=16)
+fig.tight_layout()
+out = os.path.join(data, f"render_jbo_{j_bo}.png")
+fig.savefig(out, dpi=50)
+print(out)
