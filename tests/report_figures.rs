@@ -377,6 +377,10 @@ fn scatter_colours_phases_by_numeral_whatever_the_point_order() {
     assert_not_blank(&image);
     assert!(image.contains(phase_colour(0)) && image.contains(phase_colour(3)));
     assert!(!image.contains(phase_colour(1)), "phase ii is absent");
+    // A label that is not a phase is grey, never a phase's colour (here phase i's, the first).
+    let image = decode(&scatter_png(&points, labels(["unlabelled", "iv", "unlabelled"]), "UMAP").unwrap());
+    assert!(image.contains((0xbb, 0xbb, 0xbb)) && image.contains(phase_colour(3)));
+    assert!(!image.contains(phase_colour(0)), "no phase i here, so not its colour either");
     let continuous = ColourBy::Continuous(vec![0.0, 0.5, 1.0], "J_BB".into());
     let image = decode(&scatter_png(&points, continuous, "UMAP").unwrap());
     assert!(

@@ -14,6 +14,8 @@ const LEGEND_WIDTH_PX: u32 = 110;
 const POINT_RADIUS_PX: i32 = 3;
 const LEGEND_TOP_PX: i32 = 60;
 const LEGEND_ROW_PX: i32 = 22;
+/// Colours of categories that are not phase numerals: light to dark grey.
+const NON_PHASE_GREYS: [(u8, u8, u8); 3] = [(0xbb, 0xbb, 0xbb), (0x88, 0x88, 0x88), (0x55, 0x55, 0x55)];
 
 /// How to colour the points of [`scatter_png`].
 #[derive(Clone, Debug)]
@@ -93,14 +95,25 @@ pub fn scatter_png(
                 let categories = ordered_categories(labels);
                 let mut fallback_rank = 0;
                 let mut legend = Vec::with_capacity(categories.len());
+                let mut colours = Vec::with_capacity(categories.len());
                 for category in &categories {
+                    // Labels that are not phases ("unlabelled", …) get greys, so no phase colour
+                    // is reused for them.
                     let colour = match phase_colour_index(category) {
                         Some(index) => phase_colour(index),
                         None => {
                             fallback_rank += 1;
-                            phase_colour(fallback_rank - 1)
+                            NON_PHASE_GREYS[(fallback_rank - 1) % NON_PHASE_GREYS.len()]
                         }
                     };
+                    colours.push(colour);
+                    legend.push((category.to_string(), colour));
+                }
+                // Non-phase categories first, underneath the phases.
+                let mut drawing_order: Vec<usize> = (0..categories.len()).collect();
+                drawing_order.sort_by_key(|&i| phase_colour_index(categories[i]).is_some());
+                for index in drawing_order {
+                    let (category, colour) = (&categories[index], colours[index]);
                     let style = rgb(colour).mix(0.85).filled();
                     let members = points
                         .iter()
@@ -109,7 +122,6 @@ pub fn scatter_png(
                     chart.draw_series(
                         members.map(|(p, _)| Circle::new(at(p), POINT_RADIUS_PX, style)),
                     )?;
-                    legend.push((category.to_string(), colour));
                 }
                 // Drawn beside the plot rather than inside it, so the legend never hides points.
                 for (row, (category, colour)) in legend.iter().enumerate() {
