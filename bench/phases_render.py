@@ -8,23 +8,16 @@ examples/phases_agreement.rs) each panel title shows paper label / our label.
 """
 import csv
 import os
-import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-CRATE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-j_bo = f"{float(sys.argv[1]):.2f}"
-data = sys.argv[2] if len(sys.argv) > 2 else os.path.join(CRATE, "data")
-labels = {}
-if len(sys.argv) > 3:
-    with open(sys.argv[3], newline="") as f:
-        for r in csv.DictReader(f):
-            labels[(r["j_bb"], r["j_oo"], r["j_bo"])] = (r["paper"], r["ours"])
+from phases_slice import arguments, slice_rows
+
+j_bo, data, labels, _ = arguments()
 grid = ["0.00", "0.01", "0.05", "0.09", "0.13", "0.17", "0.21", "0.25"]
-with open(os.path.join(data, "index.csv"), newline="") as f:
-    rows = [r for r in csv.DictReader(f) if r["j_bo"] == j_bo]
+rows = slice_rows(data, j_bo)
 fig, axes = plt.subplots(8, 8, figsize=(24, 24))
 for ax in axes.flat:
     ax.set_xticks([]); ax.set_yticks([])

@@ -5,9 +5,7 @@ diameter ~1), to judge by eye what the annotator's measures see.
 Usage: .venv/bin/python bench/phases_zoom.py J_BO [DATA_DIR] [LABELS_CSV] [J_BB,J_OO ...]
 Writes DATA_DIR/zoom_jbo_<J_BO>.png (all sims of the slice when no points are given).
 """
-import csv
 import os
-import sys
 
 import matplotlib
 matplotlib.use("Agg")
@@ -18,17 +16,11 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-CRATE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-j_bo = f"{float(sys.argv[1]):.2f}"
-data = sys.argv[2] if len(sys.argv) > 2 else os.path.join(CRATE, "data")
-labels = {}
-if len(sys.argv) > 3:
-    with open(sys.argv[3], newline="") as f:
-        for r in csv.DictReader(f):
-            labels[(r["j_bb"], r["j_oo"], r["j_bo"])] = (r["paper"], r["ours"])
-wanted = [tuple(p.split(",")) for p in sys.argv[4:]]
-with open(os.path.join(data, "index.csv"), newline="") as f:
-    rows = [r for r in csv.DictReader(f) if r["j_bo"] == j_bo and (not wanted or (r["j_bb"], r["j_oo"]) in wanted)]
+from phases_slice import arguments, slice_rows
+
+j_bo, data, labels, points = arguments()
+wanted = [tuple(p.split(",")) for p in points]
+rows = [r for r in slice_rows(data, j_bo) if not wanted or (r["j_bb"], r["j_oo"]) in wanted]
 rows.sort(key=lambda r: (r["j_bb"], r["j_oo"]))
 cols = 8
 nrows = max(1, (len(rows) + cols - 1) // cols)

@@ -115,11 +115,12 @@ pub struct Measures {
 }
 
 fn ratio(numerator: usize, denominator: usize) -> f64 {
-    if denominator == 0 {
-        0.0
-    } else {
-        numerator as f64 / denominator as f64
-    }
+    mean(numerator as f64, denominator)
+}
+
+/// `sum / count`, 0 for an empty set (so a measure is never NaN).
+fn mean(sum: f64, count: usize) -> f64 {
+    if count == 0 { 0.0 } else { sum / count as f64 }
 }
 
 fn validate_input(
@@ -335,28 +336,16 @@ pub fn measure(
         }
         DomainStats {
             size: ratio(weighted_size, total),
-            radius: if total == 0 {
-                0.0
-            } else {
-                radius_weighted / total as f64
-            },
+            radius: mean(radius_weighted, total),
             count: domain_count,
             matrix: ratio(matrix, total),
             single: ratio(single, total),
             interface: ratio(interface, total),
-            elongation: if elongation_weight == 0 {
-                0.0
-            } else {
-                elongation_weighted / elongation_weight as f64
-            },
+            elongation: mean(elongation_weighted, elongation_weight),
             coordination: ratio(coordination, total),
             same_coordination: ratio(same_coordination, total),
             // Every member of a cluster has at least one contact, so `nearest` is finite.
-            nearest: if total == 0 {
-                0.0
-            } else {
-                nearest / total as f64
-            },
+            nearest: mean(nearest, total),
         }
     };
     let (blue, orange) = (domain_stats(BLUE), domain_stats(ORANGE));
@@ -383,11 +372,7 @@ pub fn measure(
             mixed_contacts,
             random_fraction(mixed_blue, mixed_orange),
         ),
-        radial_segregation: if radial_weight == 0 {
-            0.0
-        } else {
-            radial_weighted / radial_weight as f64
-        },
+        radial_segregation: mean(radial_weighted, radial_weight),
         radial_clusters,
         blue_domain_size: blue.size,
         orange_domain_size: orange.size,

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use super::StageError;
 use crate::report::html::{Block, Figure, Page, Section, Table as HtmlTable, render};
 use crate::report::{self, SheetCell, Snapshot};
-use crate::stage::diagrams::{FrameSelection, frames};
+use crate::stage::diagrams::{Cloud, FrameSelection, frames};
 use crate::table::{self, Table};
 
 pub const VERSION: u32 = 3;
@@ -85,13 +85,23 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
     let mut files = Files { entries: Vec::new() };
     let mut sections = Vec::new();
 
-    // Final frames of every simulation, for the contact sheets.
+    // Final frames of every simulation, for the contact sheets, and every frame of the
+    // representatives, for their time lapses: each positions file is read once.
     let half_width = catalog.f64_column("half_width")?;
     let mut finals: BTreeMap<String, (Vec<f64>, Vec<f64>, Vec<u8>)> = BTreeMap::new();
+    let mut time_lapses: BTreeMap<String, Vec<Cloud>> = BTreeMap::new();
     for path in inputs.all("positions") {
-        let table = Table::read(path)?;
-        for frame in frames(&table, &FrameSelection::Final)? {
-            finals.insert(frame.sim.clone(), (frame.points.iter().map(|p| p.0[0]).collect(), frame.points.iter().map(|p| p.0[1]).collect(), frame.points.iter().map(|p| p.1).collect()));
+        let clouds = frames(&Table::read(path)?, &FrameSelection::All)?;
+        // Sorted by (sim, frame): a sim's last cloud is its final frame.
+        for (index, frame) in clouds.iter().enumerate() {
+            if clouds.get(index + 1).is_none_or(|next| next.sim != frame.sim) {
+                finals.insert(frame.sim.clone(), (frame.points.iter().map(|p| p.0[0]).collect(), frame.points.iter().map(|p| p.0[1]).collect(), frame.points.iter().map(|p| p.1).collect()));
+            }
+        }
+        for frame in clouds {
+            if params.representatives.contains(&frame.sim) {
+                time_lapses.entry(frame.sim.clone()).or_default().push(frame);
+            }
         }
     }
     if catalog.has_column("j_bb") {
@@ -150,7 +160,7 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
         }
     }
 
-    sections.push(representatives_section(inputs, params, &finals, &catalog, &labels, &mut files)?);
+    sections.push(representatives_section(inputs, params, &finals, &time_lapses, &catalog, &labels, &mut files)?);
 
     let page = Page {
         title: format!("celltopo report: {}", params.pipeline),
@@ -330,6 +340,7 @@ fn representatives_section(
     inputs: &ReportInputs,
     params: &ReportParams,
     finals: &BTreeMap<String, (Vec<f64>, Vec<f64>, Vec<u8>)>,
+    time_lapses: &BTreeMap<String, Vec<Cloud>>,
     catalog: &Table,
     labels: &BTreeMap<String, String>,
     files: &mut Files,
@@ -396,9 +407,8 @@ fn representatives_section(
                 figures.push(figure(files.add(format!("figures/sim{n}_adf.png"), report::curves_png(&theta, &series, &format!("{name}: angular distribution"), "θ"))?, "angular distribution functions"));
             }
         }
-        // A time-lapse strip from the simulation's own snapshots (up to six, evenly spaced).
-        if let Some(path) = inputs.all("positions").iter().find(|p| Table::read(p).is_ok_and(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim)))) {
-            let all_frames = frames(&Table::read(path)?, &FrameSelection::All)?;
+        // Time-lapse strips from the simulation's own snapshots, in linear and in log-spaced time.
+        if let Some(all_frames) = time_lapses.get(sim) {
             let columns: Vec<(Vec<f64>, Vec<f64>, Vec<u8>, u64)> = all_frames
                 .iter()
                 .map(|f| (f.points.iter().map(|p| p.0[0]).collect(), f.points.iter().map(|p| p.0[1]).collect(), f.points.iter().map(|p| p.1).collect(), f.step))
