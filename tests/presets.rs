@@ -1,0 +1,60 @@
+//! The shipped presets in `pipelines/`: each one loads and plans, has the paper's number of
+//! simulations, and the promises their comments make hold — the one- and two-replicate presets
+//! are exact slices of the full sweep, so a store that ran a smaller one reuses its simulations.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use celltopo::config::Pipeline;
+use celltopo::pipeline::Graph;
+use celltopo::stage::StageKind;
+
+fn graph(preset: &str) -> Graph {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines").join(preset);
+    let pipeline = Pipeline::load(&path).unwrap_or_else(|e| panic!("{preset}: {e}"));
+    Graph::build(&pipeline).unwrap_or_else(|e| panic!("{preset}: {e}"))
+}
+
+/// The keys of every per-simulation task (simulate and what derives from one simulation).
+fn per_simulation_keys(graph: &Graph) -> BTreeSet<String> {
+    graph.tasks.iter().filter(|t| t.point.is_some()).map(|t| t.key.to_string()).collect()
+}
+
+fn simulations(graph: &Graph) -> usize {
+    graph.tasks.iter().filter(|t| t.stage == StageKind::Simulate).count()
+}
+
+#[test]
+fn every_preset_has_the_papers_number_of_simulations() {
+    // Methods: 8 J values per axis, 3 replicates (512 × 3 = 1,536); the proliferating sweep drops
+    // the two lowest values (6³ × 3 = 648).
+    for (preset, expected) in [
+        ("paper-constant.yaml", 8 * 8 * 8 * 3),
+        ("paper-constant-2rep.yaml", 8 * 8 * 8 * 2),
+        ("paper-constant-1rep.yaml", 8 * 8 * 8),
+        ("paper-constant-1rep-normalised.yaml", 8 * 8 * 8),
+        ("paper-proliferation.yaml", 6 * 6 * 6 * 3),
+        ("paper-reference-box.yaml", 8 * 8 * 8 * 3),
+    ] {
+        assert_eq!(simulations(&graph(preset)), expected, "{preset}");
+    }
+    let shipped: BTreeSet<_> = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(shipped.len(), 6, "a preset was added without a check here: {shipped:?}");
+}
+
+#[test]
+fn smaller_constant_presets_are_slices_of_the_full_sweep() {
+    let full = per_simulation_keys(&graph("paper-constant.yaml"));
+    let two = per_simulation_keys(&graph("paper-constant-2rep.yaml"));
+    let one = per_simulation_keys(&graph("paper-constant-1rep.yaml"));
+    let normalised = per_simulation_keys(&graph("paper-constant-1rep-normalised.yaml"));
+    assert!(one.is_subset(&two) && two.is_subset(&full));
+    assert_eq!((one.len() * 2, one.len() * 3), (two.len(), full.len()));
+    // The normalised variant changes only the analysis: its per-simulation work is the same.
+    assert_eq!(normalised, one);
+    // A different box is a different sweep: nothing is shared.
+    assert!(per_simulation_keys(&graph("paper-reference-box.yaml")).is_disjoint(&full));
+}
