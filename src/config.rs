@@ -545,15 +545,15 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
     let width_axis: Vec<Option<f64>> = sweep.half_width.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
     let fraction_axis: Vec<Option<(usize, Vec<f64>)>> =
         sweep.fractions.clone().map_or(vec![None], |v| v.into_iter().enumerate().map(Some).collect());
-    let adhesion_axis: Vec<(Vec<(String, Coordinate)>, Option<Vec<Vec<f64>>>, String)> = adhesion_axis(sweep);
-
-    let total = [proliferation_axis.len(), n_axis.len(), width_axis.len(), fraction_axis.len(), adhesion_axis.len(), sweep.replicates as usize]
+    // The size is checked before the adhesion product is built, which would itself be huge.
+    let total = [proliferation_axis.len(), n_axis.len(), width_axis.len(), fraction_axis.len(), adhesion_axis_len(sweep), sweep.replicates as usize]
         .into_iter()
         .try_fold(1usize, |acc, n| acc.checked_mul(n))
         .unwrap_or(usize::MAX);
     if total > MAX_SIMULATIONS {
         return Err(map.invalid("sweep", format!("{total} simulations"), format!("at most {MAX_SIMULATIONS}")));
     }
+    let adhesion_axis: Vec<(Vec<(String, Coordinate)>, Option<Vec<Vec<f64>>>, String)> = adhesion_axis(sweep);
     let mut points = Vec::with_capacity(total);
     for proliferation in &proliferation_axis {
         for n_cells in &n_axis {
@@ -603,6 +603,15 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
 
 /// The adhesion axis: (coordinates, matrix to set, the key a bad matrix is reported at).
 #[allow(clippy::type_complexity)]
+/// The length of [`adhesion_axis`], without building it (saturating).
+fn adhesion_axis_len(sweep: &Sweep) -> usize {
+    if let Some(matrices) = &sweep.adhesion {
+        return matrices.len();
+    }
+    let len = |list: &Option<Vec<f64>>| list.as_ref().map_or(1, Vec::len);
+    len(&sweep.j_bo).saturating_mul(len(&sweep.j_bb)).saturating_mul(len(&sweep.j_oo))
+}
+
 fn adhesion_axis(sweep: &Sweep) -> Vec<(Vec<(String, Coordinate)>, Option<Vec<Vec<f64>>>, String)> {
     if let Some(matrices) = &sweep.adhesion {
         return matrices
@@ -686,6 +695,15 @@ mod tests {
         let error = parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: {cell_types: green}\n").unwrap_err().to_string();
         assert!(error.contains("`analysis.scatter.cell_types` = \"green\": allowed both, blue, orange"), "{error}");
         assert!(parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: null\n").unwrap().analysis.scatter.is_none());
+    }
+
+    #[test]
+    fn an_oversized_sweep_is_refused_before_it_is_expanded() {
+        // 2,000³ = 8·10⁹ adhesion points: building that product first would exhaust memory.
+        let values = format!("[{}]", (0..2000).map(|i| format!("{}", i as f64 * 1e-4)).collect::<Vec<_>>().join(", "));
+        let text = format!("seed: 1\nsweep:\n  j_bb: {values}\n  j_oo: {values}\n  j_bo: {values}\n");
+        let error = parse(&text).unwrap_err().to_string();
+        assert!(error.contains("`sweep` = 8000000000 simulations: allowed at most 1000000"), "{error}");
     }
 
     #[test]
