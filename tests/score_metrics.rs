@@ -47,10 +47,10 @@ fn clustering_scores_equal_sklearn() {
         let scores = score_clustering(&case.truth, &case.clusters).expect("valid");
         let name = &case.name;
         // Matching-free or matching-invariant values: always comparable.
-        close(scores.accuracy, case.accuracy, &format!("{name} accuracy"));
+        close(scores.metrics.accuracy, case.accuracy, &format!("{name} accuracy"));
         close(scores.ari, case.ari, &format!("{name} ari"));
         close(scores.nmi, case.nmi, &format!("{name} nmi"));
-        close(scores.recall_weighted, case.accuracy, &format!("{name} weighted recall = accuracy"));
+        close(scores.metrics.recall_weighted, case.accuracy, &format!("{name} weighted recall = accuracy"));
         assert_eq!(scores.majority_vote.predicted, case.majority_predicted, "{name} majority vote");
         close(scores.majority_vote.precision_macro, case.majority_precision_macro, &format!("{name} majority P"));
         close(scores.majority_vote.recall_macro, case.majority_recall_macro, &format!("{name} majority R"));
@@ -59,14 +59,14 @@ fn clustering_scores_equal_sklearn() {
         }
         per_label_checked += 1;
         assert_eq!(scores.predicted, case.predicted, "{name} matched predictions");
-        assert_eq!(scores.labels, case.labels, "{name} labels");
-        assert_eq!(scores.confusion, case.confusion, "{name} confusion");
-        close(scores.precision_macro, case.precision_macro, &format!("{name} precision_macro"));
-        close(scores.recall_macro, case.recall_macro, &format!("{name} recall_macro"));
-        close(scores.f1_macro, case.f1_macro, &format!("{name} f1_macro"));
-        close(scores.precision_weighted, case.precision_weighted, &format!("{name} precision_weighted"));
-        close(scores.recall_weighted, case.recall_weighted, &format!("{name} recall_weighted"));
-        close(scores.f1_weighted, case.f1_weighted, &format!("{name} f1_weighted"));
+        assert_eq!(scores.metrics.labels, case.labels, "{name} labels");
+        assert_eq!(scores.metrics.confusion, case.confusion, "{name} confusion");
+        close(scores.metrics.precision_macro, case.precision_macro, &format!("{name} precision_macro"));
+        close(scores.metrics.recall_macro, case.recall_macro, &format!("{name} recall_macro"));
+        close(scores.metrics.f1_macro, case.f1_macro, &format!("{name} f1_macro"));
+        close(scores.metrics.precision_weighted, case.precision_weighted, &format!("{name} precision_weighted"));
+        close(scores.metrics.recall_weighted, case.recall_weighted, &format!("{name} recall_weighted"));
+        close(scores.metrics.f1_weighted, case.f1_weighted, &format!("{name} f1_weighted"));
     }
     assert!(per_label_checked >= 6, "fixture must hold enough uniquely matched cases");
 }
@@ -87,12 +87,12 @@ fn majority_vote_reproduces_the_papers_precision_one_pattern() {
         }
     }
     let scores = score_clustering(&truth, &clusters).expect("valid");
-    assert!((scores.accuracy - (1.0 - 110.0 / 1110.0)).abs() < 1e-15);
+    assert!((scores.metrics.accuracy - (1.0 - 110.0 / 1110.0)).abs() < 1e-15);
     assert!((scores.majority_vote.precision_macro - (10.0 + 0.9) / 11.0).abs() < 1e-15);
     assert!((scores.majority_vote.recall_macro - 11.0 / 12.0).abs() < 1e-15);
     // Printed to two decimals like the paper: accuracy 0.90, P 0.99, R 0.92, F1 0.95,
     // whereas one-to-one macro precision would print 0.91.
-    assert!(scores.precision_macro < 0.92);
+    assert!(scores.metrics.precision_macro < 0.92);
 }
 
 #[test]
@@ -100,7 +100,7 @@ fn tied_contingency_still_finds_an_optimal_matching() {
     // Clusters 1 and 2 each hold one sample of classes 0 and 1: two optimal
     // matchings, both with 4 of 6 samples right (class 2 = cluster 3 exactly).
     let scores = score_clustering(&[0, 0, 1, 1, 2, 2], &[1, 2, 1, 2, 3, 3]).expect("valid");
-    assert_eq!(scores.accuracy, 4.0 / 6.0);
+    assert_eq!(scores.metrics.accuracy, 4.0 / 6.0);
     assert!(scores.matching.contains(&(3, 2)));
 }
 
@@ -124,8 +124,8 @@ fn unmatched_clusters_count_as_errors() {
     let scores = score_clustering(&[0, 0, 1, 1, 1], &[5, 5, 7, 7, 9]).expect("valid");
     assert_eq!(scores.matching, vec![(5, 0), (7, 1)]);
     assert_eq!(scores.predicted, vec![0, 0, 1, 1, 2]);
-    assert_eq!(scores.accuracy, 0.8);
-    assert_eq!(scores.labels, vec![0, 1, 2]);
+    assert_eq!(scores.metrics.accuracy, 0.8);
+    assert_eq!(scores.metrics.labels, vec![0, 1, 2]);
 }
 
 #[test]
@@ -146,7 +146,7 @@ fn invalid_inputs_are_errors() {
         Err(ScoreError::LengthMismatch { field: "clusters", expected: 2, found: 1 })
     );
     assert_eq!(
-        score_clustering(&[u32::MAX, 0], &[1, 2]).map(|s| s.accuracy),
+        score_clustering(&[u32::MAX, 0], &[1, 2]).map(|s| s.metrics.accuracy),
         Ok(1.0),
         "two clusters, two classes: no unmatched label needed"
     );

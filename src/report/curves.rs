@@ -2,7 +2,7 @@
 
 use plotters::prelude::*;
 
-use super::canvas::{Canvas, GRID_BOLD, GRID_LIGHT, font, padded_range, require_finite};
+use super::canvas::{Canvas, GRID_BOLD, GRID_LIGHT, draw_legend, font, padded_range, require_finite};
 use super::error::ReportError;
 use super::palette::{PHASE_PALETTE, rgb};
 
@@ -71,14 +71,7 @@ pub fn curves_png(
                     PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(3))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(RGBColor(150, 150, 150))
-            .label_font(font(14.0))
-            .draw()?;
-        Ok(())
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
     })?;
     canvas.into_png()
 }

@@ -2,7 +2,7 @@
 
 use plotters::prelude::*;
 
-use super::canvas::{Canvas, GRID_BOLD, GRID_LIGHT, font};
+use super::canvas::{Canvas, GRID_BOLD, GRID_LIGHT, draw_legend, font};
 use super::error::ReportError;
 use super::palette::rgb;
 
@@ -102,14 +102,7 @@ pub fn diagram_png(
                 .label(format!("H{dim}"))
                 .legend(move |(x, y)| Circle::new((x + 8, y), 5, rgb(colour).filled()));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(RGBColor(150, 150, 150))
-            .label_font(font(14.0))
-            .draw()?;
-        Ok(())
+        draw_legend(&mut chart, SeriesLabelPosition::LowerRight)
     })?;
     canvas.into_png()
 }

@@ -8,7 +8,7 @@ use pathfinding::matrix::Matrix;
 use serde::Serialize;
 
 use super::ScoreError;
-use super::metrics::{adjusted_rand_index, classification_scores, normalized_mutual_info};
+use super::metrics::{ClassificationScores, adjusted_rand_index, classification_scores, normalized_mutual_info};
 
 /// Scores of a clustering against ground-truth classes (phases).
 ///
@@ -24,34 +24,18 @@ use super::metrics::{adjusted_rand_index, classification_scores, normalized_mutu
 /// Which averaging matches the paper's tables (S1–S6)? Their recall is not the
 /// weighted recall (that always equals accuracy, and the tables' recall differs
 /// from their accuracy), so P and R are macro averages; their F1 column is the
-/// harmonic mean of the printed P and R, i.e. [`Scores::f1_of_macro_means`], not
+/// harmonic mean of the printed P and R, i.e. [`ClassificationScores::f1_of_macro_means`], not
 /// sklearn's macro F1. For the precision-1.00 rows see [`MajorityVoteScores`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Scores {
-    /// Fraction of samples whose matched cluster's class is their true class.
-    pub accuracy: f64,
-    /// sklearn macro precision of the matched predictions (`zero_division=0`).
-    pub precision_macro: f64,
-    /// sklearn macro recall of the matched predictions.
-    pub recall_macro: f64,
-    /// sklearn macro F1 (mean of per-label F1).
-    pub f1_macro: f64,
-    /// sklearn weighted precision (weights: true label counts).
-    pub precision_weighted: f64,
-    /// sklearn weighted recall (equals `accuracy`).
-    pub recall_weighted: f64,
-    /// sklearn weighted F1.
-    pub f1_weighted: f64,
-    /// 2PR/(P+R) of the macro precision and recall: the paper's F1 style.
-    pub f1_of_macro_means: f64,
+    /// Accuracy, precision, recall, F1 and the confusion matrix of the matched predictions
+    /// (flattened into the serialised record).
+    #[serde(flatten)]
+    pub metrics: ClassificationScores,
     /// Adjusted Rand index of the raw clusters against the truth (matching-free).
     pub ari: f64,
     /// Normalised mutual information (arithmetic normalisation, matching-free).
     pub nmi: f64,
-    /// Row/column labels of `confusion` (sorted union of classes and predictions).
-    pub labels: Vec<u32>,
-    /// Confusion matrix of truth (rows) against matched predictions (columns).
-    pub confusion: Vec<Vec<u64>>,
     /// `(cluster, class)` for each matched cluster, in ascending cluster id.
     pub matching: Vec<(u32, u32)>,
     /// The prediction for each sample after matching (input order).
@@ -168,20 +152,10 @@ pub fn score_clustering(truth: &[u32], clusters: &[u32]) -> Result<Scores, Score
     }
     let predicted: Vec<u32> = clusters.iter().map(|c| prediction_of[c]).collect();
 
-    let metrics = classification_scores(truth, &predicted)?;
     Ok(Scores {
-        accuracy: metrics.accuracy,
-        precision_macro: metrics.precision_macro,
-        recall_macro: metrics.recall_macro,
-        f1_macro: metrics.f1_macro,
-        precision_weighted: metrics.precision_weighted,
-        recall_weighted: metrics.recall_weighted,
-        f1_weighted: metrics.f1_weighted,
-        f1_of_macro_means: metrics.f1_of_macro_means,
+        metrics: classification_scores(truth, &predicted)?,
         ari: adjusted_rand_index(truth, clusters)?,
         nmi: normalized_mutual_info(truth, clusters)?,
-        labels: metrics.labels,
-        confusion: metrics.confusion,
         matching,
         predicted,
         majority_vote: majority_vote_scores(truth, clusters),

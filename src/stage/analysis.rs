@@ -414,9 +414,10 @@ pub fn score(clusters: &Table, labels: &Table, params: &ScoreParams) -> Result<R
         let s = score_clustering(&truth, &predicted).map_err(|e| StageError::Params { stage: "score".into(), message: e.to_string() })?;
         // Rows: true phase; columns: the phase each matched cluster stands for ("unmatched"
         // for clusters beyond the number of phases).
-        let phases: Vec<String> = s.labels.iter().map(|&l| names.get(l as usize).cloned().unwrap_or_else(|| "unmatched".into())).collect();
-        let confusion = serde_json::json!({"phases": phases, "counts": s.confusion});
-        (vec![s.accuracy, s.precision_macro, s.recall_macro, s.f1_of_macro_means, s.precision_weighted, s.recall_weighted, s.f1_weighted, s.f1_macro, s.ari, s.nmi, s.majority_vote.precision_macro], confusion)
+        let phases: Vec<String> = s.metrics.labels.iter().map(|&l| names.get(l as usize).cloned().unwrap_or_else(|| "unmatched".into())).collect();
+        let confusion = serde_json::json!({"phases": phases, "counts": s.metrics.confusion});
+        let m = &s.metrics;
+        (vec![m.accuracy, m.precision_macro, m.recall_macro, m.f1_of_macro_means, m.precision_weighted, m.recall_weighted, m.f1_weighted, m.f1_macro, s.ari, s.nmi, s.majority_vote.precision_macro], confusion)
     };
     for (name, value) in SCORE_COLUMNS.iter().zip(values) {
         fields.push(Field::new(*name, DataType::Float64, false));
