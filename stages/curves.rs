@@ -32,12 +32,22 @@ struct Args {
     /// Standard deviation of the Gaussian (Gaussian curve only).
     #[arg(long, default_value_t = 0.05)]
     sigma: f64,
-    /// gaussian, betti or life.
-    #[arg(long, default_value = "gaussian")]
-    kind: String,
+    /// Which curve.
+    #[arg(long, value_enum, default_value_t = Kind::Gaussian)]
+    kind: Kind,
     /// Do not divide by the number of bars (or the total life).
     #[arg(long)]
     no_normalise: bool,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy)]
+enum Kind {
+    /// The Gaussian persistence curve.
+    Gaussian,
+    /// The number of bars alive at t.
+    Betti,
+    /// The total life (d − b) of the finite bars alive at t.
+    Life,
 }
 
 fn main() -> ExitCode {
@@ -46,11 +56,10 @@ fn main() -> ExitCode {
 
 fn run(args: Args) -> Result<ExitCode> {
     let Some(input) = args.io.dispatch(StageKind::Curves)? else { return Ok(ExitCode::SUCCESS) };
-    let kind = match args.kind.as_str() {
-        "gaussian" => CurveKind::GaussianPersistence,
-        "betti" => CurveKind::Betti,
-        "life" => CurveKind::Life,
-        other => anyhow::bail!("--kind {other:?}: allowed gaussian, betti or life"),
+    let kind = match args.kind {
+        Kind::Gaussian => CurveKind::GaussianPersistence,
+        Kind::Betti => CurveKind::Betti,
+        Kind::Life => CurveKind::Life,
     };
     let curve = CurveParams { max_eps: args.max_eps, step: args.step, sigma: args.sigma, kind, normalise: !args.no_normalise };
     let params = CurvesParams { dims: args.dims.clone(), subsets: None, curve };

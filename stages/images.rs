@@ -36,9 +36,9 @@ struct Args {
     /// Exponent of the persistence weight.
     #[arg(long, default_value_t = 1.0)]
     weight_power: f64,
-    /// What to do with infinite deaths: drop or clip (to max_eps).
-    #[arg(long, default_value = "drop")]
-    infinite_deaths: String,
+    /// What to do with infinite deaths.
+    #[arg(long, value_enum, default_value_t = InfiniteDeathsArg::Drop)]
+    infinite_deaths: InfiniteDeathsArg,
     /// Divide each image by its maximum (the paper's fix for proliferating runs).
     #[arg(long)]
     normalise_max: bool,
@@ -47,16 +47,23 @@ struct Args {
     authors_h0: bool,
 }
 
+#[derive(clap::ValueEnum, Clone, Copy)]
+enum InfiniteDeathsArg {
+    /// Leave bars that never die out of the image.
+    Drop,
+    /// Replace their death by max_eps.
+    Clip,
+}
+
 fn main() -> ExitCode {
     celltopo::cli::run(|| run(Args::parse()))
 }
 
 fn run(args: Args) -> Result<ExitCode> {
     let Some(input) = args.io.dispatch(StageKind::Images)? else { return Ok(ExitCode::SUCCESS) };
-    let infinite_deaths = match args.infinite_deaths.as_str() {
-        "drop" => InfiniteDeaths::Drop,
-        "clip" => InfiniteDeaths::Clip,
-        other => anyhow::bail!("--infinite-deaths {other:?}: allowed drop or clip"),
+    let infinite_deaths = match args.infinite_deaths {
+        InfiniteDeathsArg::Drop => InfiniteDeaths::Drop,
+        InfiniteDeathsArg::Clip => InfiniteDeaths::Clip,
     };
     let image = ImageParams {
         max_eps: args.max_eps,
