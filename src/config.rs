@@ -601,8 +601,6 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
     Ok(points)
 }
 
-/// The adhesion axis: (coordinates, matrix to set, the key a bad matrix is reported at).
-#[allow(clippy::type_complexity)]
 /// The length of [`adhesion_axis`], without building it (saturating).
 fn adhesion_axis_len(sweep: &Sweep) -> usize {
     if let Some(matrices) = &sweep.adhesion {
@@ -612,6 +610,8 @@ fn adhesion_axis_len(sweep: &Sweep) -> usize {
     len(&sweep.j_bo).saturating_mul(len(&sweep.j_bb)).saturating_mul(len(&sweep.j_oo))
 }
 
+/// The adhesion axis: (coordinates, matrix to set, the key a bad matrix is reported at).
+#[allow(clippy::type_complexity)]
 fn adhesion_axis(sweep: &Sweep) -> Vec<(Vec<(String, Coordinate)>, Option<Vec<Vec<f64>>>, String)> {
     if let Some(matrices) = &sweep.adhesion {
         return matrices

@@ -17,7 +17,7 @@ use super::metrics::{ClassificationScores, adjusted_rand_index, classification_s
 /// Every sample of a matched cluster is predicted as its class. With more clusters
 /// than classes, the unmatched clusters' samples count as wrong: they are predicted
 /// as new labels `max(truth) + 1, + 2, …` (unmatched clusters in ascending id), which
-/// then appear in `labels`, `confusion` and the macro averages (with precision and
+/// then appear in `metrics.labels`, `metrics.confusion` and the macro averages (with precision and
 /// recall 0), exactly as sklearn treats a predicted label absent from the truth.
 /// With fewer clusters than classes, some classes are never predicted (precision 0).
 ///
