@@ -17,7 +17,7 @@
 //! recall 0.93), and weighted recall always equals accuracy, so **P and R are macro
 //! averages**; and every printed F1 equals 2PR/(P+R) of the printed P and R within
 //! rounding, so **F1 is the harmonic mean of macro P and macro R**
-//! ([`Scores::f1_of_macro_means`]), not sklearn's `f1_score(average="macro")`.
+//! ([`ClassificationScores::f1_of_macro_means`]), not sklearn's `f1_score(average="macro")`.
 //! Rows with precision 1.00 but accuracy 0.91–0.99 (S1 B+O rows, S4 B+O/N/A) cannot
 //! come from the one-to-one matching with sklearn's macro precision: with k clusters
 //! for k phases, if every predicted label were (almost) pure, (almost) every sample

@@ -16,9 +16,9 @@
 //! # Algorithm
 //! * Edges within the threshold come from a uniform grid (cells at least one threshold wide),
 //!   are sorted by (length, endpoints), and each gets its rank in that order.
-//! * H0: union-find over the sorted edges ([`h0`]).
+//! * H0: union-find over the sorted edges (`src/topology/h0.rs`).
 //! * H1: persistent cohomology with clearing, apparent pairs found geometrically, and a lazy
-//!   implicit coboundary ([`cohomology`] explains the details).
+//!   implicit coboundary (`src/topology/cohomology.rs` explains the details).
 //!
 //! Each call is single-threaded and deterministic; run many clouds in parallel from outside.
 //! Memory: the sorted edge list (16 bytes per edge), neighbour lists (16 bytes per edge) and,
