@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from phases_slice import arguments, slice_rows
+from phases_slice import arguments, save_sheet, slice_rows, title_panel
 
 j_bo, data, labels, _ = arguments()
 grid = ["0.00", "0.01", "0.05", "0.09", "0.13", "0.17", "0.21", "0.25"]
@@ -31,10 +31,6 @@ for r in rows:
         ys = [float(c["y"]) for c in cells if c["cell_type"] == t]
         ax.scatter(xs, ys, s=9, c=colour, linewidths=0)
     ax.set_xlim(-L, L); ax.set_ylim(-L, L); ax.set_aspect("equal")
-    paper, ours = labels.get((r["j_bb"], r["j_oo"], r["j_bo"]), ("", ""))
-    ax.set_title(f"BB {r['j_bb']} OO {r['j_oo']}  {paper}/{ours}", fontsize=11)
+    title_panel(ax, r, labels, 11)
 fig.suptitle(f"J_BO = {j_bo}: rows J_BB, columns J_OO (title: paper/ours)", fontsize=16)
-fig.tight_layout()
-out = os.path.join(data, f"render_jbo_{j_bo}.png")
-fig.savefig(out, dpi=50)
-print(out)
+save_sheet(fig, data, f"render_jbo_{j_bo}.png", 50)

@@ -24,3 +24,17 @@ def slice_rows(data, j_bo):
     """The index rows of the simulations on slice `j_bo`."""
     with open(os.path.join(data, "index.csv"), newline="") as f:
         return [r for r in csv.DictReader(f) if r["j_bo"] == j_bo]
+
+
+def title_panel(ax, row, labels, fontsize):
+    """Titles a sweep point's panel with its J values and the paper's/our phase."""
+    paper, ours = labels.get((row["j_bb"], row["j_oo"], row["j_bo"]), ("", ""))
+    ax.set_title(f"BB {row['j_bb']} OO {row['j_oo']}  {paper}/{ours}", fontsize=fontsize)
+
+
+def save_sheet(fig, data, name, dpi):
+    """Lays out, writes and prints the path of a slice's sheet of panels."""
+    fig.tight_layout()
+    out = os.path.join(data, name)
+    fig.savefig(out, dpi=dpi)
+    print(out)

@@ -16,7 +16,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from phases_slice import arguments, slice_rows
+from phases_slice import arguments, save_sheet, slice_rows, title_panel
 
 j_bo, data, labels, points = arguments()
 wanted = [tuple(p.split(",")) for p in points]
@@ -45,10 +45,6 @@ for ax, r in zip(axes.flat, rows):
                                             facecolors=colour, edgecolors="k", linewidths=0.3, alpha=0.8))
     ax.set_xlim(centre[0] - 7, centre[0] + 7); ax.set_ylim(centre[1] - 7, centre[1] + 7)
     ax.set_aspect("equal")
-    paper, ours = labels.get((r["j_bb"], r["j_oo"], r["j_bo"]), ("", ""))
-    ax.set_title(f"BB {r['j_bb']} OO {r['j_oo']}  {paper}/{ours}", fontsize=10)
+    title_panel(ax, r, labels, 10)
 fig.suptitle(f"J_BO = {j_bo}: largest cluster (cells at diameter 1); title paper/ours", fontsize=14)
-fig.tight_layout()
-out = os.path.join(data, f"zoom_jbo_{j_bo}.png")
-fig.savefig(out, dpi=55)
-print(out)
+save_sheet(fig, data, f"zoom_jbo_{j_bo}.png", 55)
