@@ -18,10 +18,23 @@ fn second_run_executes_nothing() {
     scratch.write("pipeline.yaml", SMALL);
     let first = scratch.ok(&["run", "--no-progress"]);
     assert_eq!(counts(&first), (TASKS, TASKS, 0), "{first}");
+    let report = scratch.path().join("data/pipelines/pipeline/report");
+    let page = report.join("index.html");
+    let written = std::fs::metadata(&page).unwrap().modified().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(20));
     let second = scratch.ok(&["run", "--no-progress"]);
     assert_eq!(counts(&second), (TASKS, 0, TASKS), "{second}");
+    assert_eq!(std::fs::metadata(&page).unwrap().modified().unwrap(), written, "a no-op rerun rewrote the report folder");
     let plan = scratch.ok(&["plan"]);
     assert!(plan.contains(&format!("0 of {TASKS} tasks would run")), "{plan}");
+
+    // A report folder that no longer matches its artifact is written again, whole.
+    let original = std::fs::read(&page).unwrap();
+    std::fs::write(&page, "edited").unwrap();
+    std::fs::write(report.join("stray.txt"), "not part of the report").unwrap();
+    scratch.ok(&["run", "--no-progress"]);
+    assert_eq!(std::fs::read(&page).unwrap(), original);
+    assert!(!report.join("stray.txt").exists());
 }
 
 #[test]

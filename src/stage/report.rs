@@ -478,11 +478,17 @@ pub fn run_task(task: &super::TaskSpec, out: &Path) -> Result<(), StageError> {
 }
 
 /// Writes a report artifact out as a folder, replacing the previous one whole: the files go to
-/// a temporary sibling folder that is then renamed into place.
+/// a temporary sibling folder that is then renamed into place. A folder that already holds
+/// exactly the artifact's files is left untouched, so a no-op rerun keeps its modification times
+/// (what rsync, make and Snakemake look at).
 pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError> {
     let table = Table::read(artifact)?;
     let paths = table.string_column("path")?;
     let bytes = table.column("bytes")?.as_any().downcast_ref::<BinaryArray>().ok_or_else(|| StageError::Input { path: artifact.into(), message: "bytes is not a binary column".into() })?;
+    let wanted: BTreeMap<PathBuf, &[u8]> = paths.iter().enumerate().map(|(row, relative)| (PathBuf::from(relative), bytes.value(row))).collect();
+    if folder_holds_exactly(folder, &wanted) {
+        return Ok(folder.join("index.html"));
+    }
     let parent = folder.parent().unwrap_or(Path::new("."));
     let io = |path: &Path| {
         let path = path.to_path_buf();
@@ -509,6 +515,28 @@ pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError
     std::fs::rename(&staged, folder).map_err(io(folder))?;
     let _ = std::fs::remove_dir_all(&old);
     Ok(folder.join("index.html"))
+}
+
+/// Whether `folder` contains the files of `wanted` (relative path → bytes) and nothing else.
+/// Any read error means "no": the folder is then rewritten.
+fn folder_holds_exactly(folder: &Path, wanted: &BTreeMap<PathBuf, &[u8]>) -> bool {
+    fn files_under(dir: &Path, root: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
+        for entry in std::fs::read_dir(dir)? {
+            let entry = entry?;
+            let path = entry.path();
+            if entry.file_type()?.is_dir() {
+                files_under(&path, root, found)?;
+            } else {
+                found.push(path.strip_prefix(root).expect("walked from root").to_path_buf());
+            }
+        }
+        Ok(())
+    }
+    let mut found = Vec::new();
+    if files_under(folder, folder, &mut found).is_err() || found.len() != wanted.len() {
+        return false;
+    }
+    found.iter().all(|relative| wanted.get(relative).is_some_and(|bytes| std::fs::read(folder.join(relative)).is_ok_and(|on_disk| on_disk == *bytes)))
 }
 
 #[cfg(test)]
