@@ -245,7 +245,10 @@ pub fn finish(graph: &Graph, store: &Store) -> Result<Finished, ExecError> {
     let results = match crate::stage::analysis::run_summary(graph, store)? {
         Some(text) => {
             let path = dir.join("results.md");
-            crate::store::write_atomically(&path, text.as_bytes(), false)?;
+            // Unchanged text is not rewritten, so a no-op rerun keeps the file's mtime.
+            if std::fs::read(&path).ok().as_deref() != Some(text.as_bytes()) {
+                crate::store::write_atomically(&path, text.as_bytes(), false)?;
+            }
             Some((text, path))
         }
         None => None,

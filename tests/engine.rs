@@ -20,11 +20,14 @@ fn second_run_executes_nothing() {
     assert_eq!(counts(&first), (TASKS, TASKS, 0), "{first}");
     let report = scratch.path().join("data/pipelines/pipeline/report");
     let page = report.join("index.html");
-    let written = std::fs::metadata(&page).unwrap().modified().unwrap();
+    let results = scratch.path().join("data/pipelines/pipeline/results.md");
+    let modified = |path: &std::path::Path| std::fs::metadata(path).unwrap().modified().unwrap();
+    let (written, results_written) = (modified(&page), modified(&results));
     std::thread::sleep(std::time::Duration::from_millis(20));
     let second = scratch.ok(&["run", "--no-progress"]);
     assert_eq!(counts(&second), (TASKS, 0, TASKS), "{second}");
-    assert_eq!(std::fs::metadata(&page).unwrap().modified().unwrap(), written, "a no-op rerun rewrote the report folder");
+    assert_eq!(modified(&page), written, "a no-op rerun rewrote the report folder");
+    assert_eq!(modified(&results), results_written, "a no-op rerun rewrote results.md");
     let plan = scratch.ok(&["plan"]);
     assert!(plan.contains(&format!("0 of {TASKS} tasks would run")), "{plan}");
 
