@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
-use crate::model::{ModelError, ModelParams, Proliferation};
+use crate::model::{ModelError, ModelParams};
 use crate::features::FeatureError;
 use crate::features::curves::{CurveParams, curve_grid};
 use crate::features::images::{ImageParams, image_shape};
@@ -553,7 +553,7 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
     if total > MAX_SIMULATIONS {
         return Err(map.invalid("sweep", format!("{total} simulations"), format!("at most {MAX_SIMULATIONS}")));
     }
-    let adhesion_axis: Vec<(Vec<(String, Coordinate)>, Option<Vec<Vec<f64>>>, String)> = adhesion_axis(sweep);
+    let adhesion_axis = adhesion_axis(sweep);
     let mut points = Vec::with_capacity(total);
     for proliferation in &proliferation_axis {
         for n_cells in &n_axis {
@@ -563,7 +563,7 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
                         let mut model = base.clone();
                         let mut coordinates = Vec::new();
                         if let Some(on) = proliferation {
-                            model.proliferation = if *on { Some(base.proliferation.clone().unwrap_or_else(Proliferation::default)) } else { None };
+                            model.proliferation = if *on { Some(base.proliferation.clone().unwrap_or_default()) } else { None };
                             coordinates.push(("proliferation".to_string(), Coordinate::Flag(*on)));
                         }
                         if let Some(n) = n_cells {

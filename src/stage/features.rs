@@ -118,13 +118,14 @@ fn group_diagrams(diagrams: &Table) -> Result<Grouped, StageError> {
     Ok(grouped)
 }
 
+/// Maps one diagram (its dimension, its (birth, death) pairs) to a fixed-length vector.
+type Vectorise<'a> = dyn Fn(u8, &[(f64, f64)]) -> Result<Vec<f32>, FeatureError> + Sync + 'a;
+
+/// The rows of a feature table, and for each row one vector per feature column.
+type FeatureRows = (Vec<RowId>, Vec<Vec<Vec<f32>>>);
+
 /// Turns each (sim, frame, subset) diagram into one vector per dimension with `vectorise`.
-fn diagram_features(
-    diagrams: &Table,
-    dims: &[u8],
-    subsets: Option<&[String]>,
-    vectorise: &(dyn Fn(u8, &[(f64, f64)]) -> Result<Vec<f32>, FeatureError> + Sync),
-) -> Result<(Vec<RowId>, Vec<Vec<Vec<f32>>>), StageError> {
+fn diagram_features(diagrams: &Table, dims: &[u8], subsets: Option<&[String]>, vectorise: &Vectorise<'_>) -> Result<FeatureRows, StageError> {
     let grouped = group_diagrams(diagrams)?;
     let mut rows = Vec::new();
     let empty = BTreeMap::new();
@@ -209,7 +210,8 @@ pub fn orderparams(positions: &Table, params: &OrderparamsParams) -> Result<(Rec
         })
         .collect::<Result<_, _>>()?;
     let frames = super::diagrams::frames(positions, &params.frames)?;
-    let blocks: Vec<(Vec<Vec<f32>>, Vec<Vec<f32>>)> = frames
+    // Per frame: the radial and the angular vectors, one per subset.
+    let blocks: Vec<(Vec<Vec<f32>>, Vec<_>)> = frames
         .par_iter()
         .map(|frame| {
             let x: Vec<f64> = frame.points.iter().map(|(p, _)| p[0]).collect();

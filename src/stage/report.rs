@@ -88,14 +88,14 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
     // Final frames of every simulation, for the contact sheets, and every frame of the
     // representatives, for their time lapses: each positions file is read once.
     let half_width = catalog.f64_column("half_width")?;
-    let mut finals: BTreeMap<String, (Vec<f64>, Vec<f64>, Vec<u8>)> = BTreeMap::new();
+    let mut finals: BTreeMap<String, FrameColumns> = BTreeMap::new();
     let mut time_lapses: BTreeMap<String, Vec<Cloud>> = BTreeMap::new();
     for path in inputs.all("positions") {
         let clouds = frames(&Table::read(path)?, &FrameSelection::All)?;
         // Sorted by (sim, frame): a sim's last cloud is its final frame.
         for (index, frame) in clouds.iter().enumerate() {
             if clouds.get(index + 1).is_none_or(|next| next.sim != frame.sim) {
-                finals.insert(frame.sim.clone(), (frame.points.iter().map(|p| p.0[0]).collect(), frame.points.iter().map(|p| p.0[1]).collect(), frame.points.iter().map(|p| p.1).collect()));
+                finals.insert(frame.sim.clone(), frame_columns(frame));
             }
         }
         for frame in clouds {
@@ -339,7 +339,7 @@ fn confusion_section(results: &Table, files: &mut Files) -> Result<Option<Sectio
 fn representatives_section(
     inputs: &ReportInputs,
     params: &ReportParams,
-    finals: &BTreeMap<String, (Vec<f64>, Vec<f64>, Vec<u8>)>,
+    finals: &BTreeMap<String, FrameColumns>,
     time_lapses: &BTreeMap<String, Vec<Cloud>>,
     catalog: &Table,
     labels: &BTreeMap<String, String>,
@@ -409,11 +409,8 @@ fn representatives_section(
         }
         // Time-lapse strips from the simulation's own snapshots, in linear and in log-spaced time.
         if let Some(all_frames) = time_lapses.get(sim) {
-            let columns: Vec<(Vec<f64>, Vec<f64>, Vec<u8>, u64)> = all_frames
-                .iter()
-                .map(|f| (f.points.iter().map(|p| p.0[0]).collect(), f.points.iter().map(|p| p.0[1]).collect(), f.points.iter().map(|p| p.1).collect(), f.step))
-                .collect();
-            let snapshots: Vec<Snapshot> = columns.iter().map(|(x, y, t, step)| Snapshot { x, y, cell_type: t, half_width: half_width[row], title: format!("step {step}") }).collect();
+            let columns: Vec<(FrameColumns, u64)> = all_frames.iter().map(|f| (frame_columns(f), f.step)).collect();
+            let snapshots: Vec<Snapshot> = columns.iter().map(|((x, y, t), step)| Snapshot { x, y, cell_type: t, half_width: half_width[row], title: format!("step {step}") }).collect();
             let steps: Vec<u64> = all_frames.iter().map(|f| f.step).collect();
             for (spacing, picks) in [("linear", linear_picks(steps.len(), STRIP_FRAMES)), ("log", log_picks(&steps, STRIP_FRAMES))] {
                 let chosen: Vec<Snapshot> = picks.iter().map(|&k| snapshots[k].clone()).collect();
@@ -475,6 +472,13 @@ pub fn run_task(task: &super::TaskSpec, out: &Path) -> Result<(), StageError> {
     let batch = report(&ReportInputs { by_role }, &params)?;
     table::write_parquet(out, &batch, &task.footer())?;
     Ok(())
+}
+
+/// A frame's cells column by column: x, y, cell type.
+type FrameColumns = (Vec<f64>, Vec<f64>, Vec<u8>);
+
+fn frame_columns(frame: &Cloud) -> FrameColumns {
+    (frame.points.iter().map(|p| p.0[0]).collect(), frame.points.iter().map(|p| p.0[1]).collect(), frame.points.iter().map(|p| p.1).collect())
 }
 
 /// Writes a report artifact out as a folder, replacing the previous one whole: the files go to
