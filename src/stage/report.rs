@@ -489,8 +489,12 @@ pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError
     let table = Table::read(artifact)?;
     let paths = table.string_column("path")?;
     let bytes = table.column("bytes")?.as_any().downcast_ref::<BinaryArray>().ok_or_else(|| StageError::Input { path: artifact.into(), message: "bytes is not a binary column".into() })?;
-    let wanted: BTreeMap<PathBuf, &[u8]> = paths.iter().enumerate().map(|(row, relative)| (PathBuf::from(relative), bytes.value(row))).collect();
-    if folder_holds_exactly(folder, &wanted) {
+    let files: Vec<(&str, &[u8])> = paths.iter().enumerate().map(|(row, relative)| (relative.as_str(), bytes.value(row))).collect();
+    // Names come from our own artifact, but are still checked: relative, no `..`.
+    if let Some((relative, _)) = files.iter().find(|(relative, _)| relative.starts_with('/') || relative.split('/').any(|part| part == ".." || part.is_empty())) {
+        return Err(StageError::Input { path: artifact.into(), message: format!("refusing report file name {relative:?}") });
+    }
+    if folder_holds_exactly(folder, &files) {
         return Ok(folder.join("index.html"));
     }
     let parent = folder.parent().unwrap_or(Path::new("."));
@@ -500,16 +504,12 @@ pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError
     };
     std::fs::create_dir_all(parent).map_err(io(parent))?;
     let staging = tempfile::Builder::new().prefix(".tmp-report-").tempdir_in(parent).map_err(io(parent))?;
-    for (row, relative) in paths.iter().enumerate() {
-        // Names come from our own artifact, but are still checked: relative, no `..`.
-        if relative.starts_with('/') || relative.split('/').any(|part| part == ".." || part.is_empty()) {
-            return Err(StageError::Input { path: artifact.into(), message: format!("refusing report file name {relative:?}") });
-        }
+    for (relative, content) in &files {
         let target = staging.path().join(relative);
         if let Some(dir) = target.parent() {
             std::fs::create_dir_all(dir).map_err(io(dir))?;
         }
-        std::fs::write(&target, bytes.value(row)).map_err(io(&target))?;
+        std::fs::write(&target, content).map_err(io(&target))?;
     }
     let staged = staging.keep();
     let old = parent.join(format!(".tmp-report-old-{}", std::process::id()));
@@ -521,26 +521,22 @@ pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError
     Ok(folder.join("index.html"))
 }
 
-/// Whether `folder` contains the files of `wanted` (relative path → bytes) and nothing else.
-/// Any read error means "no": the folder is then rewritten.
-fn folder_holds_exactly(folder: &Path, wanted: &BTreeMap<PathBuf, &[u8]>) -> bool {
-    fn files_under(dir: &Path, root: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
+/// Whether `folder` holds exactly `files` (relative path, bytes): each with those bytes, and no
+/// other file. Any read error means "no": the folder is then rewritten.
+fn folder_holds_exactly(folder: &Path, files: &[(&str, &[u8])]) -> bool {
+    fn count_files(dir: &Path) -> std::io::Result<usize> {
+        let mut count = 0;
         for entry in std::fs::read_dir(dir)? {
             let entry = entry?;
-            let path = entry.path();
-            if entry.file_type()?.is_dir() {
-                files_under(&path, root, found)?;
-            } else {
-                found.push(path.strip_prefix(root).expect("walked from root").to_path_buf());
-            }
+            count += if entry.file_type()?.is_dir() { count_files(&entry.path())? } else { 1 };
         }
-        Ok(())
+        Ok(count)
     }
-    let mut found = Vec::new();
-    if files_under(folder, folder, &mut found).is_err() || found.len() != wanted.len() {
-        return false;
-    }
-    found.iter().all(|relative| wanted.get(relative).is_some_and(|bytes| std::fs::read(folder.join(relative)).is_ok_and(|on_disk| on_disk == *bytes)))
+    // If every name is present with its bytes, a file count equal to the number of distinct
+    // names means there is nothing else.
+    let names: std::collections::BTreeSet<&str> = files.iter().map(|(relative, _)| *relative).collect();
+    count_files(folder).is_ok_and(|count| count == names.len())
+        && files.iter().all(|(relative, content)| std::fs::read(folder.join(relative)).is_ok_and(|on_disk| on_disk == *content))
 }
 
 #[cfg(test)]
