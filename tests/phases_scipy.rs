@@ -5,8 +5,8 @@
 use celltopo::phases::{PhaseParams, measure};
 use serde_json::Value;
 
-#[test]
-fn component_measures_match_scipy() {
+/// Our measures at `gas_tail` against the fixture's `reference` block of that name.
+fn check(gas_tail: f64, reference: &str) {
     let text = include_str!("fixtures/phases/contact_graph.json");
     let fixture: Value = serde_json::from_str(text).unwrap();
     let points: Vec<[f64; 2]> = fixture["points"]
@@ -23,6 +23,7 @@ fn component_measures_match_scipy() {
         .collect();
     let params = PhaseParams {
         contact_distance: fixture["contact_distance"].as_f64().unwrap(),
+        gas_tail,
         ..PhaseParams::default()
     };
     let m = measure(
@@ -33,8 +34,19 @@ fn component_measures_match_scipy() {
     )
     .unwrap();
     let ours = serde_json::to_value(&m).unwrap();
-    for (name, expected) in fixture["reference"].as_object().unwrap() {
+    for (name, expected) in fixture[reference].as_object().unwrap() {
         let (a, b) = (ours[name].as_f64().unwrap(), expected.as_f64().unwrap());
-        assert!((a - b).abs() < 1e-12, "{name}: ours {a}, scipy {b}");
+        assert!((a - b).abs() < 1e-12, "{reference}.{name}: ours {a}, scipy {b}");
     }
+}
+
+#[test]
+fn component_measures_match_scipy_with_the_packed_filter() {
+    // The fixture's density (1/3 per unit area) needs 4 contacts to be packed: the filter cuts.
+    check(PhaseParams::default().gas_tail, "reference");
+}
+
+#[test]
+fn component_measures_match_scipy_on_every_contact() {
+    check(0.0, "reference_every_contact");
 }

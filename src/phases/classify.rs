@@ -110,7 +110,8 @@ pub struct Classification {
 /// Names the phase of a frame from its measures. The rules, in order (first match wins):
 ///
 /// 1. Neither type has most of its cells in clusters → i; only blue → ii; only orange → iii.
-/// 2. Both clustered, but mostly in single-type clusters → iv (separate clusters).
+/// 2. Both clustered, but mostly in single-type clusters, or the mixed clusters are separate
+///    clusters lying on top of each other (interpenetrated) → iv (separate clusters).
 /// 3. Mixed clusters with small domains (spots) of one type in a matrix of the other: orange
 ///    spots in blue → xi when each spot is a single site (one cell or a stack), else x when the
 ///    blue matrix is tightly packed and vii when not; blue spots in orange → viii. (Before the
@@ -119,7 +120,8 @@ pub struct Classification {
 /// 4. Mixed clusters with an extended orange core (radial segregation ≥ threshold) → ix.
 /// 5. Both types in elongated domains: stripes 1–2 cells thick (almost every cell on an
 ///    interface) → vi; thicker fingers → xii.
-/// 6. Otherwise (random or partially sorted mixing, round domains) → v.
+/// 6. Otherwise (round domains): sorted (segregation index ≥ threshold) → iv, separate
+///    clusters that touch; random or partially sorted mixing → v.
 pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
     let m = measures;
     let p = params;
@@ -156,6 +158,15 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
             ),
         );
     }
+    if m.interpenetration >= p.overlap_min_fraction {
+        return done(
+            Phase::Iv,
+            format!(
+                "in mixed clusters {:.2}, but interpenetrated {:.2} >= {} (separate clusters on top of each other)",
+                m.mixed_fraction, m.interpenetration, p.overlap_min_fraction
+            ),
+        );
+    }
     let mixed = format!("in mixed clusters {:.2}", m.mixed_fraction);
     let core_shell = m.radial_segregation >= p.core_shell_min_radial;
     let radial = format!(
@@ -164,9 +175,10 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
         if core_shell { ">=" } else { "<" },
         p.core_shell_min_radial
     );
-    // The segregation index is reported, not used: a type with J = 0 stacks its cells on one
-    // site, and a stack of k cells adds k(k − 1)/2 homotypic contacts, so h/h₀ says more about
-    // overlap than about the pattern (seen on the J_BO = 0.05 calibration slice).
+    // The segregation index decides only between iv and v (compact domains, below): a type with
+    // J = 0 stacks its cells on one site, and a stack of k cells adds k(k − 1)/2 homotypic
+    // contacts, so between the other patterns h/h₀ says more about overlap than about the
+    // pattern (seen on the J_BO = 0.05 calibration slice); only its high end is unambiguous.
     let pattern = format!("{mixed}; {radial}; segregation {:.2}", m.mixed_segregation);
     let spots =
         |radius: f64, matrix: f64| radius <= p.spot_max_radius && matrix >= p.matrix_min_fraction;
@@ -220,6 +232,18 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
         m.blue_elongation, m.orange_elongation, p.stripe_min_elongation
     );
     if !elongated {
+        // Sorted, compact domains that touch are separate clusters (iv), not an intermixed
+        // cluster (v). Only here: core/shell (ix), stripes (vi) and fingers (xii) are sorted
+        // too, and have a high segregation index for the same reason.
+        if m.mixed_segregation >= p.separate_min_segregation {
+            return done(
+                Phase::Iv,
+                format!(
+                    "{pattern} >= {} (sorted clusters touching); {shape}",
+                    p.separate_min_segregation
+                ),
+            );
+        }
         return done(Phase::V, format!("{pattern}; {shape}"));
     }
     let interface = format!(

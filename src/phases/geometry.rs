@@ -146,6 +146,23 @@ impl ContactGraph {
         }
     }
 
+    /// The graph with only the contacts `keep(i, j)` accepts (called once per contact, i < j).
+    pub(crate) fn retain(&self, keep: impl Fn(usize, usize) -> bool) -> ContactGraph {
+        let n = self.start.len() - 1;
+        let mut start = vec![0usize; n + 1];
+        let (mut neighbours, mut distances) = (Vec::new(), Vec::new());
+        for i in 0..n {
+            for (j, r) in self.of(i) {
+                if keep(i.min(j), i.max(j)) {
+                    neighbours.push(j);
+                    distances.push(r);
+                }
+            }
+            start[i + 1] = neighbours.len();
+        }
+        ContactGraph { start, neighbours, distances }
+    }
+
     /// The contacts of cell i (ascending) with their distances.
     pub(crate) fn of(&self, i: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         let range = self.start[i]..self.start[i + 1];

@@ -13,8 +13,10 @@ const ORANGE: u8 = 1;
 /// fraction or mean over an empty set is 0 (never NaN, so the struct always serialises), and
 /// the counts beside it say whether the set was empty.
 ///
-/// Terms: a *contact* is a pair closer than `contact_distance` (minimum image); a *cluster* is a
-/// connected component of the contact graph (all types) with at least `min_cluster_size` cells;
+/// Terms: a *contact* is a pair closer than `contact_distance` (minimum image) of which at least
+/// one cell is *packed* (has more contacts than a gas of the frame's density would give it, see
+/// `gas_tail`); a *cluster* is a connected component of the contact graph (all types) with at
+/// least `min_cluster_size` cells;
 /// a cluster is *mixed* when it holds at least `mixed_min_per_type` cells of each type; a
 /// *domain* is a connected component of same-type contacts inside a mixed cluster.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -24,7 +26,15 @@ pub struct Measures {
     pub n_blue: usize,
     /// Number of orange (type 1) cells.
     pub n_orange: usize,
-    /// Number of contacts.
+    /// Mean contacts of a cell of a random gas at the frame's density: ρ π d² (ρ = cells per
+    /// unit area, d = `contact_distance`).
+    pub gas_contacts: f64,
+    /// Contacts a cell needs to count as packed: the smallest k with P(Poisson(`gas_contacts`)
+    /// ≥ k) ≤ `gas_tail` (1 when the filter is off).
+    pub packed_min_contacts: usize,
+    /// Fraction of the cells that are packed.
+    pub packed_fraction: f64,
+    /// Number of contacts with a packed end (the contacts every measure below uses).
     pub contacts: usize,
     /// Fraction of blue cells in same-type components (blue–blue contacts only) of at least
     /// `min_cluster_size`: how much blue aggregates with itself.
@@ -62,6 +72,10 @@ pub struct Measures {
     /// size. Positive: orange core, blue periphery. Clusters that wrap the periodic box (no
     /// centroid) are left out.
     pub radial_segregation: f64,
+    /// Fraction of the mixed-cluster cells (with contacts of both types) whose nearest other-type
+    /// contact is closer than half their nearest same-type one: clusters of two types that do
+    /// not repel each other lying on top of each other rather than mixing.
+    pub interpenetration: f64,
     /// Number of mixed clusters that entered `radial_segregation`.
     pub radial_clusters: usize,
     /// Cell-weighted mean size of the blue domains (each blue cell in a mixed cluster counts its
@@ -112,6 +126,24 @@ pub struct Measures {
     pub blue_nearest: f64,
     /// The same for orange.
     pub orange_nearest: f64,
+}
+
+/// The smallest k with P(N ≥ k) ≤ `tail` for N ~ Poisson(`mean`); 1 for `tail` = 0 (the filter
+/// off: every cell with a contact is packed).
+pub(crate) fn packed_threshold(mean: f64, tail: f64) -> usize {
+    if tail <= 0.0 {
+        return 1;
+    }
+    // P(N >= k) = 1 - sum_{m < k} e^-mean mean^m / m!, accumulated term by term.
+    let mut term = (-mean).exp();
+    let mut below = 0.0;
+    let mut k = 0usize;
+    while 1.0 - (below + term) > tail {
+        below += term;
+        k += 1;
+        term *= mean / k as f64;
+    }
+    k + 1
 }
 
 fn ratio(numerator: usize, denominator: usize) -> f64 {
@@ -184,7 +216,11 @@ pub fn measure(
     }
     let n = points.len();
     let periodic = PeriodicBox::new(half_width);
-    let graph = ContactGraph::build(points, &periodic, params.contact_distance);
+    let all_contacts = ContactGraph::build(points, &periodic, params.contact_distance);
+    let gas_contacts = n as f64 / (2.0 * half_width).powi(2) * std::f64::consts::PI * params.contact_distance.powi(2);
+    let packed_min_contacts = packed_threshold(gas_contacts, params.gas_tail);
+    let packed: Vec<bool> = (0..n).map(|i| all_contacts.degree(i) >= packed_min_contacts).collect();
+    let graph = all_contacts.retain(|i, j| packed[i] || packed[j]);
     let same_type = |i: usize, j: usize| cell_type[i] == cell_type[j];
     let domains = Components::find(&graph, n, same_type);
     let clusters = Components::find(&graph, n, |_, _| true);
@@ -349,11 +385,26 @@ pub fn measure(
         }
     };
     let (blue, orange) = (domain_stats(BLUE), domain_stats(ORANGE));
+    // Cells of mixed clusters whose nearest other-type contact is closer than half their
+    // nearest same-type contact: types that do not repel each other (J_BO = 0) pass through each
+    // other's clusters, repelling ones never come that close.
+    let (mut overlapping, mut compared) = (0usize, 0usize);
+    for i in (0..n).filter(|&i| is_mixed(i)) {
+        let nearest = |same: bool| graph.of(i).filter(|&(j, _)| same_type(i, j) == same).map(|(_, r)| r).fold(f64::INFINITY, f64::min);
+        let (own, other) = (nearest(true), nearest(false));
+        if own.is_finite() && other.is_finite() {
+            compared += 1;
+            overlapping += usize::from(other < 0.5 * own);
+        }
+    }
     let clustered_total = clustered_count(BLUE) + clustered_count(ORANGE);
 
     Ok(Measures {
         n_blue,
         n_orange,
+        gas_contacts,
+        packed_min_contacts,
+        packed_fraction: ratio(packed.iter().filter(|&&p| p).count(), n),
         contacts,
         blue_self_clustered: self_clustered(BLUE),
         orange_self_clustered: self_clustered(ORANGE),
@@ -373,6 +424,7 @@ pub fn measure(
             random_fraction(mixed_blue, mixed_orange),
         ),
         radial_segregation: mean(radial_weighted, radial_weight),
+        interpenetration: ratio(overlapping, compared),
         radial_clusters,
         blue_domain_size: blue.size,
         orange_domain_size: orange.size,

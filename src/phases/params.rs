@@ -20,6 +20,18 @@ pub struct PhaseParams {
     /// bound cells sit near 1.0; a hexagonal packing at r* has its second shell at √3·r* ≈ 1.75,
     /// beyond 1.5, so the cutoff counts the first shell only (6 neighbours in a packed interior).
     pub contact_distance: f64,
+    /// A cell is *packed* when it has more contacts than a random gas of the frame's density
+    /// gives all but this fraction of its cells (default 0.25), and only contacts with a packed
+    /// end join cells into clusters and domains. Why: at the paper's stated density (L = 20,
+    /// 0.125 cells per unit area) a gas cell has 0.88 contacts on average, P(≥ 2) = 0.22, so
+    /// packed means 2 or more contacts, and a component with such a cell has at least 3 cells:
+    /// the rule is then exactly the earlier "a cluster is a component of 3 or more cells". At
+    /// the reference code's density (L = 10, 0.5 per unit area) a gas cell already has 3.5
+    /// contacts and the contact graph of a gas percolates, so "in contact" stops meaning "in a
+    /// cluster"; there the rule needs 6 contacts (P = 0.15 for a gas cell; cells inside a
+    /// cluster have 8–16). The threshold is the gas's Poisson tail, so it follows any density
+    /// without a new calibration; 0 turns the filter off (every contact counts).
+    pub gas_tail: f64,
     /// Smallest connected component that counts as a cluster (default 3). Why: the paper's
     /// "individually dispersed" cells are single cells; a pair is the most a chance encounter of
     /// two free cells produces, so components of size 1–2 are "dispersed" and 3 or more a cluster.
@@ -35,6 +47,24 @@ pub struct PhaseParams {
     /// The clusters are "separate" (phase iv) when no more than this fraction of the clustered
     /// cells is in mixed clusters (default 0.5, majority again).
     pub separate_max_mixed_fraction: f64,
+    /// ... or when at least this fraction of the mixed-cluster cells is interpenetrated (its
+    /// nearest other-type contact closer than half its nearest same-type one; default 0.2): the
+    /// "mixed" clusters are then separate clusters of two types that do not repel each other
+    /// (J_BO = 0) lying on top of each other, common in the denser L = 10 box. Why 0.2: where
+    /// two packed clusters overlap without repulsion, a cell's nearest other-type cell is closer
+    /// than half the spacing a for 1 − exp(−(2/√3)(π/4)) ≈ 0.6 of the cells (a uniform other-type
+    /// layer of packing density 2/(√3 a²)); where the types repel it is ≈ 0. 0.2 is a third of
+    /// the overlap value, i.e. a third of the mixed cells lying in an overlap.
+    pub overlap_min_fraction: f64,
+    /// Compact (not elongated, not core/shell, no spots) mixed clusters are separate clusters
+    /// that touch (iv), not an intermixed cluster (v), when the segregation index of their
+    /// contacts is at least this (default 0.6): heterotypic contacts below 40 % of what random mixing of the clusters'
+    /// composition gives, i.e. the types meet only along the interface of sorted clusters that
+    /// touch. In the L = 10 box the sorted clusters of iv fill enough of the box to touch and
+    /// join one contact component. Calibrated on the L = 10, J_BO = 0 slice (its sorted clusters
+    /// 0.15–0.99, mostly above 0.6), where the L = 20 box's partially sorted clusters (v) stay
+    /// at 0.30–0.47 and core/shell clusters (ix) at −0.14–0.2.
+    pub separate_min_segregation: f64,
     /// Core/shell (phase ix, "core of orange cells, blue cells at the periphery") when the radial
     /// segregation index of the mixed clusters is at least this (default 0.4). Why: the index is
     /// (mean blue distance − mean orange distance) / mean distance to the cluster centroid; it is
@@ -83,10 +113,13 @@ impl Default for PhaseParams {
     fn default() -> Self {
         PhaseParams {
             contact_distance: 1.5,
+            gas_tail: 0.25,
             min_cluster_size: 3,
             clustered_min_fraction: 0.5,
             mixed_min_per_type: 3,
             separate_max_mixed_fraction: 0.5,
+            overlap_min_fraction: 0.2,
+            separate_min_segregation: 0.6,
             core_shell_min_radial: 0.4,
             spot_max_radius: 0.6,
             matrix_min_fraction: 0.5,
@@ -118,11 +151,14 @@ impl PhaseParams {
             return invalid("mixed_min_per_type", self.mixed_min_per_type as f64, ">= 1");
         }
         for (name, value) in [
+            ("gas_tail", self.gas_tail),
             ("clustered_min_fraction", self.clustered_min_fraction),
             (
                 "separate_max_mixed_fraction",
                 self.separate_max_mixed_fraction,
             ),
+            ("overlap_min_fraction", self.overlap_min_fraction),
+            ("separate_min_segregation", self.separate_min_segregation),
             ("matrix_min_fraction", self.matrix_min_fraction),
             (
                 "stripe_min_interface_fraction",

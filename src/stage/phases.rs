@@ -15,8 +15,9 @@ use crate::phases::{PhaseParams, classify, measure};
 use crate::stage::diagrams::{FrameSelection, frames};
 use crate::table::{self, Table};
 
-/// Bump when the phases of the same positions and parameters change.
-pub const VERSION: u32 = 1;
+/// Bump when the phases of the same positions and parameters change. (3: the density-aware
+/// contact filter and the rules for separate clusters that touch or overlap.)
+pub const VERSION: u32 = 3;
 
 /// Parameters of a `phases` task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
