@@ -193,6 +193,8 @@ struct RawPipeline {
     #[serde(default)]
     phases: crate::phases::PhaseParams,
     #[serde(default)]
+    steady: crate::steady::SteadyParams,
+    #[serde(default)]
     labels: LabelsSection,
     #[serde(default)]
     analysis: AnalysisSection,
@@ -218,6 +220,8 @@ pub struct Pipeline {
     pub orderparams: OrderParams,
     /// The phase annotator's thresholds; the annotator runs on two-type sweeps only.
     pub phases: crate::phases::PhaseParams,
+    /// The steady-state test (`steady:`).
+    pub steady: crate::steady::SteadyParams,
     pub labels: LabelsSection,
     /// The label file, resolved against the pipeline file's directory.
     pub label_file: Option<PathBuf>,
@@ -346,6 +350,10 @@ impl Pipeline {
             crate::phases::PhasesError::InvalidParameter { name, value, allowed } => map.invalid(format!("phases.{name}"), value, allowed),
             other => map.invalid("phases", "these thresholds", other.to_string()),
         })?;
+        raw.steady.validate().map_err(|e| match e {
+            crate::steady::SteadyError::InvalidParameter { name, value, allowed } => map.invalid(format!("steady.{name}"), value, allowed),
+            other => map.invalid("steady", "these parameters", other.to_string()),
+        })?;
         let mut raw = raw;
         // The paper's phase map is the default ground truth of two-type sweeps only.
         if cell_types.len() != 2 && !map.positions.contains_key("labels.source") {
@@ -366,6 +374,7 @@ impl Pipeline {
             curves: raw.curves,
             orderparams: raw.orderparams,
             phases: raw.phases,
+            steady: raw.steady,
             labels: raw.labels,
             label_file: None,
             analysis: raw.analysis,
@@ -404,11 +413,15 @@ fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) 
     let labels = &raw.labels;
     match (labels.source, &labels.file) {
         (LabelSource::File, None) => return Err(map.invalid("labels.file", "null", "a label file when labels.source is file")),
-        (LabelSource::Paper | LabelSource::Phases | LabelSource::None, Some(_)) => return Err(map.invalid("labels.file", "a file", "unset unless labels.source is file")),
+        (LabelSource::Paper | LabelSource::Grid | LabelSource::Phases | LabelSource::None, Some(_)) => return Err(map.invalid("labels.file", "a file", "unset unless labels.source is file")),
         _ => {}
     }
-    if matches!(labels.source, LabelSource::Paper | LabelSource::Phases) && cell_types.len() != 2 {
-        let source = if labels.source == LabelSource::Paper { "paper" } else { "phases" };
+    if matches!(labels.source, LabelSource::Paper | LabelSource::Grid | LabelSource::Phases) && cell_types.len() != 2 {
+        let source = match labels.source {
+            LabelSource::Paper => "paper",
+            LabelSource::Grid => "grid",
+            _ => "phases",
+        };
         return Err(map.invalid("labels.source", source, "file or none: the paper's phases are for two cell types"));
     }
     let analysis = &raw.analysis;

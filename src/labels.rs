@@ -115,6 +115,20 @@ pub fn paper_claims(path: &Path, csv: &[u8], population: Population, conflicts: 
     Ok(set)
 }
 
+/// A phase for every point of the paper's constant-population grid, from the 512-point
+/// ground-truth grid of a third-party reproduction (`reference/paper_grid_labels.md` says where
+/// it is from and why it is read as it is; `reference/extract_grid_labels.py` regenerates it).
+pub const PAPER_GRID: &str = include_str!("../reference/paper_grid_labels.csv");
+
+/// [`PAPER_GRID`] as labels of constant-population grid points.
+pub fn paper_grid() -> Result<LabelSet, LabelError> {
+    let path = Path::new("paper_grid_labels.csv");
+    let table = Table::parse_csv(path, PAPER_GRID.as_bytes())?;
+    let (j_bb, j_oo, j_bo, phases) = (table.f64_column("j_bb")?, table.f64_column("j_oo")?, table.f64_column("j_bo")?, table.string_column("phase")?);
+    let rows = (0..table.num_rows()).map(|r| (Target::Grid { j_bb: j_bb[r], j_oo: j_oo[r], j_bo: j_bo[r], proliferation: Some(false) }, phases[r].clone())).collect();
+    Ok(LabelSet { rows, dropped: Vec::new() })
+}
+
 /// A user's label file (CSV or Parquet): `sim, phase`, or `j_bb, j_oo, j_bo, [proliferation], phase`.
 pub fn read_label_file(path: &Path) -> Result<LabelSet, LabelError> {
     let table = Table::read_any(path)?;
@@ -275,6 +289,28 @@ mod tests {
         assert!(!set.rows.iter().any(|(t, _)| *t == Target::Grid { j_bb: 0.05, j_oo: 0.05, j_bo: 0.05, proliferation: Some(false) }));
         let first = claims(Conflicts::First);
         assert!(first.rows.len() > set.rows.len() && first.dropped.is_empty());
+    }
+
+    #[test]
+    fn the_grid_labels_every_point_once_with_the_twelve_phases() {
+        let set = paper_grid().unwrap();
+        assert_eq!(set.rows.len(), 512);
+        let mut points: Vec<String> = set.rows.iter().map(|(t, _)| t.to_string()).collect();
+        points.sort();
+        points.dedup();
+        assert_eq!(points.len(), 512);
+        let mut phases: Vec<&str> = set.rows.iter().map(|(_, p)| p.as_str()).collect();
+        phases.sort_by_key(|p| crate::stage::analysis::roman(p));
+        phases.dedup();
+        assert_eq!(phases, ["i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii"]);
+        // The J_BO = 0 slice is the text's rule exactly (paper_grid_labels.md: 64/64).
+        let text = claims(Conflicts::Drop);
+        let zero = |set: &LabelSet| -> Vec<(String, String)> {
+            let mut v: Vec<(String, String)> = set.rows.iter().filter(|(t, _)| matches!(t, Target::Grid { j_bo, .. } if *j_bo == 0.0)).map(|(t, p)| (t.to_string(), p.clone())).collect();
+            v.sort();
+            v
+        };
+        assert_eq!(zero(&set), zero(&text));
     }
 
     #[test]

@@ -20,6 +20,7 @@ pub mod pipeline;
 pub mod report;
 pub mod score;
 pub mod stage;
+pub mod steady;
 pub mod store;
 pub mod table;
 pub mod topology;

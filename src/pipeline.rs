@@ -16,6 +16,7 @@ use crate::config::{Pipeline, SweepPoint};
 use crate::stage::StageKind;
 use crate::stage::diagrams::{DiagramsParams, FrameSelection};
 use crate::labels::Population;
+use crate::stage::steady::SteadyTaskParams;
 use crate::stage::analysis::{Block, ClusterParams, Combination, EmbedParams, LabelSource, LabelsParams, ScoreParams, SvmTaskParams, family_features, reduction_name};
 use crate::stage::features::{CurvesParams, ImagesParams, OrderparamsParams};
 use crate::stage::phases::PhasesParams;
@@ -110,6 +111,9 @@ impl Graph {
                 let phases = graph.push(format!("phases[{label}]"), StageKind::Phases, to_value(&params), vec![("positions".into(), simulation)], Some(index))?;
                 per_simulation.push(("phases".to_string(), phases));
             }
+            let params = SteadyTaskParams { half_width: point.model.half_width, threshold: pipeline.diagrams.threshold, test: pipeline.steady.clone() };
+            let steady = graph.push(format!("steady[{label}]"), StageKind::Steady, to_value(&params), vec![("positions".into(), simulation)], Some(index))?;
+            per_simulation.push(("steady".to_string(), steady));
         }
         let catalog_params = json!({
             "cell_types": pipeline.cell_types,
@@ -195,7 +199,7 @@ impl Graph {
                         };
                         let inputs = features_of_family.iter().map(|(_, task)| ("features".to_string(), *task)).collect();
                         let embed = self.push(format!("embed[{id}]"), StageKind::Embed, to_value(&embed), inputs, None)?;
-                        let cluster = ClusterParams { k: analysis.clusters };
+                        let cluster = ClusterParams { k: analysis.clusters, on: analysis.cluster_on };
                         let cluster = self.push(format!("cluster[{id}]"), StageKind::Cluster, to_value(&cluster), vec![("embedding".into(), embed), ("labels".into(), labels)], None)?;
                         if let Some(svm) = analysis.svm.as_ref().filter(|svm| svm.families.contains(family)) {
                             let params = SvmTaskParams {
@@ -208,8 +212,9 @@ impl Graph {
                             let task = self.push(format!("svm[{id}]"), StageKind::Svm, to_value(&params), vec![("embedding".into(), embed), ("labels".into(), labels)], None)?;
                             scores.push(("svm".to_string(), task));
                         }
-                        let score = ScoreParams { combination };
-                        let score = self.push(format!("score[{id}]"), StageKind::Score, to_value(&score), vec![("clusters".into(), cluster), ("labels".into(), labels)], None)?;
+                        let score = ScoreParams { combination, cluster_on: analysis.cluster_on };
+                        let inputs = vec![("clusters".into(), cluster), ("labels".into(), labels), ("catalog".into(), self.catalog)];
+                        let score = self.push(format!("score[{id}]"), StageKind::Score, to_value(&score), inputs, None)?;
                         scores.push(("scores".to_string(), score));
                     }
                 }
@@ -234,7 +239,7 @@ impl Graph {
         let mut representatives = Vec::new();
         for (role, task) in per_simulation {
             let point = self.tasks[*task].point.expect("per-simulation tasks have a point");
-            if role == "phases" {
+            if role == "phases" || role == "steady" {
                 inputs.push((role.clone(), *task));
             } else if role == "positions" {
                 inputs.push((role.clone(), *task));

@@ -254,6 +254,22 @@ impl Table {
         Ok((width, values.values()[start..start + list.len() * width].to_vec()))
     }
 
+    /// A `FixedSizeList` column of numbers (any integer or float type) as one vector per row.
+    pub fn fixed_list_f64_column(&self, name: &str) -> Result<Vec<Vec<f64>>, TableError> {
+        let list: &FixedSizeListArray = self.typed(name, "FixedSizeList<number>")?;
+        self.no_nulls(name, list)?;
+        (0..list.len())
+            .map(|row| {
+                arrow_cast_f64(&list.value(row)).ok_or_else(|| TableError::WrongType {
+                    path: self.path.clone(),
+                    column: name.into(),
+                    found: list.data_type().to_string(),
+                    expected: "FixedSizeList<number>".into(),
+                })
+            })
+            .collect()
+    }
+
     fn no_nulls(&self, name: &str, column: &dyn Array) -> Result<(), TableError> {
         match (0..column.len()).find(|&row| column.is_null(row)) {
             Some(row) => Err(TableError::BadValue { path: self.path.clone(), column: name.into(), row, message: "null".into() }),

@@ -13,7 +13,7 @@ fn every_artifact_reads_in_polars_with_proper_dtypes() {
     scratch.ok(&["run", "--no-progress"]);
     let report = python_script("check_artifacts.py", &[scratch.path().join("data").as_os_str()]);
     assert!(
-        report.contains(r#"stages read: {"catalog": 1, "cluster": 1, "curves": 8, "diagrams": 8, "embed": 1, "images": 8, "labels": 1, "orderparams": 8, "phases": 8, "report": 1, "results": 1, "score": 1, "simulate": 8, "svm": 1}"#),
+        report.contains(r#"stages read: {"catalog": 1, "cluster": 1, "curves": 8, "diagrams": 8, "embed": 1, "images": 8, "labels": 1, "orderparams": 8, "phases": 8, "report": 1, "results": 1, "score": 1, "simulate": 8, "steady": 8, "svm": 1}"#),
         "{report}"
     );
 }
@@ -31,7 +31,7 @@ fn archive_verify_restore_round_trip() {
 
     scratch.ok(&["restore", "run.tar", "--store", "restored"]);
     let rerun = scratch.ok(&["run", "--no-progress", "--store", "restored"]);
-    assert_eq!(counts(&rerun), (56, 0, 56), "a restored store needs no recomputation: {rerun}");
+    assert_eq!(counts(&rerun), (64, 0, 64), "a restored store needs no recomputation: {rerun}");
     let original = deterministic_files(&scratch.path().join("data"));
     let restored = deterministic_files(&scratch.path().join("restored"));
     assert!(original == restored, "restored store differs from the original");

@@ -5,12 +5,12 @@ mod common;
 use common::*;
 
 /// Tasks of the SMALL pipeline: 8 simulations × (simulate, diagrams, images, curves,
-/// orderparams, phases), the catalog, the analysis (labels, embed, cluster, score, svm, results) and the report.
+/// orderparams, phases, steady), the catalog, the analysis (labels, embed, cluster, score, svm, results) and the report.
 const TASKS: usize = 8 * PER_SIM + 1 + GATHER;
 /// Tasks that gather the whole sweep after the catalog.
 const GATHER: usize = 7;
 /// Tasks per simulation.
-const PER_SIM: usize = 6;
+const PER_SIM: usize = 7;
 
 #[test]
 fn second_run_executes_nothing() {

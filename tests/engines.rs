@@ -12,8 +12,8 @@ use common::*;
 
 /// Tasks of the SMALL pipeline (see tests/engine.rs): 8 simulations × PER_SIM, the catalog, 7 gathering.
 const TASKS: usize = 8 * PER_SIM + 1 + 7;
-/// simulate, diagrams, images, curves, orderparams, phases.
-const PER_SIM: usize = 6;
+/// simulate, diagrams, images, curves, orderparams, phases, steady.
+const PER_SIM: usize = 7;
 
 /// A reference store made by a plain `celltopo run` of `pipeline`.
 fn reference(pipeline: &str) -> std::collections::BTreeMap<String, Vec<u8>> {

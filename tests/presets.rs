@@ -35,6 +35,8 @@ fn every_preset_has_the_papers_number_of_simulations() {
         ("paper-constant-1rep-normalised.yaml", 8 * 8 * 8),
         ("paper-proliferation.yaml", 6 * 6 * 6 * 3),
         ("paper-reference-box.yaml", 8 * 8 * 8 * 3),
+        ("box-L20.yaml", 8 * 8 * 4),
+        ("box-L10.yaml", 8 * 8 * 4),
     ] {
         assert_eq!(simulations(&graph(preset)), expected, "{preset}");
     }
@@ -42,7 +44,7 @@ fn every_preset_has_the_papers_number_of_simulations() {
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
-    assert_eq!(shipped.len(), 6, "a preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), 8, "a preset was added without a check here: {shipped:?}");
 }
 
 #[test]
@@ -56,5 +58,9 @@ fn smaller_constant_presets_are_slices_of_the_full_sweep() {
     // The normalised variant changes only the analysis: its per-simulation work is the same.
     assert_eq!(normalised, one);
     // A different box is a different sweep: nothing is shared.
-    assert!(per_simulation_keys(&graph("paper-reference-box.yaml")).is_disjoint(&full));
+    let reference_box = per_simulation_keys(&graph("paper-reference-box.yaml"));
+    assert!(reference_box.is_disjoint(&full));
+    // The box experiment's two presets are four J_BO slices of replicate 0 of each box's sweep.
+    assert!(per_simulation_keys(&graph("box-L20.yaml")).is_subset(&one));
+    assert!(per_simulation_keys(&graph("box-L10.yaml")).is_subset(&reference_box));
 }

@@ -25,6 +25,7 @@ struct Case {
     recall_weighted: f64,
     f1_weighted: f64,
     majority_predicted: Vec<u32>,
+    majority_accuracy: f64,
     majority_precision_macro: f64,
     majority_recall_macro: f64,
 }
@@ -52,6 +53,7 @@ fn clustering_scores_equal_sklearn() {
         close(scores.nmi, case.nmi, &format!("{name} nmi"));
         close(scores.metrics.recall_weighted, case.accuracy, &format!("{name} weighted recall = accuracy"));
         assert_eq!(scores.majority_vote.predicted, case.majority_predicted, "{name} majority vote");
+        close(scores.majority_vote.accuracy, case.majority_accuracy, &format!("{name} majority accuracy"));
         close(scores.majority_vote.precision_macro, case.majority_precision_macro, &format!("{name} majority P"));
         close(scores.majority_vote.recall_macro, case.majority_recall_macro, &format!("{name} majority R"));
         if !case.matching_unique {
@@ -90,6 +92,8 @@ fn majority_vote_reproduces_the_papers_precision_one_pattern() {
     assert!((scores.metrics.accuracy - (1.0 - 110.0 / 1110.0)).abs() < 1e-15);
     assert!((scores.majority_vote.precision_macro - (10.0 + 0.9) / 11.0).abs() < 1e-15);
     assert!((scores.majority_vote.recall_macro - 11.0 / 12.0).abs() < 1e-15);
+    // Many-to-one accuracy forgives the split: only phase 11's 10 samples are wrong.
+    assert!((scores.majority_vote.accuracy - (1.0 - 10.0 / 1110.0)).abs() < 1e-15);
     // Printed to two decimals like the paper: accuracy 0.90, P 0.99, R 0.92, F1 0.95,
     // whereas one-to-one macro precision would print 0.91.
     assert!(scores.metrics.precision_macro < 0.92);

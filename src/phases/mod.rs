@@ -10,7 +10,7 @@
 
 mod classify;
 mod error;
-mod geometry;
+pub(crate) mod geometry;
 mod measure;
 mod params;
 

@@ -59,6 +59,9 @@ pub struct Scores {
 /// paper's code, not something the paper states.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MajorityVoteScores {
+    /// Fraction of samples whose cluster's majority class is their class: the clustering's
+    /// purity, the many-to-one accuracy (a phase split over two pure clusters costs nothing).
+    pub accuracy: f64,
     /// Macro precision over the classes that receive at least one cluster
     /// (sklearn `precision_score(average="macro", labels=unique(predicted))`).
     pub precision_macro: f64,
@@ -103,6 +106,7 @@ fn majority_vote_scores(truth: &[u32], clusters: &[u32]) -> MajorityVoteScores {
         }
     }
     let hits_of = |class: &u32| hits.get(class).copied().unwrap_or(0) as f64;
+    let accuracy = hits.values().sum::<u64>() as f64 / truth.len() as f64;
     let precision_macro = predicted_count.iter().map(|(c, &n)| hits_of(c) / n as f64).sum::<f64>()
         / predicted_count.len() as f64;
     let recall_macro =
@@ -112,7 +116,7 @@ fn majority_vote_scores(truth: &[u32], clusters: &[u32]) -> MajorityVoteScores {
     } else {
         0.0
     };
-    MajorityVoteScores { precision_macro, recall_macro, f1_of_macro_means, predicted }
+    MajorityVoteScores { accuracy, precision_macro, recall_macro, f1_of_macro_means, predicted }
 }
 
 /// Matches `clusters` to `truth` classes (Hungarian algorithm on the contingency

@@ -20,8 +20,8 @@ use crate::table::{self, Table};
 
 pub const LABELS_VERSION: u32 = 2;
 pub const EMBED_VERSION: u32 = 1;
-pub const CLUSTER_VERSION: u32 = 1;
-pub const SCORE_VERSION: u32 = 2;
+pub const CLUSTER_VERSION: u32 = 2;
+pub const SCORE_VERSION: u32 = 3;
 pub const RESULTS_VERSION: u32 = 1;
 pub const SVM_VERSION: u32 = 1;
 
@@ -41,7 +41,10 @@ pub const PAPER_SVM_TABLES: &str = include_str!("../../reference/paper_tables_sv
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LabelsSection {
-    /// `paper`: the paper's phase map (built in); `file`: `file` below; `phases`: the objective
+    /// `paper`: the paper's phase map (built in: the grid points its Results text pins down);
+    /// `grid`: a phase for every point of the constant-population grid (built in; the hand
+    /// labels of all 512 points, as preserved by a third-party reproduction:
+    /// reference/paper_grid_labels.md); `file`: `file` below; `phases`: the objective
     /// annotator's names of each final frame (no hand labels needed); `none`: no scoring.
     pub source: LabelSource,
     /// Which of the paper's maps; default: `proliferating` if the sweep proliferates, else `constant`.
@@ -66,10 +69,31 @@ impl Default for LabelsSection {
 #[serde(rename_all = "snake_case")]
 pub enum LabelSource {
     Paper,
+    /// Every point of the constant-population grid (reference/paper_grid_labels.csv).
+    Grid,
     File,
     /// The objective annotator's phases (the `phases` stage) as ground truth.
     Phases,
     None,
+}
+
+/// Which simulations the `cluster` stage clusters (`analysis.cluster_on`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClusterOn {
+    /// The labelled simulations only: the ones `score` scores.
+    Scored,
+    /// Every simulation of the sweep.
+    All,
+}
+
+impl ClusterOn {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ClusterOn::Scored => "scored",
+            ClusterOn::All => "all",
+        }
+    }
 }
 
 /// The experiment grid (`analysis:` in pipeline.yaml): every combination of feature family,
@@ -94,6 +118,11 @@ pub struct AnalysisSection {
     pub dims: usize,
     /// Clusters; `null` = the number of distinct phases among labelled simulations (the paper).
     pub clusters: Option<usize>,
+    /// Which simulations Ward clusters: `scored` (default), the labelled ones that are scored,
+    /// cut at their number of phases; `all`, every simulation, the unlabelled ones included
+    /// (they can take clusters away from the labelled phases; measured in docs/results.md).
+    /// With `labels.source: phases` every simulation is labelled and the two agree.
+    pub cluster_on: ClusterOn,
     /// The supervised check of the paper's Note S1 (Tables S7–S8); `null` to skip it.
     pub svm: Option<SvmSection>,
     /// The feature set of the report's 2-d embeddings (the paper's Figs 4/7): one joint 2-d
@@ -148,6 +177,7 @@ impl Default for AnalysisSection {
             preprocess: Preprocess::default(),
             dims: 20,
             clusters: None,
+            cluster_on: ClusterOn::Scored,
             svm: Some(SvmSection::default()),
             scatter: Some(ScatterSection::default()),
         }
@@ -202,6 +232,7 @@ pub fn labels(catalog: &Table, params: &LabelsParams, label_file: Option<&Path>,
     let label_error = |e: labels::LabelError| StageError::Params { stage: "labels".into(), message: e.to_string() };
     let set = match (params.source, label_file) {
         (LabelSource::Paper, _) => labels::paper_claims(Path::new("paper_phase_claims.csv"), labels::PAPER_CLAIMS.as_bytes(), params.population, params.conflicts).map_err(label_error)?,
+        (LabelSource::Grid, _) => labels::paper_grid().map_err(label_error)?,
         (LabelSource::File, Some(path)) => labels::read_label_file(path).map_err(label_error)?,
         (LabelSource::File, None) => return Err(StageError::MissingInput { role: "label_file".into() }),
         (LabelSource::Phases, _) => {
@@ -328,18 +359,29 @@ fn concatenate_columns(blocks: &[Matrix]) -> Matrix {
 pub struct ClusterParams {
     /// Number of clusters; `None`: the number of distinct phases among labelled simulations.
     pub k: Option<usize>,
+    /// Which simulations are clustered.
+    pub on: ClusterOn,
 }
 
-/// Ward clustering of every simulation; returns `sim, cluster` and the linkage (scipy format).
+/// Ward clustering of the simulations `params.on` selects; returns `sim, cluster` (only those
+/// simulations) and the linkage (scipy format).
 pub fn cluster(embedding: &Table, labels: Option<&Table>, params: &ClusterParams) -> Result<(RecordBatch, String), StageError> {
     let sims = embedding.string_column("sim")?;
     let (width, values) = embedding.vector_column("embedding")?;
-    let points: Vec<Vec<f64>> = values.chunks(width.max(1)).map(|row| row.iter().map(|&v| v as f64).collect()).collect();
-    let k = match (params.k, labels) {
+    let phase_of: Option<BTreeMap<String, Option<String>>> = labels.map(|l| Ok::<_, StageError>(l.string_column("sim")?.into_iter().zip(phase_column(l)?).collect())).transpose()?;
+    let selected: Vec<usize> = match (params.on, &phase_of) {
+        (ClusterOn::All, _) => (0..sims.len()).collect(),
+        (ClusterOn::Scored, Some(phase_of)) => (0..sims.len()).filter(|&r| matches!(phase_of.get(&sims[r]), Some(Some(_)))).collect(),
+        (ClusterOn::Scored, None) => return Err(StageError::Params { stage: "cluster".into(), message: "on: scored needs labels".into() }),
+    };
+    if selected.is_empty() {
+        return Err(StageError::Params { stage: "cluster".into(), message: "on: scored, but no simulation of the embedding is labelled".into() });
+    }
+    let points: Vec<Vec<f64>> = selected.iter().map(|&r| values[r * width..(r + 1) * width].iter().map(|&v| v as f64).collect()).collect();
+    let k = match (params.k, &phase_of) {
         (Some(k), _) => k,
-        (None, Some(labels)) => {
-            let phases = phase_column(labels)?;
-            let mut distinct: Vec<&String> = phases.iter().flatten().collect();
+        (None, Some(phase_of)) => {
+            let mut distinct: Vec<&String> = phase_of.values().flatten().collect();
             distinct.sort();
             distinct.dedup();
             distinct.len().max(1)
@@ -349,8 +391,9 @@ pub fn cluster(embedding: &Table, labels: Option<&Table>, params: &ClusterParams
     let error = |e: crate::cluster::ClusterError| StageError::Params { stage: "cluster".into(), message: e.to_string() };
     let linkage = ward_linkage(&points).map_err(error)?;
     let clusters = cut_maxclust(&linkage, k.min(points.len()).max(1)).map_err(error)?;
+    let kept: Vec<String> = selected.iter().map(|&r| sims[r].clone()).collect();
     let schema = Schema::new(vec![Field::new("sim", DataType::Utf8, false), Field::new("cluster", DataType::UInt32, false)]);
-    let batch = RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(sims)), Arc::new(UInt32Array::from(clusters))])?;
+    let batch = RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(kept)), Arc::new(UInt32Array::from(clusters))])?;
     Ok((batch, serde_json::to_string(&linkage.merges).expect("linkages serialise")))
 }
 
@@ -371,32 +414,106 @@ pub struct Combination {
     pub reduction: String,
 }
 
-/// Parameters of a `score` task; inputs: the clusters and the labels.
+/// Parameters of a `score` task; inputs: the clusters, the labels and the catalog (for the
+/// per-slice breakdown).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScoreParams {
     pub combination: Combination,
+    /// The clustering protocol, named in every score row.
+    pub cluster_on: ClusterOn,
 }
 
-const SCORE_COLUMNS: [&str; 11] = [
-    "accuracy", "precision", "recall", "f1", "precision_weighted", "recall_weighted", "f1_weighted", "f1_macro", "ari", "nmi", "majority_precision",
+const SCORE_COLUMNS: [&str; 12] = [
+    "accuracy",
+    "accuracy_many_to_one",
+    "precision",
+    "recall",
+    "f1",
+    "precision_weighted",
+    "recall_weighted",
+    "f1_weighted",
+    "f1_macro",
+    "ari",
+    "nmi",
+    "majority_precision",
 ];
 
-/// Scores the clustering against the labelled simulations (unlabelled ones are counted, not scored).
-pub fn score(clusters: &Table, labels: &Table, params: &ScoreParams) -> Result<RecordBatch, StageError> {
+/// Where a clustering's errors are: accuracy per J_BO slice, and for each phase the clusters
+/// its simulations went to (which phases Ward splits), for each cluster the phases it holds
+/// (which it merges) and how many unlabelled simulations it took.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Breakdown {
+    pub slices: Vec<SliceScore>,
+    pub phases: Vec<PhaseSpread>,
+    pub clusters: Vec<ClusterContent>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SliceScore {
+    /// The slice's J_BO, two decimals ("all" for sweeps without one).
+    pub j_bo: String,
+    pub n_scored: usize,
+    /// One-to-one (Hungarian, matched on the whole sweep) accuracy of the slice's simulations.
+    pub accuracy: f64,
+    /// Many-to-one (each cluster its majority phase) accuracy of the slice's simulations.
+    pub accuracy_many_to_one: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PhaseSpread {
+    pub phase: String,
+    pub n: usize,
+    /// Fraction predicted as this phase under the one-to-one matching.
+    pub recall: f64,
+    /// `(cluster, simulations of this phase in it)`, largest first.
+    pub clusters: Vec<(u32, usize)>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClusterContent {
+    pub cluster: u32,
+    /// The phase the one-to-one matching gives it (`None`: unmatched, all its samples wrong).
+    pub matched: Option<String>,
+    /// Its majority phase (the many-to-one mapping).
+    pub majority: Option<String>,
+    /// `(phase, labelled simulations)`, largest first.
+    pub phases: Vec<(String, usize)>,
+    /// Clustered simulations without a label (only with `cluster_on: all`).
+    pub unlabelled: usize,
+}
+
+/// Scores the clustering against the labelled simulations (unlabelled ones are counted, not
+/// scored): one-to-one and many-to-one accuracy, macro P/R/F1, ARI, NMI, the confusion matrix
+/// and the [`Breakdown`].
+pub fn score(clusters: &Table, labels: &Table, catalog: Option<&Table>, params: &ScoreParams) -> Result<RecordBatch, StageError> {
     let sims = clusters.string_column("sim")?;
     let assigned = clusters.u64_column("cluster")?;
     let phase_of: BTreeMap<String, Option<String>> = labels.string_column("sim")?.into_iter().zip(phase_column(labels)?).collect();
+    let slice_of: BTreeMap<String, String> = match catalog {
+        Some(catalog) if catalog.has_column("j_bo") => catalog.string_column("sim")?.into_iter().zip(catalog.f64_column("j_bo")?).map(|(sim, j)| (sim, if j.is_finite() { format!("{j:.2}") } else { "all".into() })).collect(),
+        _ => BTreeMap::new(),
+    };
     let mut names: Vec<String> = phase_of.values().flatten().cloned().collect();
     names.sort_by_key(|p| roman(p));
     names.dedup();
-    let (mut truth, mut predicted) = (Vec::new(), Vec::new());
+    let (mut truth, mut predicted, mut scored_sims) = (Vec::new(), Vec::new(), Vec::new());
+    let mut unlabelled_in: BTreeMap<u32, usize> = BTreeMap::new();
     for (sim, cluster) in sims.iter().zip(&assigned) {
         if let Some(Some(phase)) = phase_of.get(sim) {
             truth.push(names.iter().position(|n| n == phase).expect("phase listed") as u32);
             predicted.push(*cluster as u32);
+            scored_sims.push(sim.clone());
+        } else {
+            *unlabelled_in.entry(*cluster as u32).or_default() += 1;
         }
     }
+    let k = {
+        let mut ids = assigned.clone();
+        ids.sort_unstable();
+        ids.dedup();
+        ids.len()
+    };
     let c = &params.combination;
     let mut fields = vec![];
     let mut columns: Vec<ArrayRef> = vec![];
@@ -404,20 +521,40 @@ pub fn score(clusters: &Table, labels: &Table, params: &ScoreParams) -> Result<R
         fields.push(Field::new(name, DataType::Utf8, false));
         columns.push(Arc::new(StringArray::from(vec![value.as_str()])));
     }
-    for (name, value) in [("n_sims", sims.len()), ("n_scored", truth.len()), ("n_phases", names.len())] {
+    fields.push(Field::new("cluster_on", DataType::Utf8, false));
+    columns.push(Arc::new(StringArray::from(vec![params.cluster_on.as_str()])));
+    for (name, value) in [("k", k), ("n_sims", sims.len()), ("n_scored", truth.len()), ("n_phases", names.len())] {
         fields.push(Field::new(name, DataType::UInt64, false));
         columns.push(Arc::new(UInt64Array::from(vec![value as u64])));
     }
-    let (values, confusion): (Vec<f64>, serde_json::Value) = if truth.is_empty() {
-        (vec![f64::NAN; SCORE_COLUMNS.len()], serde_json::json!({"phases": [], "counts": []}))
+    let (values, confusion, breakdown): (Vec<f64>, serde_json::Value, Breakdown) = if truth.is_empty() {
+        (vec![f64::NAN; SCORE_COLUMNS.len()], serde_json::json!({"phases": [], "counts": []}), Breakdown::default())
     } else {
         let s = score_clustering(&truth, &predicted).map_err(|e| StageError::Params { stage: "score".into(), message: e.to_string() })?;
         // Rows: true phase; columns: the phase each matched cluster stands for ("unmatched"
         // for clusters beyond the number of phases).
         let phases: Vec<String> = s.metrics.labels.iter().map(|&l| names.get(l as usize).cloned().unwrap_or_else(|| "unmatched".into())).collect();
         let confusion = serde_json::json!({"phases": phases, "counts": s.metrics.confusion});
+        let breakdown = breakdown(&names, &truth, &predicted, &s, &scored_sims, &slice_of, &unlabelled_in);
         let m = &s.metrics;
-        (vec![m.accuracy, m.precision_macro, m.recall_macro, m.f1_of_macro_means, m.precision_weighted, m.recall_weighted, m.f1_weighted, m.f1_macro, s.ari, s.nmi, s.majority_vote.precision_macro], confusion)
+        (
+            vec![
+                m.accuracy,
+                s.majority_vote.accuracy,
+                m.precision_macro,
+                m.recall_macro,
+                m.f1_of_macro_means,
+                m.precision_weighted,
+                m.recall_weighted,
+                m.f1_weighted,
+                m.f1_macro,
+                s.ari,
+                s.nmi,
+                s.majority_vote.precision_macro,
+            ],
+            confusion,
+            breakdown,
+        )
     };
     for (name, value) in SCORE_COLUMNS.iter().zip(values) {
         fields.push(Field::new(*name, DataType::Float64, false));
@@ -425,7 +562,63 @@ pub fn score(clusters: &Table, labels: &Table, params: &ScoreParams) -> Result<R
     }
     fields.push(Field::new("confusion", DataType::Utf8, false));
     columns.push(Arc::new(StringArray::from(vec![confusion.to_string()])));
+    fields.push(Field::new("breakdown", DataType::Utf8, false));
+    columns.push(Arc::new(StringArray::from(vec![serde_json::to_string(&breakdown).expect("breakdowns serialise")])));
     Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
+}
+
+/// The [`Breakdown`] of a scored clustering.
+fn breakdown(
+    names: &[String],
+    truth: &[u32],
+    clusters: &[u32],
+    scores: &crate::score::Scores,
+    sims: &[String],
+    slice_of: &BTreeMap<String, String>,
+    unlabelled_in: &BTreeMap<u32, usize>,
+) -> Breakdown {
+    let mut per_slice: BTreeMap<String, (usize, usize, usize)> = BTreeMap::new();
+    for (i, sim) in sims.iter().enumerate() {
+        let entry = per_slice.entry(slice_of.get(sim).cloned().unwrap_or_else(|| "all".into())).or_default();
+        entry.0 += 1;
+        entry.1 += usize::from(scores.predicted[i] == truth[i]);
+        entry.2 += usize::from(scores.majority_vote.predicted[i] == truth[i]);
+    }
+    let slices = per_slice
+        .into_iter()
+        .map(|(j_bo, (n, one, many))| SliceScore { j_bo, n_scored: n, accuracy: one as f64 / n as f64, accuracy_many_to_one: many as f64 / n as f64 })
+        .collect();
+    let mut table: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+    for (&t, &c) in truth.iter().zip(clusters) {
+        *table.entry((t, c)).or_default() += 1;
+    }
+    let largest_first = |mut v: Vec<(String, usize)>| {
+        v.sort_by(|a, b| b.1.cmp(&a.1).then_with(|| roman(&a.0).cmp(&roman(&b.0))));
+        v
+    };
+    let phases = (0..names.len() as u32)
+        .filter(|t| truth.contains(t))
+        .map(|t| {
+            let n = truth.iter().filter(|&&x| x == t).count();
+            let hits = truth.iter().zip(&scores.predicted).filter(|&(&x, &p)| x == t && p == t).count();
+            let mut spread: Vec<(u32, usize)> = table.iter().filter(|((tt, _), _)| *tt == t).map(|((_, c), &n)| (*c, n)).collect();
+            spread.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+            PhaseSpread { phase: names[t as usize].clone(), n, recall: hits as f64 / n as f64, clusters: spread }
+        })
+        .collect();
+    let matched: BTreeMap<u32, u32> = scores.matching.iter().copied().collect();
+    let mut ids: Vec<u32> = clusters.iter().chain(unlabelled_in.keys()).copied().collect();
+    ids.sort_unstable();
+    ids.dedup();
+    let clusters = ids
+        .into_iter()
+        .map(|c| {
+            let held = largest_first(table.iter().filter(|((_, cc), _)| *cc == c).map(|((t, _), &n)| (names[*t as usize].clone(), n)).collect());
+            let majority = held.iter().max_by(|a, b| a.1.cmp(&b.1).then_with(|| roman(&b.0).cmp(&roman(&a.0)))).map(|(p, _)| p.clone());
+            ClusterContent { cluster: c, matched: matched.get(&c).map(|&t| names[t as usize].clone()), majority, phases: held, unlabelled: unlabelled_in.get(&c).copied().unwrap_or(0) }
+        })
+        .collect();
+    Breakdown { slices, phases, clusters }
 }
 
 /// Parameters of an `svm` task; inputs: the embedding and the labels.
@@ -632,33 +825,128 @@ pub fn results(scores: &[&Path], svms: &[&Path]) -> Result<RecordBatch, StageErr
     Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
 }
 
+/// The sentence above the results table: what was clustered, where Ward was cut, what was
+/// scored, against which ground truth; and how that differs from the paper's protocol.
+fn protocol_sentence(results: &Table) -> Result<String, StageError> {
+    let on = results.string_column("cluster_on")?;
+    let (k, n_sims, n_scored, n_phases) = (results.u64_column("k")?, results.u64_column("n_sims")?, results.u64_column("n_scored")?, results.u64_column("n_phases")?);
+    let mut protocols: Vec<String> = (0..results.num_rows())
+        .map(|r| {
+            let clustered = if on[r] == "all" { format!("all {} simulations", n_sims[r]) } else { format!("the {} labelled simulations", n_sims[r]) };
+            format!("Ward on {clustered} (`analysis.cluster_on: {}`), cut at k = {} ({} phases among the labelled), scored on the {} labelled", on[r], k[r], n_phases[r], n_scored[r])
+        })
+        .collect();
+    protocols.sort();
+    protocols.dedup();
+    Ok(format!(
+        "**Protocol:** {}. The paper's (brackets): Ward on all 1,536 simulations, every one hand-labelled, cut at its 12 phases; its cluster-to-phase matching is not stated.\n",
+        protocols.join("; ")
+    ))
+}
+
+/// One-to-one / many-to-one accuracy per J_BO slice of every both-types image combination (the
+/// paper's best family), from the score rows' breakdowns.
+fn slice_table(results: &Table) -> Result<String, StageError> {
+    let get = |name: &str| results.string_column(name);
+    let (family, cells, feature, reduction, breakdowns) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("breakdown")?);
+    let mut rows = Vec::new();
+    let mut slices: Vec<String> = Vec::new();
+    for r in 0..results.num_rows() {
+        if family[r] != "images" || cells[r] != "both" {
+            continue;
+        }
+        let breakdown: Breakdown = serde_json::from_str(&breakdowns[r]).map_err(|e| StageError::Input { path: results.path.clone(), message: format!("breakdown of row {r}: {e}") })?;
+        for slice in &breakdown.slices {
+            if !slices.contains(&slice.j_bo) {
+                slices.push(slice.j_bo.clone());
+            }
+        }
+        rows.push((feature[r].clone(), reduction[r].clone(), breakdown));
+    }
+    if rows.is_empty() || slices.len() < 2 {
+        return Ok(String::new());
+    }
+    slices.sort();
+    rows.sort_by(|a, b| (&a.0, &a.1).cmp(&(&b.0, &b.1)));
+    let mut out = String::from("\nPer J_BO slice, images of both types: one-to-one / many-to-one accuracy of the slice's labelled simulations (scored n).\n\n");
+    out.push_str(&format!("| feature | reduction | {} |\n|---|---|{}\n", slices.iter().map(|s| format!("J_BO = {s}")).collect::<Vec<_>>().join(" | "), "---|".repeat(slices.len())));
+    for (feature, reduction, breakdown) in &rows {
+        let cells: Vec<String> = slices
+            .iter()
+            .map(|s| match breakdown.slices.iter().find(|x| &x.j_bo == s) {
+                Some(x) => format!("{:.2} / {:.2} ({})", x.accuracy, x.accuracy_many_to_one, x.n_scored),
+                None => "–".into(),
+            })
+            .collect();
+        out.push_str(&format!("| {feature} | {reduction} | {} |\n", cells.join(" | ")));
+    }
+    Ok(out)
+}
+
+/// Where the paper's headline row (images of both types, H0+H1, no reduction) loses accuracy:
+/// per phase, its one-to-one recall and the clusters its simulations went to; per cluster, the
+/// phases and unlabelled simulations it holds.
+fn phase_table(results: &Table) -> Result<String, StageError> {
+    let get = |name: &str| results.string_column(name);
+    let (family, cells, feature, reduction, breakdowns) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("breakdown")?);
+    let Some(row) = (0..results.num_rows()).find(|&r| family[r] == "images" && cells[r] == "both" && feature[r] == "h0+h1" && reduction[r] == "none") else {
+        return Ok(String::new());
+    };
+    let breakdown: Breakdown = serde_json::from_str(&breakdowns[row]).map_err(|e| StageError::Input { path: results.path.clone(), message: format!("breakdown of row {row}: {e}") })?;
+    if breakdown.phases.is_empty() {
+        return Ok(String::new());
+    }
+    let name_of = |cluster: u32| -> String {
+        match breakdown.clusters.iter().find(|c| c.cluster == cluster).and_then(|c| c.matched.clone()) {
+            Some(phase) => format!("c{cluster}→{phase}"),
+            None => format!("c{cluster}→unmatched"),
+        }
+    };
+    let mut out = String::from("\nThe headline row (images, both types, H0+H1, no reduction) per phase: scored simulations, one-to-one recall, and the clusters they went to (cN→phase: the phase the matching gave cluster N).\n\n| phase | n | recall | clusters |\n|---|---:|---:|---|\n");
+    for p in &breakdown.phases {
+        let spread: Vec<String> = p.clusters.iter().map(|(c, n)| format!("{} {n}", name_of(*c))).collect();
+        out.push_str(&format!("| {} | {} | {:.2} | {} |\n", p.phase, p.n, p.recall, spread.join(", ")));
+    }
+    out.push_str("\n| cluster | matched | majority | labelled simulations by phase | unlabelled |\n|---|---|---|---|---:|\n");
+    for c in &breakdown.clusters {
+        let held: Vec<String> = c.phases.iter().map(|(p, n)| format!("{p} {n}")).collect();
+        out.push_str(&format!("| c{} | {} | {} | {} | {} |\n", c.cluster, c.matched.as_deref().unwrap_or("–"), c.majority.as_deref().unwrap_or("–"), held.join(", "), c.unlabelled));
+    }
+    Ok(out)
+}
+
 /// The results as a Markdown table in the paper's layout (rows: cell types × feature, one
 /// accuracy column per reduction, the paper's value in brackets).
 pub fn format_results(results: &Table) -> Result<String, StageError> {
     let get = |name: &str| results.string_column(name);
     let (population, family, cells, feature, reduction) = (get("population")?, get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
-    let accuracy = results.f64_column("accuracy")?;
     let paper = results.column("paper_accuracy")?.as_any().downcast_ref::<Float64Array>().map(|a| a.iter().collect::<Vec<_>>()).unwrap_or_default();
     let mut reductions: Vec<String> = reduction.clone();
     reductions.sort();
     reductions.dedup();
-    let mut grid: BTreeMap<(String, String, String, String), BTreeMap<String, String>> = BTreeMap::new();
-    for r in 0..results.num_rows() {
-        let cell = match paper.get(r).copied().flatten() {
-            Some(p) => format!("{:.2} ({p:.2})", accuracy[r]),
-            None => format!("{:.2}", accuracy[r]),
-        };
-        grid.entry((population[r].clone(), family[r].clone(), cells[r].clone(), feature[r].clone())).or_default().insert(reduction[r].clone(), cell);
+    let mut out = protocol_sentence(results)?;
+    for (column, title) in [
+        ("accuracy", "One-to-one accuracy (clusters matched to phases by the Hungarian algorithm; a phase split over two clusters loses one of them)"),
+        ("accuracy_many_to_one", "Many-to-one accuracy (each cluster stands for its majority phase: the clustering's purity; splits cost nothing, merges do)"),
+    ] {
+        let accuracy = results.f64_column(column)?;
+        let mut grid: BTreeMap<(String, String, String, String), BTreeMap<String, String>> = BTreeMap::new();
+        for r in 0..results.num_rows() {
+            let cell = match paper.get(r).copied().flatten() {
+                Some(p) => format!("{:.2} ({p:.2})", accuracy[r]),
+                None => format!("{:.2}", accuracy[r]),
+            };
+            grid.entry((population[r].clone(), family[r].clone(), cells[r].clone(), feature[r].clone())).or_default().insert(reduction[r].clone(), cell);
+        }
+        out.push_str(&format!("\n{title}; in brackets the paper's accuracy for the same combination (Tables S1–S6).\n\n"));
+        out.push_str(&format!("| population | family | cell types | feature | {} |\n|---|---|---|---|{}\n", reductions.join(" | "), "---|".repeat(reductions.len())));
+        for ((p, f, c, x), row) in &grid {
+            let cells: Vec<String> = reductions.iter().map(|r| row.get(r).cloned().unwrap_or_else(|| "–".into())).collect();
+            out.push_str(&format!("| {p} | {f} | {c} | {x} | {} |\n", cells.join(" | ")));
+        }
     }
-    let mut out = format!("| population | family | cell types | feature | {} |\n|---|---|---|---|{}\n", reductions.join(" | "), "---|".repeat(reductions.len()));
-    for ((p, f, c, x), row) in &grid {
-        let cells: Vec<String> = reductions.iter().map(|r| row.get(r).cloned().unwrap_or_else(|| "–".into())).collect();
-        out.push_str(&format!("| {p} | {f} | {c} | {x} | {} |\n", cells.join(" | ")));
-    }
-    out.push_str(
-        "\nClustering accuracy (Ward, cut at the number of phases among the labelled simulations); in brackets the paper's \
-         value for the same combination on its full sweep (12 phases; a smaller sweep is an easier or different task).\n",
-    );
+    out.push_str(&slice_table(results)?);
+    out.push_str(&phase_table(results)?);
     let svm_columns: Vec<String> = results.batch.schema().fields().iter().map(|f| f.name().clone()).filter(|n| n.starts_with("svm_lenient_c")).collect();
     if !svm_columns.is_empty() {
         let penalties: Vec<String> = svm_columns.iter().map(|n| n.trim_start_matches("svm_lenient_c").to_string()).collect();
@@ -708,7 +996,10 @@ pub fn run_task(stage: super::StageKind, task: &super::TaskSpec, out: &Path) -> 
             batch
         }
         super::StageKind::Svm => svm(&Table::read(&task.input("embedding")?.path)?, &Table::read(&task.input("labels")?.path)?, &task.params(stage)?)?,
-        _ => score(&Table::read(&task.input("clusters")?.path)?, &Table::read(&task.input("labels")?.path)?, &task.params(stage)?)?,
+        _ => {
+            let catalog = task.inputs.iter().find(|i| i.role == "catalog").map(|i| Table::read(&i.path)).transpose()?;
+            score(&Table::read(&task.input("clusters")?.path)?, &Table::read(&task.input("labels")?.path)?, catalog.as_ref(), &task.params(stage)?)?
+        }
     };
     table::write_parquet(out, &batch, &footer)?;
     Ok(())
@@ -741,5 +1032,80 @@ pub fn run_summary(graph: &crate::pipeline::Graph, store: &crate::store::Store) 
         out.push_str("\nThe phase annotator (`phases`) against the paper's non-conflicting claims:\n\n");
         out.push_str(&agreement.markdown());
     }
+    let steady: Vec<std::path::PathBuf> = graph.tasks.iter().filter(|t| t.stage == super::StageKind::Steady).map(|t| store.artifact_path(&t.key)).collect();
+    if !steady.is_empty() {
+        let catalog = Table::read(&store.artifact_path(&graph.catalog().key))?;
+        let summary = super::steady::summary(&steady.iter().map(std::path::PathBuf::as_path).collect::<Vec<_>>(), &catalog)?;
+        out.push_str("\nSteady state (`steady`): every frame's summaries tested for drift over windows of 20 % of the run:\n\n");
+        out.push_str(&summary.markdown());
+    }
     Ok(Some(out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(columns: Vec<(&str, ArrayRef)>) -> Table {
+        let fields: Vec<Field> = columns.iter().map(|(name, array)| Field::new(*name, array.data_type().clone(), true)).collect();
+        let batch = RecordBatch::try_new(Arc::new(Schema::new(fields)), columns.into_iter().map(|(_, a)| a).collect()).expect("consistent columns");
+        Table { path: "test".into(), batch, metadata: Default::default() }
+    }
+
+    fn strings(values: &[&str]) -> ArrayRef {
+        Arc::new(StringArray::from(values.to_vec()))
+    }
+
+    /// Six simulations on a line: two tight pairs (a, b labelled i; c, d labelled ii) and two
+    /// unlabelled outliers (e, f) far apart from everything.
+    fn line() -> (Table, Table) {
+        let sims = ["a", "b", "c", "d", "e", "f"];
+        let x = [0.0f32, 0.1, 1.0, 1.1, 10.0, 30.0];
+        let embedding = table(vec![("sim", strings(&sims)), ("embedding", Arc::new(table::vector_array(1, x.to_vec()).expect("vectors")))]);
+        let labels = table(vec![("sim", strings(&sims)), ("phase", Arc::new(StringArray::from(vec![Some("i"), Some("i"), Some("ii"), Some("ii"), None, None])))]);
+        (embedding, labels)
+    }
+
+    #[test]
+    fn cluster_on_scored_clusters_only_the_labelled_simulations() {
+        let (embedding, labels) = line();
+        let (batch, _) = cluster(&embedding, Some(&labels), &ClusterParams { k: None, on: ClusterOn::Scored }).expect("clusters");
+        let t = Table { path: "c".into(), batch, metadata: Default::default() };
+        assert_eq!(t.string_column("sim").unwrap(), ["a", "b", "c", "d"]);
+        let c = t.u64_column("cluster").unwrap();
+        // k = 2 phases: the two pairs.
+        assert!(c[0] == c[1] && c[2] == c[3] && c[0] != c[2], "{c:?}");
+    }
+
+    #[test]
+    fn cluster_on_all_lets_unlabelled_outliers_take_clusters() {
+        let (embedding, labels) = line();
+        let (batch, _) = cluster(&embedding, Some(&labels), &ClusterParams { k: None, on: ClusterOn::All }).expect("clusters");
+        let t = Table { path: "c".into(), batch, metadata: Default::default() };
+        assert_eq!(t.num_rows(), 6);
+        let c = t.u64_column("cluster").unwrap();
+        // Cut at 2: the far outlier f alone, everything else together, so both labelled
+        // phases share one cluster.
+        assert!(c[0] == c[1] && c[1] == c[2] && c[2] == c[3] && c[3] == c[4] && c[5] != c[0], "{c:?}");
+        let catalog = table(vec![("sim", strings(&["a", "b", "c", "d", "e", "f"])), ("j_bo", table::f64_array(vec![0.0, 0.0, 0.05, 0.05, 0.0, 0.05]))]);
+        let combination = Combination { population: "constant".into(), family: "images".into(), cell_types: "both".into(), feature: "h0".into(), reduction: "none".into() };
+        let scored = score(&t, &labels, Some(&catalog), &ScoreParams { combination, cluster_on: ClusterOn::All }).expect("scores");
+        let s = Table { path: "s".into(), batch: scored, metadata: Default::default() };
+        assert_eq!(s.string_column("cluster_on").unwrap(), ["all"]);
+        assert_eq!((s.u64_column("k").unwrap()[0], s.u64_column("n_sims").unwrap()[0], s.u64_column("n_scored").unwrap()[0]), (2, 6, 4));
+        // One-to-one: the shared cluster is matched to one phase (2 of 4 right); many-to-one:
+        // its majority (a tie, the lower phase i) is right for a and b only, too.
+        assert_eq!(s.f64_column("accuracy").unwrap(), [0.5]);
+        assert_eq!(s.f64_column("accuracy_many_to_one").unwrap(), [0.5]);
+        let breakdown: Breakdown = serde_json::from_str(&s.string_column("breakdown").unwrap()[0]).unwrap();
+        // Slice 0.00 holds a, b (phase i), slice 0.05 holds c, d (phase ii): one of them is all
+        // right, the other all wrong, whichever phase the shared cluster was matched to.
+        let per_slice: Vec<f64> = breakdown.slices.iter().map(|x| x.accuracy).collect();
+        assert!(per_slice == [1.0, 0.0] || per_slice == [0.0, 1.0], "{per_slice:?}");
+        assert_eq!(breakdown.slices.iter().map(|x| x.accuracy_many_to_one).collect::<Vec<_>>(), [1.0, 0.0]);
+        let shared = breakdown.clusters.iter().find(|x| x.cluster as u64 == c[0]).unwrap();
+        assert_eq!(shared.phases, [("i".to_string(), 2), ("ii".to_string(), 2)]);
+        assert_eq!(shared.unlabelled, 1);
+        assert_eq!(breakdown.clusters.iter().find(|x| x.cluster as u64 == c[5]).unwrap().unlabelled, 1);
+    }
 }

@@ -13,6 +13,7 @@ pub mod features;
 pub mod phases;
 pub mod report;
 pub mod simulate;
+pub mod steady;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -54,6 +55,8 @@ pub enum StageKind {
     Orderparams,
     /// The objective phase annotator on the final frame.
     Phases,
+    /// Every frame summarised, and the step from which the summaries stop drifting.
+    Steady,
     /// The sweep's table of contents; computed in-process by the driver.
     Catalog,
     /// Ground-truth phases per simulation; in-process.
@@ -70,13 +73,14 @@ pub enum StageKind {
 }
 
 /// Every stage, in pipeline order.
-pub const ALL_STAGES: [StageKind; 14] = [
+pub const ALL_STAGES: [StageKind; 15] = [
     StageKind::Simulate,
     StageKind::Diagrams,
     StageKind::Images,
     StageKind::Curves,
     StageKind::Orderparams,
     StageKind::Phases,
+    StageKind::Steady,
     StageKind::Catalog,
     StageKind::Labels,
     StageKind::Embed,
@@ -96,6 +100,7 @@ impl StageKind {
             StageKind::Curves => "curves",
             StageKind::Orderparams => "orderparams",
             StageKind::Phases => "phases",
+            StageKind::Steady => "steady",
             StageKind::Catalog => "catalog",
             StageKind::Labels => "labels",
             StageKind::Embed => "embed",
@@ -115,6 +120,7 @@ impl StageKind {
             StageKind::Curves => features::CURVES_VERSION,
             StageKind::Orderparams => features::ORDERPARAMS_VERSION,
             StageKind::Phases => phases::VERSION,
+            StageKind::Steady => steady::VERSION,
             StageKind::Catalog => 1,
             StageKind::Labels => analysis::LABELS_VERSION,
             StageKind::Embed => analysis::EMBED_VERSION,
@@ -146,6 +152,7 @@ pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(
         StageKind::Diagrams => diagrams::run_task(&task, out),
         StageKind::Images | StageKind::Curves | StageKind::Orderparams => features::run_task(stage, &task, out),
         StageKind::Phases => phases::run_task(&task, out),
+        StageKind::Steady => steady::run_task(&task, out),
         StageKind::Embed | StageKind::Cluster | StageKind::Score | StageKind::Svm => analysis::run_task(stage, &task, out),
         StageKind::Report => report::run_task(&task, out),
         StageKind::Catalog | StageKind::Labels | StageKind::Results => {

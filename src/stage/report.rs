@@ -148,6 +148,10 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
         sections.push(phases_section(inputs.all("phases"), &catalog, &mut files)?);
     }
 
+    if !inputs.all("steady").is_empty() {
+        sections.push(steady_section(inputs.all("steady"), &catalog, &mut files)?);
+    }
+
     if !inputs.all("scatter").is_empty() {
         sections.push(embeddings_section(inputs.all("scatter"), &catalog, &labels, &mut files)?);
     }
@@ -260,6 +264,53 @@ fn phases_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result
         blocks.push(Block::Figures(vec![figure(f, "The paper's phase (rows) against the annotator's (columns), over every claimed simulation")]));
     }
     Ok(Section { heading: "Phase annotator vs the paper".into(), blocks })
+}
+
+/// Whether the runs reached steady state: the share per J_BO slice that every summary series
+/// stopped drifting by the last frame, and the median largest cluster over time per slice.
+fn steady_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result<Section, StageError> {
+    let summary = super::steady::summary(paths, catalog)?;
+    let boxes: Vec<String> = summary.half_widths.iter().map(|l| format!("L = {l}")).collect();
+    let groups: Vec<String> = summary.slices.iter().map(|s| format!("J_BO {}", s.j_bo)).collect();
+    let shares: Vec<f64> = summary.slices.iter().map(|s| s.steady as f64 / s.simulations.max(1) as f64).collect();
+    let title = format!("At steady state by step {} ({})", summary.last_step, boxes.join(", "));
+    let bars = files.add("figures/steady_share.png".into(), report::bar_chart_png(&groups, &[("steady".into(), shares)], &title, "share of simulations"))?;
+    let mut figures = vec![figure(bars, "Share of the simulations of each J_BO slice whose summaries all stopped drifting by the last frame")];
+    if summary.steps.len() >= 2 {
+        let x: Vec<f64> = summary.steps.iter().map(|&s| s as f64 / 1e6).collect();
+        let series: Vec<(String, Vec<f32>)> = summary
+            .slices
+            .iter()
+            .filter(|s| s.median_largest_cluster.iter().all(|v| v.is_finite()))
+            .map(|s| (format!("J_BO {}", s.j_bo), s.median_largest_cluster.iter().map(|&v| v as f32).collect()))
+            .collect();
+        if !series.is_empty() {
+            let lines = files.add("figures/steady_largest_cluster.png".into(), report::curves_png(&x, &series, "Median largest cluster (cells)", "step (millions)"))?;
+            figures.push(figure(lines, "Median over each slice's simulations of the largest cluster, per stored frame: a rising curve at the end means still coarsening"));
+        }
+    }
+    let rows: Vec<Vec<String>> = summary
+        .slices
+        .iter()
+        .map(|s| {
+            let mut row = vec![s.j_bo.clone(), s.simulations.to_string(), format!("{} ({:.2})", s.steady, s.steady as f64 / s.simulations.max(1) as f64), s.median_steady_from.map_or("–".into(), |m| m.to_string())];
+            row.extend(s.drifting.iter().map(usize::to_string));
+            row
+        })
+        .collect();
+    let mut header: Vec<String> = ["J_BO", "simulations", "steady", "median steady from"].map(String::from).to_vec();
+    header.extend(crate::steady::SERIES.iter().map(|s| format!("drifting: {s}")));
+    let table = HtmlTable { caption: "Per slice: simulations at steady state by the last frame, the median step from which they are, and how many are still drifting in each summary.".into(), header_groups: vec![], header, rows };
+    Ok(Section {
+        heading: "Steady state".into(),
+        blocks: vec![
+            Block::Paragraph(
+                "The `steady` stage summarises every stored frame (clusters at the contact distance, the largest cluster, mean contacts, total H0 and H1 persistence) and calls a series drifting over a window of 20 % of the run when its least-squares slope is over 3 standard errors from zero and changes it by over 5 % (`steady:` in pipeline.yaml).".into(),
+            ),
+            Block::Table(table),
+            Block::Figures(figures),
+        ],
+    })
 }
 
 /// The joint 2-d embeddings, each coloured by phase and by every adhesion parameter (Figs 4/7).

@@ -32,6 +32,7 @@ EXPECTED = {
     "results": {"accuracy": pl.Float64, "paper_accuracy": pl.Float64, "svm_lenient_c0.5": pl.Float64},
     "svm": {"c": pl.Float64, "strict_accuracy": pl.Float64, "lenient_accuracy": pl.Float64},
     "report": {"path": pl.String, "bytes": pl.Binary},
+    "steady": {"sim": pl.String, "steady_from": pl.UInt64, "steady": pl.Boolean},
     "catalog": {"sim": pl.String, "replicate": pl.UInt32, "seed": pl.UInt64, "label": pl.String},
 }
 MAX_COLUMNS = 64  # vectors are never spread over thousands of columns
