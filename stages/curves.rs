@@ -13,6 +13,9 @@ use celltopo::table::Table;
 /// Persistence curves of every (sim, frame, subset) diagram of a `diagrams` table: the
 /// Gaussian persistence curve PC(t) = Σ (d − b) G_b(t) (1 − G_d(t)) / #bars (σ a standard
 /// deviation), or the Betti or life curve, on t = 0, step, …, max_eps − step.
+/// Input: Parquet (any codec Polars, pyarrow or pandas write) or CSV with `dim, birth, death`;
+/// `sim, frame, step, subset` are carried through when present (absent: the file's stem, 0, 0,
+/// "all"), so a diagram from ripser or GUDHI saved as three columns works.
 /// Output: `sim, frame, step, subset, h0, h1`. Example:
 ///   curves --input diagrams.parquet --out curves.parquet --kind betti
 #[derive(Parser)]
@@ -63,7 +66,7 @@ fn run(args: Args) -> Result<ExitCode> {
     };
     let curve = CurveParams { max_eps: args.max_eps, step: args.step, sigma: args.sigma, kind, normalise: !args.no_normalise };
     let params = CurvesParams { dims: args.dims.clone(), subsets: None, curve };
-    let (batch, shapes) = curves(&Table::read(input)?, &params)?;
+    let (batch, shapes) = curves(&Table::read_any(input)?, &params)?;
     write_standalone(StageKind::Curves, &params, &[("diagrams", input)], &batch, &[(META_SHAPES, shapes)], &args.io.out)?;
     eprintln!("wrote {} ({} rows)", args.io.out.display(), batch.num_rows());
     Ok(ExitCode::SUCCESS)

@@ -13,7 +13,11 @@ use celltopo::table::Table;
 /// Persistence images (persim's semantics) of every (sim, frame, subset) diagram of a
 /// `diagrams` table: H1 over birth ∈ [0, max_eps] × persistence ∈ [0, max_eps/2] (200 × 100 at
 /// the defaults, flattened row-major [birth][persistence]), H0 over persistence ∈ [0, max_eps]
-/// (200). Output: `sim, frame, step, subset, h0, h1` with the vectors as fixed-size lists.
+/// (200).
+/// Input: Parquet (any codec Polars, pyarrow or pandas write) or CSV with `dim, birth, death`;
+/// `sim, frame, step, subset` are carried through when present (absent: the file's stem, 0, 0,
+/// "all"), so a diagram from ripser or GUDHI saved as three columns works.
+/// Output: `sim, frame, step, subset, h0, h1` with the vectors as fixed-size lists.
 /// Example:
 ///   images --input diagrams.parquet --out images.parquet
 #[derive(Parser)]
@@ -75,7 +79,7 @@ fn run(args: Args) -> Result<ExitCode> {
         h0_variant: if args.authors_h0 { H0Variant::AuthorsBirthAveraged } else { H0Variant::PersistenceMass },
     };
     let params = ImagesParams { dims: args.dims.clone(), subsets: None, image };
-    let (batch, shapes) = images(&Table::read(input)?, &params)?;
+    let (batch, shapes) = images(&Table::read_any(input)?, &params)?;
     write_standalone(StageKind::Images, &params, &[("diagrams", input)], &batch, &[(META_SHAPES, shapes)], &args.io.out)?;
     eprintln!("wrote {} ({} rows)", args.io.out.display(), batch.num_rows());
     Ok(ExitCode::SUCCESS)

@@ -118,3 +118,33 @@ fn the_phase_annotator_runs_on_a_microscopy_csv_and_refuses_bad_thresholds() {
     let output = run(phases, &["--input", "cells.csv", "--half-width", "10", "--thresholds", "t.yaml", "--out", "q.parquet"], &scratch);
     assert!(stderr(&output).contains("unknown field `contact_distanse`"), "{}", stderr(&output));
 }
+
+#[test]
+fn diagrams_written_by_polars_and_pyarrow_in_every_codec_read_with_only_dim_birth_death() {
+    let scratch = Scratch::new();
+    let codec = common::python_script("write_foreign_diagrams.py", &[scratch.path().as_os_str()]);
+    assert_eq!(codec.trim(), "ZSTD", "Polars' default codec");
+    let images = env!("CARGO_BIN_EXE_images");
+    ok(images, &["--input", "diagram.csv", "--out", "from_csv.parquet"], &scratch);
+    let reference = Table::read(&scratch.path().join("from_csv.parquet")).unwrap();
+    // The identifying columns the file lacks take their defaults.
+    assert_eq!(reference.string_column("sim").unwrap(), ["diagram"], "sim: the file's stem");
+    assert_eq!(reference.string_column("subset").unwrap(), ["all"]);
+    assert_eq!(reference.u64_column("step").unwrap(), [0]);
+    for name in ["polars_default", "pyarrow_gzip", "pyarrow_lz4", "pyarrow_brotli", "pyarrow_snappy", "pyarrow_none"] {
+        let out = format!("{name}.images.parquet");
+        ok(images, &["--input", &format!("{name}.parquet"), "--out", &out], &scratch);
+        let table = Table::read(&scratch.path().join(&out)).unwrap();
+        for column in ["h0", "h1"] {
+            assert_eq!(table.vector_column(column).unwrap(), reference.vector_column(column).unwrap(), "{name}: {column} differs from the CSV's");
+        }
+    }
+    // A wrong schema is named: the file, the column, what was found.
+    scratch.write("words.csv", "dim,birth,death\n0,zero,1\n");
+    let output = run(images, &["--input", "words.csv", "--out", "words.parquet"], &scratch);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("words.csv: column `birth` has type Utf8, expected"), "{}", stderr(&output));
+    scratch.write("nodeath.csv", "dim,birth\n0,0\n");
+    let output = run(images, &["--input", "nodeath.csv", "--out", "nodeath.parquet"], &scratch);
+    assert!(stderr(&output).contains("nodeath.csv: column `death` is missing (columns present: dim, birth)"), "{}", stderr(&output));
+}

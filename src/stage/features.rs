@@ -93,11 +93,18 @@ struct RowId {
 /// A diagrams table grouped by (sim, frame) → subset → dim → (birth, death) pairs.
 type Grouped = BTreeMap<(String, u32, u64), BTreeMap<String, BTreeMap<u8, Vec<(f64, f64)>>>>;
 
+/// Groups a diagrams table. Only `dim, birth, death` are required: a table from elsewhere (one
+/// diagram, or several told apart by `sim`) may lack the identifying columns, which then take
+/// their defaults: `sim` the file's stem, `frame` and `step` 0, `subset` "all".
 fn group_diagrams(diagrams: &Table) -> Result<Grouped, StageError> {
-    let sim = diagrams.string_column("sim")?;
-    let frame = diagrams.u64_column("frame")?;
-    let step = diagrams.u64_column("step")?;
-    let subset = diagrams.string_column("subset")?;
+    let n = diagrams.num_rows();
+    let strings = |name: &str, default: &str| if diagrams.has_column(name) { diagrams.string_column(name) } else { Ok(vec![default.to_string(); n]) };
+    let numbers = |name: &str| if diagrams.has_column(name) { diagrams.u64_column(name) } else { Ok(vec![0; n]) };
+    let stem = diagrams.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let sim = strings("sim", &stem)?;
+    let frame = numbers("frame")?;
+    let step = numbers("step")?;
+    let subset = strings("subset", "all")?;
     let dim = diagrams.u64_column("dim")?;
     let birth = diagrams.f64_column("birth")?;
     let death = diagrams.f64_column("death")?;
