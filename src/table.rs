@@ -149,6 +149,28 @@ impl Table {
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) { Table::read_csv(path) } else { Table::read(path) }
     }
 
+    /// The table with column `from` called `to` (a user's id or vector column under the name a
+    /// stage reads); a column already called `to` is dropped first.
+    pub fn rename_column(&mut self, from: &str, to: &str) -> Result<(), TableError> {
+        if from == to {
+            return Ok(());
+        }
+        self.column(from)?;
+        let schema = self.batch.schema();
+        let (mut fields, mut columns) = (Vec::new(), Vec::new());
+        for (field, column) in schema.fields().iter().zip(self.batch.columns()) {
+            if field.name() == to {
+                continue;
+            }
+            let name = if field.name() == from { to } else { field.name().as_str() };
+            fields.push(field.as_ref().clone().with_name(name));
+            columns.push(column.clone());
+        }
+        self.batch = RecordBatch::try_new(Arc::new(arrow_schema::Schema::new(fields)), columns)
+            .map_err(|source| TableError::Arrow { path: self.path.clone(), source })?;
+        Ok(())
+    }
+
     /// Replaces a column (e.g. cell type names mapped to indices).
     pub fn replace_column(&mut self, name: &str, column: ArrayRef) -> Result<(), TableError> {
         let schema = self.batch.schema();
@@ -221,6 +243,19 @@ impl Table {
             .collect()
     }
 
+    /// A string column (Utf8, LargeUtf8 or Utf8View, as Polars writes) whose nulls stay `None`.
+    pub fn nullable_string_column(&self, name: &str) -> Result<Vec<Option<String>>, TableError> {
+        use arrow_array::cast::AsArray;
+        let column = self.column(name)?;
+        let owned = |v: Option<&str>| v.map(String::from);
+        let strings = column
+            .as_string_opt::<i32>()
+            .map(|a| a.iter().map(owned).collect())
+            .or_else(|| column.as_string_opt::<i64>().map(|a| a.iter().map(owned).collect()))
+            .or_else(|| column.as_string_view_opt().map(|a| a.iter().map(owned).collect()));
+        strings.ok_or_else(|| TableError::WrongType { path: self.path.clone(), column: name.into(), found: column.data_type().to_string(), expected: "Utf8".into() })
+    }
+
     pub fn string_column(&self, name: &str) -> Result<Vec<String>, TableError> {
         let column = self.column(name)?;
         self.no_nulls(name, column)?;
@@ -239,19 +274,54 @@ impl Table {
         })
     }
 
-    /// A `FixedSizeList<f32>` column as (width, flat row-major values).
+    /// A column of equal-length float vectors as (width, flat row-major values): a
+    /// `FixedSizeList` (what the stages write, and Polars' `Array`) or a `List` / `LargeList`
+    /// whose rows all have the same length (what Polars' `List` and pandas write), of Float32
+    /// or Float64 (narrowed to f32, the precision every vector stage computes in).
     pub fn vector_column(&self, name: &str) -> Result<(usize, Vec<f32>), TableError> {
-        let list: &FixedSizeListArray = self.typed(name, "FixedSizeList<Float32>")?;
-        self.no_nulls(name, list)?;
-        let values = list.values().as_any().downcast_ref::<Float32Array>().ok_or_else(|| TableError::WrongType {
+        use arrow_array::cast::AsArray;
+        let column = self.column(name)?;
+        self.no_nulls(name, column)?;
+        let wrong = || TableError::WrongType {
             path: self.path.clone(),
             column: name.into(),
-            found: list.data_type().to_string(),
-            expected: "FixedSizeList<Float32>".into(),
-        })?;
-        let width = list.value_length() as usize;
-        let start = list.offset() * width;
-        Ok((width, values.values()[start..start + list.len() * width].to_vec()))
+            found: column.data_type().to_string(),
+            expected: "a FixedSizeList or List of Float32 or Float64".into(),
+        };
+        let floats = |values: &ArrayRef| -> Result<Vec<f32>, TableError> {
+            if values.null_count() > 0 {
+                return Err(TableError::BadValue { path: self.path.clone(), column: name.into(), row: 0, message: "a vector holds a null".into() });
+            }
+            match values.data_type() {
+                DataType::Float32 => Ok(values.as_primitive::<arrow_array::types::Float32Type>().values().to_vec()),
+                DataType::Float64 => Ok(values.as_primitive::<arrow_array::types::Float64Type>().values().iter().map(|&v| v as f32).collect()),
+                _ => Err(wrong()),
+            }
+        };
+        let equal_rows = |lengths: Vec<usize>| -> Result<usize, TableError> {
+            let width = lengths.first().copied().unwrap_or(0);
+            match lengths.iter().position(|&l| l != width) {
+                Some(row) => Err(TableError::BadValue { path: self.path.clone(), column: name.into(), row, message: format!("a vector of {} values where row 0 has {width}", lengths[row]) }),
+                None => Ok(width),
+            }
+        };
+        match column.data_type() {
+            DataType::FixedSizeList(..) => {
+                let list = column.as_fixed_size_list();
+                let width = list.value_length() as usize;
+                let start = list.offset() * width;
+                Ok((width, floats(&list.values().slice(start, list.len() * width))?))
+            }
+            DataType::List(_) => {
+                let (lengths, values) = list_values(column.as_list::<i32>());
+                Ok((equal_rows(lengths)?, floats(&values)?))
+            }
+            DataType::LargeList(_) => {
+                let (lengths, values) = list_values(column.as_list::<i64>());
+                Ok((equal_rows(lengths)?, floats(&values)?))
+            }
+            _ => Err(wrong()),
+        }
     }
 
     /// A `FixedSizeList` column of numbers (any integer or float type) as one vector per row.
@@ -283,6 +353,14 @@ fn arrow_select_concat(schema: &arrow_schema::SchemaRef, batches: &[RecordBatch]
         return Ok(batches[0].clone());
     }
     arrow_select::concat::concat_batches(schema, batches)
+}
+
+/// A list column's row lengths and the items its rows span.
+fn list_values<O: arrow_array::OffsetSizeTrait>(list: &arrow_array::GenericListArray<O>) -> (Vec<usize>, ArrayRef) {
+    let offsets = list.value_offsets();
+    let lengths = offsets.windows(2).map(|w| (w[1] - w[0]).as_usize()).collect();
+    let (first, last) = (offsets[0].as_usize(), offsets[list.len()].as_usize());
+    (lengths, list.values().slice(first, last - first))
 }
 
 fn arrow_cast_f64(column: &ArrayRef) -> Option<Vec<f64>> {

@@ -148,3 +148,52 @@ fn diagrams_written_by_polars_and_pyarrow_in_every_codec_read_with_only_dim_birt
     let output = run(images, &["--input", "nodeath.csv", "--out", "nodeath.parquet"], &scratch);
     assert!(stderr(&output).contains("nodeath.csv: column `death` is missing (columns present: dim, birth)"), "{}", stderr(&output));
 }
+
+#[test]
+fn an_embedding_written_by_polars_clusters_as_scipy_and_scores_as_sklearn() {
+    let scratch = Scratch::new();
+    let fixture_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/standalone/embedding.json");
+    common::python_script("write_foreign_embedding.py", &[fixture_path.as_os_str(), scratch.path().as_os_str()]);
+    let fixture: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&fixture_path).unwrap()).unwrap();
+    let sims: Vec<String> = fixture["sims"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect();
+    let expected: Vec<u64> = fixture["clusters_k3"].as_array().unwrap().iter().map(|c| c.as_u64().unwrap()).collect();
+    let cluster = env!("CARGO_BIN_EXE_cluster");
+
+    let clusters_of = |path: &str| -> Vec<u64> {
+        let table = Table::read(&scratch.path().join(path)).unwrap();
+        assert_eq!(table.string_column("sim").unwrap(), sims, "{path}: rows in input order");
+        table.u64_column("cluster").unwrap()
+    };
+    ok(cluster, &["--input", "embedding.parquet", "--k", "3", "--out", "c.parquet"], &scratch);
+    assert_eq!(clusters_of("c.parquet"), expected, "scipy's fcluster(linkage(X, 'ward'), 3, 'maxclust')");
+    let footer = Table::read(&scratch.path().join("c.parquet")).unwrap().metadata;
+    let ours: Vec<[f64; 4]> = serde_json::from_str(&footer["celltopo.linkage"]).unwrap();
+    let scipy: Vec<Vec<f64>> = serde_json::from_value(fixture["linkage"].clone()).unwrap();
+    assert_eq!(ours.len(), scipy.len());
+    for (a, b) in ours.iter().zip(&scipy) {
+        assert_eq!((a[0], a[1], a[3]), (b[0], b[1], b[3]), "merge {a:?} vs scipy {b:?}");
+        assert!((a[2] - b[2]).abs() <= 1e-9 * b[2].max(1.0), "height {} vs scipy {}", a[2], b[2]);
+    }
+    // Other column names and a variable-length List of Float32 give the same clustering.
+    ok(cluster, &["--input", "embedding_list.parquet", "--id", "name", "--column", "vec", "--k", "3", "--out", "c2.parquet"], &scratch);
+    assert_eq!(clusters_of("c2.parquet"), expected);
+    // With labels, K defaults to their number of phases (3).
+    ok(cluster, &["--input", "embedding.parquet", "--labels", "labels.parquet", "--out", "c3.parquet"], &scratch);
+    assert_eq!(clusters_of("c3.parquet"), expected);
+
+    ok(env!("CARGO_BIN_EXE_score"), &["--clusters", "c.parquet", "--labels", "labels.parquet", "--out", "s.parquet"], &scratch);
+    let score = Table::read(&scratch.path().join("s.parquet")).unwrap();
+    assert_eq!(score.u64_column("n_scored").unwrap(), [54], "the 6 unlabelled rows are not scored");
+    assert_eq!(score.string_column("cluster_on").unwrap(), ["all"], "unlabelled rows were clustered");
+    for (ours, sklearn) in [("ari", "ari_k3"), ("nmi", "nmi_k3")] {
+        let (a, b) = (score.f64_column(ours).unwrap()[0], fixture[sklearn].as_f64().unwrap());
+        assert!((a - b).abs() < 1e-12, "{ours}: ours {a}, sklearn {b}");
+    }
+
+    let output = run(cluster, &["--input", "words.parquet", "--k", "3", "--out", "bad.parquet"], &scratch);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("words.parquet: column `embedding` has type LargeUtf8, expected a FixedSizeList or List"), "{}", stderr(&output));
+    let output = run(cluster, &["--input", "embedding.parquet", "--id", "name", "--k", "3", "--out", "bad.parquet"], &scratch);
+    assert!(stderr(&output).contains("column `name` is missing"), "{}", stderr(&output));
+    assert!(!scratch.path().join("bad.parquet").exists(), "no partial output");
+}

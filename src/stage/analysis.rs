@@ -398,9 +398,7 @@ pub fn cluster(embedding: &Table, labels: Option<&Table>, params: &ClusterParams
 }
 
 fn phase_column(labels: &Table) -> Result<Vec<Option<String>>, StageError> {
-    let column = labels.column("phase")?;
-    let strings = column.as_any().downcast_ref::<StringArray>().ok_or_else(|| StageError::Input { path: labels.path.clone(), message: "phase is not a string column".into() })?;
-    Ok(strings.iter().map(|v| v.map(String::from)).collect())
+    Ok(labels.nullable_string_column("phase")?)
 }
 
 /// What one row of the experiment grid is.
