@@ -27,16 +27,16 @@ struct Args {
     #[arg(long, value_delimiter = ',', default_value = "0,1")]
     dims: Vec<u8>,
     /// End of the t grid (excluded).
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = CurveParams::default().max_eps)]
     max_eps: f64,
     /// Grid step.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = CurveParams::default().step)]
     step: f64,
     /// Standard deviation of the Gaussian (Gaussian curve only).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = CurveParams::default().sigma)]
     sigma: f64,
     /// Which curve.
-    #[arg(long, value_enum, default_value_t = Kind::Gaussian)]
+    #[arg(long, value_enum, default_value_t = Kind::from(CurveParams::default().kind))]
     kind: Kind,
     /// Do not divide by the number of bars (or the total life).
     #[arg(long)]
@@ -51,6 +51,16 @@ enum Kind {
     Betti,
     /// The total life (d − b) of the finite bars alive at t.
     Life,
+}
+
+impl From<CurveKind> for Kind {
+    fn from(kind: CurveKind) -> Self {
+        match kind {
+            CurveKind::GaussianPersistence => Kind::Gaussian,
+            CurveKind::Betti => Kind::Betti,
+            CurveKind::Life => Kind::Life,
+        }
+    }
 }
 
 fn main() -> ExitCode {

@@ -28,10 +28,10 @@ struct Args {
     #[arg(long, default_value = "all")]
     frame: String,
     /// Largest edge length of the filtration (the analysis' max_eps).
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = celltopo::topology::RipsOptions::default().threshold)]
     threshold: f64,
     /// Highest homology dimension (0 or 1).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = celltopo::topology::RipsOptions::default().max_dim)]
     max_dim: usize,
     /// Use minimum-image distances in the periodic box [-L, L)^2 of this half-width L.
     #[arg(long, value_name = "L")]

@@ -29,26 +29,42 @@ struct Args {
     #[arg(long, value_delimiter = ',', default_value = "0,1")]
     dims: Vec<u8>,
     /// Upper end of the birth (H1) and persistence (H0) axes.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = ImageParams::default().max_eps)]
     max_eps: f64,
     /// Pixel width.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = ImageParams::default().pixel_size)]
     pixel_size: f64,
     /// The Gaussian's variance (persim's `sigma`; std = its square root).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = ImageParams::default().kernel_variance)]
     kernel_variance: f64,
     /// Exponent of the persistence weight.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = ImageParams::default().weight_power)]
     weight_power: f64,
     /// What to do with infinite deaths.
-    #[arg(long, value_enum, default_value_t = InfiniteDeathsArg::Drop)]
+    #[arg(long, value_enum, default_value_t = InfiniteDeathsArg::from(ImageParams::default().infinite_deaths))]
     infinite_deaths: InfiniteDeathsArg,
     /// Divide each image by its maximum (the paper's fix for proliferating runs).
     #[arg(long)]
     normalise_max: bool,
-    /// Use the authors' H0 construction (a 2-D image over birth ∈ [0, 1], averaged over birth).
-    #[arg(long)]
-    authors_h0: bool,
+    /// The H0 construction: the authors' (a 2-D image over birth ∈ [0, 1], averaged over
+    /// birth: 1/20 of the other) or the Gaussian's mass per persistence pixel.
+    #[arg(long, value_enum, default_value_t = H0VariantArg::from(ImageParams::default().h0_variant))]
+    h0_variant: H0VariantArg,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy)]
+enum H0VariantArg {
+    AuthorsBirthAveraged,
+    PersistenceMass,
+}
+
+impl From<H0Variant> for H0VariantArg {
+    fn from(variant: H0Variant) -> Self {
+        match variant {
+            H0Variant::AuthorsBirthAveraged => H0VariantArg::AuthorsBirthAveraged,
+            H0Variant::PersistenceMass => H0VariantArg::PersistenceMass,
+        }
+    }
 }
 
 #[derive(clap::ValueEnum, Clone, Copy)]
@@ -57,6 +73,15 @@ enum InfiniteDeathsArg {
     Drop,
     /// Replace their death by max_eps.
     Clip,
+}
+
+impl From<InfiniteDeaths> for InfiniteDeathsArg {
+    fn from(handling: InfiniteDeaths) -> Self {
+        match handling {
+            InfiniteDeaths::Drop => InfiniteDeathsArg::Drop,
+            InfiniteDeaths::Clip => InfiniteDeathsArg::Clip,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -76,7 +101,10 @@ fn run(args: Args) -> Result<ExitCode> {
         weight_power: args.weight_power,
         infinite_deaths,
         normalise_max: args.normalise_max,
-        h0_variant: if args.authors_h0 { H0Variant::AuthorsBirthAveraged } else { H0Variant::PersistenceMass },
+        h0_variant: match args.h0_variant {
+            H0VariantArg::AuthorsBirthAveraged => H0Variant::AuthorsBirthAveraged,
+            H0VariantArg::PersistenceMass => H0Variant::PersistenceMass,
+        },
     };
     let params = ImagesParams { dims: args.dims.clone(), subsets: None, image };
     let (batch, shapes) = images(&Table::read_any(input)?, &params)?;

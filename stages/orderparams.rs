@@ -25,11 +25,11 @@ struct Args {
     /// Which frames: `all`, `final` (the last of each sim), or a step number.
     #[arg(long, default_value = "all")]
     frame: String,
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = OrderParams::default().r_max)]
     r_max: f64,
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = OrderParams::default().n_r)]
     n_r: usize,
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = OrderParams::default().n_theta)]
     n_theta: usize,
     /// Minimum-image displacements in the periodic box [-L, L)^2 of this half-width.
     #[arg(long, value_name = "L")]

@@ -180,7 +180,7 @@ fn h0_images_match_persim_both_variants() {
         let name = case["name"].as_str().unwrap();
         let p = params(&case);
         let diagram = pairs(&case["pairs"]);
-        let mass = h0_image(&diagram, &p).unwrap();
+        let mass = h0_image(&diagram, &ImageParams { h0_variant: H0Variant::PersistenceMass, ..p.clone() }).unwrap();
         let err = max_error_relative_to_max(&mass, &floats(&case["image_mass"]));
         assert!(err <= 1e-6, "{name} (mass): {err:e}");
         let authors = h0_image(
@@ -304,10 +304,10 @@ fn invalid_input_is_an_error_naming_the_problem() {
 
 #[test]
 fn params_deserialise_with_defaults_and_reject_unknown_fields() {
-    let p: ImageParams = serde_json::from_str(r#"{"kernel_variance": 0.1, "infinite_deaths": "clip", "h0_variant": "authors_birth_averaged"}"#).unwrap();
+    let p: ImageParams = serde_json::from_str(r#"{"kernel_variance": 0.1, "infinite_deaths": "clip", "h0_variant": "persistence_mass"}"#).unwrap();
     assert_eq!(p.kernel_variance, 0.1);
     assert_eq!(p.infinite_deaths, InfiniteDeaths::Clip);
-    assert_eq!(p.h0_variant, H0Variant::AuthorsBirthAveraged);
+    assert_eq!(p.h0_variant, H0Variant::PersistenceMass);
     assert_eq!(p.max_eps, 20.0);
     assert!(serde_json::from_str::<ImageParams>(r#"{"sigma": 0.05}"#).is_err());
 }

@@ -93,7 +93,12 @@ pub struct ImageParams {
     /// Divide each image by its maximum pixel (the paper's fix for proliferating runs); an
     /// all-zero image stays zero. Default false.
     pub normalise_max: bool,
-    /// Which H0 construction [`h0_image`] computes. Default [`H0Variant::PersistenceMass`].
+    /// Which H0 construction [`h0_image`] computes. Default
+    /// [`H0Variant::AuthorsBirthAveraged`], the authors' (1/20 of
+    /// [`H0Variant::PersistenceMass`], so H1 weighs 20× more in an unscaled H0+H1 feature). Why:
+    /// measured on the four text-labelled J_BO slices (docs/results.md, "Where the 0.2 goes"),
+    /// Ward on both types' H0+H1 images rises from 0.72 to 0.83 with the text's labels and from
+    /// 0.59 to 0.67 under the paper's protocol; H0 alone and H1 alone do not change (a scale).
     pub h0_variant: H0Variant,
 }
 
@@ -106,7 +111,7 @@ impl Default for ImageParams {
             weight_power: 1.0,
             infinite_deaths: InfiniteDeaths::Drop,
             normalise_max: false,
-            h0_variant: H0Variant::PersistenceMass,
+            h0_variant: H0Variant::AuthorsBirthAveraged,
         }
     }
 }
