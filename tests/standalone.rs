@@ -150,7 +150,7 @@ fn diagrams_written_by_polars_and_pyarrow_in_every_codec_read_with_only_dim_birt
 }
 
 #[test]
-fn an_embedding_written_by_polars_clusters_as_scipy_and_scores_as_sklearn() {
+fn files_written_by_polars_go_through_embed_cluster_score_as_scipy_and_sklearn_would() {
     let scratch = Scratch::new();
     let fixture_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/standalone/embedding.json");
     common::python_script("write_foreign_embedding.py", &[fixture_path.as_os_str(), scratch.path().as_os_str()]);
@@ -180,6 +180,16 @@ fn an_embedding_written_by_polars_clusters_as_scipy_and_scores_as_sklearn() {
     // With labels, K defaults to their number of phases (3).
     ok(cluster, &["--input", "embedding.parquet", "--labels", "labels.parquet", "--out", "c3.parquet"], &scratch);
     assert_eq!(clusters_of("c3.parquet"), expected);
+
+    // embed → cluster: no reduction keeps the vectors; PCA to all 5 dimensions is a rotation of
+    // the centred data, which leaves Ward's distances and so scipy's clustering unchanged.
+    let embed = env!("CARGO_BIN_EXE_embed");
+    ok(embed, &["--input", "embedding.parquet", "--method", "none", "--out", "e_none.parquet"], &scratch);
+    let raw = Table::read(&scratch.path().join("embedding.parquet")).unwrap().vector_column("embedding").unwrap();
+    assert_eq!(Table::read(&scratch.path().join("e_none.parquet")).unwrap().vector_column("embedding").unwrap(), raw);
+    ok(embed, &["--input", "embedding_list.parquet", "--id", "name", "--columns", "vec", "--method", "pca", "--dims", "5", "--out", "e_pca.parquet"], &scratch);
+    ok(cluster, &["--input", "e_pca.parquet", "--k", "3", "--out", "c_pca.parquet"], &scratch);
+    assert_eq!(clusters_of("c_pca.parquet"), expected, "Ward after a full-rank PCA");
 
     ok(env!("CARGO_BIN_EXE_score"), &["--clusters", "c.parquet", "--labels", "labels.parquet", "--out", "s.parquet"], &scratch);
     let score = Table::read(&scratch.path().join("s.parquet")).unwrap();

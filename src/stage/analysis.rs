@@ -328,6 +328,13 @@ fn feature_blocks(inputs: &[&Path], blocks: &[Block]) -> Result<(Vec<String>, Ve
 /// paper's "3 × 20 × 2" layout.
 pub fn embed(inputs: &[&Path], params: &EmbedParams) -> Result<(RecordBatch, serde_json::Value), StageError> {
     let (sims, blocks) = feature_blocks(inputs, &params.blocks)?;
+    embed_matrices(sims, &blocks, params)
+}
+
+/// [`embed`] of blocks already in memory (one matrix per block, one row per sample, `sims` its
+/// ids): the standalone `embed` binary's entry, for feature tables from anywhere. `params.blocks`
+/// only names them in the key.
+pub fn embed_matrices(sims: Vec<String>, blocks: &[Matrix], params: &EmbedParams) -> Result<(RecordBatch, serde_json::Value), StageError> {
     let error = |e: crate::embed::EmbedError| StageError::Params { stage: "embed".into(), message: e.to_string() };
     let mut prepared: Vec<Matrix> = blocks.iter().map(|b| preprocess(b, &params.preprocess)).collect::<Result<_, _>>().map_err(error)?;
     if params.joint {
