@@ -150,7 +150,7 @@ fn diagrams_written_by_polars_and_pyarrow_in_every_codec_read_with_only_dim_birt
 }
 
 #[test]
-fn files_written_by_polars_go_through_embed_cluster_score_as_scipy_and_sklearn_would() {
+fn files_written_by_polars_go_through_embed_cluster_score_svm_as_scipy_and_sklearn_would() {
     let scratch = Scratch::new();
     let fixture_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/standalone/embedding.json");
     common::python_script("write_foreign_embedding.py", &[fixture_path.as_os_str(), scratch.path().as_os_str()]);
@@ -198,6 +198,17 @@ fn files_written_by_polars_go_through_embed_cluster_score_as_scipy_and_sklearn_w
     for (ours, sklearn) in [("ari", "ari_k3"), ("nmi", "nmi_k3")] {
         let (a, b) = (score.f64_column(ours).unwrap()[0], fixture[sklearn].as_f64().unwrap());
         assert!((a - b).abs() < 1e-12, "{ours}: ours {a}, sklearn {b}");
+    }
+
+    // The SVM, leave-one-out (54 folds for the 54 labelled rows), against scikit-learn's SVC.
+    ok(env!("CARGO_BIN_EXE_svm"), &["--input", "embedding.parquet", "--labels", "labels.parquet", "--folds", "54", "--adjacent", "ii-iv", "--out", "svm.parquet"], &scratch);
+    let svm = Table::read(&scratch.path().join("svm.parquet")).unwrap();
+    let (c, strict, lenient) = (svm.f64_column("c").unwrap(), svm.f64_column("strict_accuracy").unwrap(), svm.f64_column("lenient_accuracy").unwrap());
+    assert_eq!(c, [0.5, 1.0, 2.0], "the paper's C values by default");
+    for (r, c) in c.iter().enumerate() {
+        let reference = &fixture["svm_leave_one_out"][format!("{c:.1}")];
+        assert!((strict[r] - reference["strict"].as_f64().unwrap()).abs() < 1e-12, "C = {c}: strict {} vs sklearn {}", strict[r], reference["strict"]);
+        assert!((lenient[r] - reference["lenient"].as_f64().unwrap()).abs() < 1e-12, "C = {c}: lenient {} vs sklearn {}", lenient[r], reference["lenient"]);
     }
 
     let output = run(cluster, &["--input", "words.parquet", "--k", "3", "--out", "bad.parquet"], &scratch);
