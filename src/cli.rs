@@ -37,31 +37,16 @@ pub fn message(error: &dyn Error) -> String {
     text
 }
 
-/// The paths every table-in, table-out stage binary takes: `--out`, and either `--task` (from
-/// the driver) or `--input` (standalone).
+/// The paths every table-in, table-out stage binary takes. (The driver runs stages through
+/// `celltopo stage NAME --task`, never through these binaries.)
 #[derive(clap::Args, Debug)]
 pub struct StageIo {
     /// Output Parquet file (written atomically).
     #[arg(long)]
     pub out: std::path::PathBuf,
-    /// A task file from the driver.
-    #[arg(long, conflicts_with = "input")]
-    pub task: Option<std::path::PathBuf>,
     /// The input table (see the description above).
-    #[arg(long, required_unless_present = "task")]
-    pub input: Option<std::path::PathBuf>,
-}
-
-impl StageIo {
-    /// Runs the driver's task if one was given (returning `None`), else returns the standalone
-    /// input path.
-    pub fn dispatch(&self, stage: crate::stage::StageKind) -> Result<Option<&std::path::Path>, crate::stage::StageError> {
-        match (&self.task, &self.input) {
-            (Some(task), _) => crate::stage::run_task_file(stage, task, &self.out).map(|()| None),
-            (None, Some(input)) => Ok(Some(input)),
-            (None, None) => Err(crate::stage::StageError::MissingInput { role: "--input or --task".into() }),
-        }
-    }
+    #[arg(long)]
+    pub input: std::path::PathBuf,
 }
 
 #[cfg(test)]

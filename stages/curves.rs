@@ -68,7 +68,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
-    let Some(input) = args.io.dispatch(StageKind::Curves)? else { return Ok(ExitCode::SUCCESS) };
+    let input = args.io.input.as_path();
     let kind = match args.kind {
         Kind::Gaussian => CurveKind::GaussianPersistence,
         Kind::Betti => CurveKind::Betti,

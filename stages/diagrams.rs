@@ -49,7 +49,7 @@ fn main() -> ExitCode {
 }
 
 fn diagrams(args: Args) -> Result<ExitCode> {
-    let Some(input) = args.io.dispatch(StageKind::Diagrams)? else { return Ok(ExitCode::SUCCESS) };
+    let input = args.io.input.as_path();
     let mut positions = Table::read_any(input)?;
     let mut cell_types = args.cell_types.clone();
     if positions.column("cell_type")?.data_type() == &arrow_schema::DataType::Utf8 {

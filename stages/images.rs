@@ -89,7 +89,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
-    let Some(input) = args.io.dispatch(StageKind::Images)? else { return Ok(ExitCode::SUCCESS) };
+    let input = args.io.input.as_path();
     let infinite_deaths = match args.infinite_deaths {
         InfiniteDeathsArg::Drop => InfiniteDeaths::Drop,
         InfiniteDeathsArg::Clip => InfiniteDeaths::Clip,

@@ -47,7 +47,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
-    let Some(input) = args.io.dispatch(StageKind::Orderparams)? else { return Ok(ExitCode::SUCCESS) };
+    let input = args.io.input.as_path();
     let frames: FrameSelection = args.frame.parse().map_err(|e| anyhow::anyhow!("--frame {e}"))?;
     let names = default_type_names(args.types);
     let mut subset_names = vec!["all".to_string()];

@@ -22,8 +22,8 @@ struct Args {
     #[command(flatten)]
     io: celltopo::cli::StageIo,
     /// Half-width L of the periodic box [-L, L)^2.
-    #[arg(long, value_name = "L", required_unless_present = "task")]
-    half_width: Option<f64>,
+    #[arg(long, value_name = "L")]
+    half_width: f64,
     /// A YAML or JSON file of thresholds (the fields of pipeline.yaml's `phases:` section);
     /// those left out keep their defaults.
     #[arg(long, value_name = "FILE")]
@@ -35,7 +35,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
-    let Some(input) = args.io.dispatch(StageKind::Phases)? else { return Ok(ExitCode::SUCCESS) };
+    let input = args.io.input.as_path();
     let annotator: PhaseParams = match &args.thresholds {
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
@@ -43,7 +43,7 @@ fn run(args: Args) -> Result<ExitCode> {
         }
         None => PhaseParams::default(),
     };
-    let half_width = args.half_width.context("--half-width is required")?;
+    let half_width = args.half_width;
     let params = PhasesParams { half_width, annotator };
     let batch = phases(&Table::read_any(input)?, &params)?;
     write_standalone(StageKind::Phases, &params, &[("positions", input)], &batch, &[], &args.io.out)?;

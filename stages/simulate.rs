@@ -8,7 +8,7 @@ use clap::Parser;
 
 use celltopo::model::{ModelParams, Proliferation};
 use celltopo::stage::simulate::{SimulateParams, run};
-use celltopo::stage::{StageKind, run_task_file, standalone_preimage};
+use celltopo::stage::{StageKind, standalone_preimage};
 use celltopo::table::write_parquet_atomically;
 
 /// Simulate two (or K) cell types in a periodic box: self-propulsion with periodic
@@ -25,15 +25,12 @@ struct Args {
     /// Output Parquet file (written atomically).
     #[arg(long)]
     out: PathBuf,
-    /// A task file from the driver (its parameters are used; other flags are refused).
-    #[arg(long, conflicts_with_all = ["params", "seed", "n_cells", "half_width", "fractions", "j_bb", "j_oo", "j_bo", "adhesion", "steps"])]
-    task: Option<PathBuf>,
     /// A `simulate:` section as a YAML or JSON file; flags override its values.
     #[arg(long)]
     params: Option<PathBuf>,
     /// Random seed of this simulation.
-    #[arg(long, required_unless_present = "task")]
-    seed: Option<u64>,
+    #[arg(long)]
+    seed: u64,
     #[arg(long, visible_alias = "n")]
     n_cells: Option<usize>,
     /// Half-width L of the box [-L, L)^2 (paper: 20; the authors' code: 10).
@@ -97,10 +94,6 @@ fn main() -> ExitCode {
 }
 
 fn simulate(args: Args) -> Result<ExitCode> {
-    if let Some(task) = &args.task {
-        run_task_file(StageKind::Simulate, task, &args.out)?;
-        return Ok(ExitCode::SUCCESS);
-    }
     let mut model = match &args.params {
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
@@ -135,7 +128,7 @@ fn simulate(args: Args) -> Result<ExitCode> {
         model.proliferation = Some(proliferation);
     }
     model.validate()?;
-    let params = SimulateParams { seed: args.seed.expect("clap requires --seed without --task"), model };
+    let params = SimulateParams { seed: args.seed, model };
     let bar = indicatif::ProgressBar::new(params.model.steps);
     bar.set_style(indicatif::ProgressStyle::with_template("{wide_bar} {pos}/{len} steps, ETA {eta}").expect("valid template"));
     let batch = run(&params, &mut |done| bar.set_position(done))?;

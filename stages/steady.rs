@@ -24,8 +24,8 @@ struct Args {
     #[command(flatten)]
     io: celltopo::cli::StageIo,
     /// Half-width L of the periodic box [-L, L)^2.
-    #[arg(long, value_name = "L", required_unless_present = "task")]
-    half_width: Option<f64>,
+    #[arg(long, value_name = "L")]
+    half_width: f64,
     /// Largest edge of the per-frame Rips filtrations.
     #[arg(long, default_value_t = celltopo::topology::RipsOptions::default().threshold)]
     threshold: f64,
@@ -40,7 +40,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
-    let Some(input) = args.io.dispatch(StageKind::Steady)? else { return Ok(ExitCode::SUCCESS) };
+    let input = args.io.input.as_path();
     let test: SteadyParams = match &args.test {
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
@@ -48,7 +48,7 @@ fn run(args: Args) -> Result<ExitCode> {
         }
         None => SteadyParams::default(),
     };
-    let half_width = args.half_width.context("--half-width is required")?;
+    let half_width = args.half_width;
     let params = SteadyTaskParams { half_width, threshold: args.threshold, test };
     let batch = steady(&Table::read_any(input)?, &params)?;
     write_standalone(StageKind::Steady, &params, &[("positions", input)], &batch, &[], &args.io.out)?;

@@ -1,11 +1,11 @@
 //! Stages: the units of work, and the protocol between the driver and a stage binary.
 //!
 //! The driver resolves every parameter and computes every key in-process, then runs each stage
-//! binary as its own process with explicit paths: `STAGE --task TASK.json --out TMP.parquet`.
-//! The task file carries the key, its preimage and the input artifacts' paths; the stage writes
-//! its table (with the preimage in the footer) to `TMP.parquet` and exits 0. The driver then
-//! publishes it. The same binaries also run standalone with flags (see each `--help`), which is
-//! how Snakemake or a SLURM array can call them without the driver.
+//! as its own process with explicit paths: `celltopo stage NAME --task TASK.json --out
+//! TMP.parquet`. The task file carries the key, its preimage and the input artifacts' paths;
+//! the stage writes its table (with the preimage in the footer) to `TMP.parquet` and exits 0.
+//! The driver then publishes it. The same library functions are also standalone binaries
+//! taking flags (`images --input … --out …`, see each `--help`), for files from anywhere.
 
 pub mod analysis;
 pub mod diagrams;
