@@ -32,6 +32,8 @@ pub enum ArchiveError {
     Mismatch { archive: PathBuf, problems: usize, details: String },
     #[error("artifact {key} of the pipeline is not complete in the store ({why}); run the pipeline first")]
     Incomplete { key: Key, why: String },
+    #[error("{path} exists and is not a celltopo archive ({why}); refusing to overwrite it: remove it or give another path")]
+    WouldOverwrite { path: PathBuf, why: String },
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -142,6 +144,9 @@ pub fn create(store: &Store, graph: &Graph, pipeline_file: &Path, out: &Path) ->
         let path = path.to_path_buf();
         move |source| ArchiveError::Io { path, source }
     };
+    if let Ok(metadata) = std::fs::symlink_metadata(out) {
+        refuse_unless_archive(out, &metadata)?;
+    }
     let mut members: Vec<(Member, PathBuf)> = vec![(Member::Pipeline, pipeline_file.to_path_buf())];
     for key in graph.keys() {
         match store.lookup(&key)? {
@@ -181,6 +186,46 @@ pub fn create(store: &Store, graph: &Graph, pipeline_file: &Path, out: &Path) ->
     builder.into_inner().map_err(io(out))?.sync_all().map_err(io(out))?;
     temporary.persist(out).map_err(|e| ArchiveError::Io { path: out.to_path_buf(), source: e.error })?;
     Ok(members.len())
+}
+
+/// An existing `out` may only be replaced when it is an earlier archive: a regular file (not a
+/// link, device or directory) that is a tar of celltopo members only. `celltopo archive
+/// pipeline.yaml` (the output path given where the pipeline was meant) must not destroy the
+/// pipeline file.
+fn refuse_unless_archive(out: &Path, metadata: &std::fs::Metadata) -> Result<(), ArchiveError> {
+    let refuse = |why: String| ArchiveError::WouldOverwrite { path: out.to_path_buf(), why };
+    if !metadata.file_type().is_file() {
+        return Err(refuse(format!("it is a {}", file_kind(metadata.file_type()))));
+    }
+    let file = File::open(out).map_err(|source| ArchiveError::Io { path: out.to_path_buf(), source })?;
+    let mut members = 0usize;
+    for entry in tar::Archive::new(file).entries().map_err(|e| refuse(format!("not a tar file: {e}")))? {
+        let entry = entry.map_err(|e| refuse(format!("not a tar file: {e}")))?;
+        let name = String::from_utf8_lossy(&entry.path_bytes()).into_owned();
+        Member::parse(&name).map_err(|why| refuse(format!("member {name:?}: {why}")))?;
+        members += 1;
+    }
+    if members == 0 {
+        return Err(refuse("no tar members".into()));
+    }
+    Ok(())
+}
+
+fn file_kind(kind: std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if kind.is_dir() {
+        "directory"
+    } else if kind.is_symlink() {
+        "symbolic link"
+    } else if kind.is_fifo() {
+        "FIFO"
+    } else if kind.is_char_device() || kind.is_block_device() {
+        "device"
+    } else if kind.is_socket() {
+        "socket"
+    } else {
+        "special file"
+    }
 }
 
 fn append<W: io::Write>(builder: &mut tar::Builder<W>, name: &str, bytes: &[u8]) -> io::Result<()> {

@@ -104,3 +104,24 @@ fn archive_members_that_escape_are_refused() {
         assert!(!std::path::Path::new("/tmp/absolute.txt").exists());
     }
 }
+
+#[test]
+fn archive_never_overwrites_something_that_is_not_an_archive() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    // The output path given where the pipeline was meant: the pipeline file survives.
+    let output = scratch.celltopo(&["archive", "pipeline.yaml"]);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("pipeline.yaml exists and is not a celltopo archive"), "{}", stderr(&output));
+    assert_eq!(std::fs::read_to_string(scratch.path().join("pipeline.yaml")).unwrap(), SMALL);
+    scratch.write("notes.txt", &"a line of notes\n".repeat(100));
+    assert!(!scratch.celltopo(&["archive", "notes.txt"]).status.success());
+    std::fs::create_dir(scratch.path().join("folder")).unwrap();
+    let output = scratch.celltopo(&["archive", "folder"]);
+    assert!(stderr(&output).contains("it is a directory"), "{}", stderr(&output));
+    // An earlier archive is replaced.
+    scratch.ok(&["archive", "run.tar"]);
+    scratch.ok(&["archive", "run.tar"]);
+    assert!(scratch.ok(&["verify", "run.tar"]).contains("members match"));
+}
