@@ -321,7 +321,7 @@ fn run() -> Result<ExitCode> {
             let executable = std::env::current_exe().context("cannot find the celltopo executable")?;
             let workflow = Workflow { graph: &graph, store: &store, pipeline_file: &target.pipeline, executable: &executable, out: &out };
             celltopo::export::snakemake::export(&workflow)?;
-            println!("wrote {}/Snakefile ({} tasks); run it with: cd {} && snakemake --profile profiles/local", out.display(), graph.tasks.len(), out.display());
+            println!("wrote {}/Snakefile ({} tasks); run it with: cd {} && snakemake --profile profiles/local", out.display(), graph.tasks.len(), celltopo::export::shell_quote(&out));
         }
         Command::Export { engine: Engine::Slurm { target, out, shards, throttle, cpus_per_task, partition, account } } => {
             let (graph, store) = load(&target)?;
@@ -335,7 +335,7 @@ fn run() -> Result<ExitCode> {
                 account,
             };
             celltopo::export::slurm::export(&spec)?;
-            println!("wrote {0}/shards.sbatch, {0}/gather.sbatch; submit both with: bash {0}/submit.sh", out.display());
+            println!("wrote {0}/shards.sbatch, {0}/gather.sbatch; submit both with: bash {1}", out.display(), celltopo::export::shell_quote(&out.join("submit.sh")));
         }
         Command::Stage { name, task, out } => {
             let stage = StageKind::from_name(&name).with_context(|| format!("unknown stage `{name}`"))?;

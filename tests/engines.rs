@@ -218,3 +218,25 @@ fn slurm_export_refuses_impossible_arrays() {
     assert!(stderr(&output).contains("--shards = 9: allowed 1 ..= the number of simulations"), "{}", stderr(&output));
     assert!(!scratch.path().join("slurm").exists(), "nothing written on a refused export");
 }
+
+#[test]
+fn export_slurm_refuses_values_that_would_inject_shell_lines_and_quotes_every_path() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    for (flag, value) in [("--account", "lab\nrm -rf ~"), ("--partition", "short;reboot"), ("--account", "")] {
+        let output = scratch.celltopo(&["export", "slurm", "--out", "slurm", "--shards", "2", flag, value]);
+        assert!(!output.status.success(), "{flag} {value:?} was accepted");
+        assert!(stderr(&output).contains(&format!("{flag} = {value:?}: allowed a SLURM name")), "{}", stderr(&output));
+    }
+    assert!(!scratch.path().join("slurm").exists(), "nothing written");
+    // A folder with a space and a quote: the #SBATCH paths are quoted, so is the printed hint.
+    let out = "my runs/it's here";
+    let printed = scratch.ok(&["export", "slurm", "--out", out, "--shards", "2", "--account", "lab-1"]);
+    assert!(printed.contains("submit both with: bash '") && printed.contains(r"my runs/it'\''s here/submit.sh'"), "{printed}");
+    let shards = std::fs::read_to_string(scratch.path().join(out).join("shards.sbatch")).unwrap();
+    let line = shards.lines().find(|l| l.starts_with("#SBATCH --output=")).unwrap();
+    assert!(line.starts_with("#SBATCH --output=\"/") && line.ends_with("my runs/it's here/logs/shard-%A_%a.out\""), "{line}");
+    assert!(shards.contains("#SBATCH --account=lab-1"), "{shards}");
+    let output = scratch.celltopo(&["export", "slurm", "--out", "bad\"dir", "--shards", "2"]);
+    assert!(stderr(&output).contains("allowed a path without control characters or double quotes"), "{}", stderr(&output));
+}

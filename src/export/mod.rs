@@ -41,7 +41,7 @@ pub(crate) fn absolute(path: &Path) -> Result<PathBuf, ExportError> {
 }
 
 /// A path quoted for a POSIX shell.
-pub(crate) fn shell_quote(path: &Path) -> String {
+pub fn shell_quote(path: &Path) -> String {
     format!("'{}'", path.display().to_string().replace('\'', r"'\''"))
 }
 

@@ -41,6 +41,14 @@ pub fn export(spec: &SlurmExport) -> Result<Vec<PathBuf>, ExportError> {
     if spec.throttle == Some(0) {
         return Err(ExportError::Invalid { field: "throttle", value: "0".into(), allowed: "≥ 1" });
     }
+    // Both go into `#SBATCH` lines of a shell script: a newline would start a shell command.
+    for (field, value) in [("partition", &spec.partition), ("account", &spec.account)] {
+        if let Some(value) = value
+            && (value.is_empty() || !value.chars().all(|c| c.is_ascii_alphanumeric() || "_-.,:+".contains(c)))
+        {
+            return Err(ExportError::Invalid { field, value: format!("{value:?}"), allowed: "a SLURM name: letters, digits and _ - . , : +" });
+        }
+    }
     let resources = estimate(graph, store);
     let cpus = spec.cpus_per_task as f64;
     let mut shard_seconds = vec![0.0; spec.shards];
@@ -68,6 +76,12 @@ pub fn export(spec: &SlurmExport) -> Result<Vec<PathBuf>, ExportError> {
         spec.cpus_per_task
     );
     let logs = absolute(&out.join("logs"))?;
+    // sbatch reads `#SBATCH --output="…"` with its own quoting: only a double quote or a control
+    // character could break out of it.
+    let logs_text = logs.display().to_string();
+    if logs_text.chars().any(|c| c.is_control() || c == '"') {
+        return Err(ExportError::Invalid { field: "out", value: format!("{logs_text:?}"), allowed: "a path without control characters or double quotes (it goes into #SBATCH lines)" });
+    }
     let header = |name: &str, minutes: u64, mem_mb: u64| {
         let mut lines = vec![
             "#!/bin/bash".to_string(),
@@ -85,7 +99,7 @@ pub fn export(spec: &SlurmExport) -> Result<Vec<PathBuf>, ExportError> {
     let mut shards = header("shards", minutes(longest), shard_mem);
     let throttle = spec.throttle.map(|t| format!("%{t}")).unwrap_or_default();
     shards.push(format!("#SBATCH --array=0-{}{throttle}", spec.shards - 1));
-    shards.push(format!("#SBATCH --output={}/shard-%A_%a.out", logs.display()));
+    shards.push(format!("#SBATCH --output=\"{logs_text}/shard-%A_%a.out\""));
     shards.push(format!(
         "# {points} simulations in {} shards: the per-simulation tasks of simulation p run in shard p mod {}.",
         spec.shards, spec.shards
@@ -94,7 +108,7 @@ pub fn export(spec: &SlurmExport) -> Result<Vec<PathBuf>, ExportError> {
     shards.push(format!("exec {run} --shard \"${{SLURM_ARRAY_TASK_ID}}/{}\"", spec.shards));
 
     let mut gather = header("gather", minutes(gather_seconds), gather_mem);
-    gather.push(format!("#SBATCH --output={}/gather-%j.out", logs.display()));
+    gather.push(format!("#SBATCH --output=\"{logs_text}/gather-%j.out\""));
     gather.push("# Everything but the gathering tasks (catalog, analysis, report) is cached by now.".into());
     gather.push("set -euo pipefail".into());
     gather.push(format!("exec {run}"));
