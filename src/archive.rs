@@ -195,7 +195,7 @@ pub fn create(store: &Store, graph: &Graph, pipeline_file: &Path, out: &Path) ->
 fn refuse_unless_archive(out: &Path, metadata: &std::fs::Metadata) -> Result<(), ArchiveError> {
     let refuse = |why: String| ArchiveError::WouldOverwrite { path: out.to_path_buf(), why };
     if !metadata.file_type().is_file() {
-        return Err(refuse(format!("it is a {}", file_kind(metadata.file_type()))));
+        return Err(refuse(format!("it is a {}", crate::store::file_kind(metadata.file_type()))));
     }
     let file = File::open(out).map_err(|source| ArchiveError::Io { path: out.to_path_buf(), source })?;
     let mut members = 0usize;
@@ -209,23 +209,6 @@ fn refuse_unless_archive(out: &Path, metadata: &std::fs::Metadata) -> Result<(),
         return Err(refuse("no tar members".into()));
     }
     Ok(())
-}
-
-fn file_kind(kind: std::fs::FileType) -> &'static str {
-    use std::os::unix::fs::FileTypeExt;
-    if kind.is_dir() {
-        "directory"
-    } else if kind.is_symlink() {
-        "symbolic link"
-    } else if kind.is_fifo() {
-        "FIFO"
-    } else if kind.is_char_device() || kind.is_block_device() {
-        "device"
-    } else if kind.is_socket() {
-        "socket"
-    } else {
-        "special file"
-    }
 }
 
 fn append<W: io::Write>(builder: &mut tar::Builder<W>, name: &str, bytes: &[u8]) -> io::Result<()> {

@@ -371,13 +371,17 @@ impl Store {
     /// stat fingerprint is refreshed so the next lookup is cheap.
     pub fn verify_bytes(&self, key: &Key, record: &Record) -> Result<Option<String>, StoreError> {
         let path = self.artifact_path(key);
-        let (digest, meta) = match hash_file(&path) {
-            Ok(found) => found,
-            Err(StoreError::Io { source, .. }) if source.kind() == io::ErrorKind::NotFound => {
-                return Ok(Some("artifact file is missing".into()));
-            }
-            Err(e) => return Err(e),
-        };
+        // Only a regular file can be an artifact: a FIFO would block the read forever, a link to
+        // /dev/zero never end, and a link could lead out of the store. Anything else is corrupt
+        // (and replaced by the next run).
+        match fs::symlink_metadata(&path) {
+            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Some("artifact file is missing".into())),
+            Err(e) => return Err(io_err(&path)(e)),
+            Ok(meta) if !meta.file_type().is_file() => return Ok(Some(format!("not a regular file but a {}", file_kind(meta.file_type())))),
+            Ok(_) => {}
+        }
+        // One byte past the recorded size is enough to know the sizes differ.
+        let (digest, meta) = hash_file_up_to(&path, record.artifact.bytes.saturating_add(1))?;
         if digest != record.artifact {
             return Ok(Some(format!(
                 "bytes differ from the record: blake3 {} ({} bytes), record says {} ({} bytes)",
@@ -414,6 +418,11 @@ impl Store {
         drop(file);
         let (digest, _) = hash_file(temporary)?;
         let final_path = self.artifact_path(&key);
+        // A directory where the artifact belongs (corrupt, see `verify_bytes`) would make the
+        // rename fail; links, FIFOs and files are simply replaced by it.
+        if fs::symlink_metadata(&final_path).is_ok_and(|m| m.is_dir()) {
+            fs::remove_dir_all(&final_path).map_err(io_err(&final_path))?;
+        }
         fs::rename(temporary, &final_path).map_err(io_err(&final_path))?;
         sync_dir(&self.shard(&key))?;
         let meta = fs::metadata(&final_path).map_err(io_err(&final_path))?;
@@ -485,8 +494,14 @@ impl Store {
 
 /// blake3 and size of a file's bytes, with the metadata read before hashing.
 pub fn hash_file(path: &Path) -> Result<(Digest, fs::Metadata), StoreError> {
-    let mut file = File::open(path).map_err(io_err(path))?;
+    hash_file_up_to(path, u64::MAX)
+}
+
+/// [`hash_file`] of at most the first `limit` bytes.
+fn hash_file_up_to(path: &Path, limit: u64) -> Result<(Digest, fs::Metadata), StoreError> {
+    let file = File::open(path).map_err(io_err(path))?;
     let meta = file.metadata().map_err(io_err(path))?;
+    let mut file = file.take(limit);
     let mut hasher = blake3::Hasher::new();
     let mut buffer = vec![0u8; 1 << 16];
     let mut bytes = 0u64;
@@ -499,6 +514,22 @@ pub fn hash_file(path: &Path) -> Result<(Digest, fs::Metadata), StoreError> {
         hasher.update(&buffer[..read]);
     }
     Ok((Digest { blake3: Key::from_hash(hasher.finalize()), bytes }, meta))
+}
+
+/// What a non-regular file is, in words, for messages.
+pub(crate) fn file_kind(kind: fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if kind.is_dir() {
+        "directory"
+    } else if kind.is_symlink() {
+        "symbolic link"
+    } else if kind.is_fifo() {
+        "FIFO"
+    } else if kind.is_char_device() || kind.is_block_device() {
+        "device"
+    } else {
+        "socket"
+    }
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so

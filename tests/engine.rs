@@ -266,3 +266,30 @@ fn shards_partition_the_simulations_and_the_gather_finishes() {
     reference.ok(&["run", "--no-progress"]);
     assert!(deterministic_files(&scratch.path().join("data")) == deterministic_files(&reference.path().join("data")));
 }
+
+#[test]
+fn verify_treats_a_fifo_a_directory_or_a_link_to_dev_zero_as_corrupt_and_run_replaces_them() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    let store = scratch.path().join("data");
+    let victims: Vec<_> = artifacts(&store).into_iter().take(3).collect();
+    std::fs::remove_file(&victims[0]).unwrap();
+    assert!(std::process::Command::new("mkfifo").arg(&victims[0]).status().unwrap().success());
+    std::fs::remove_file(&victims[1]).unwrap();
+    std::fs::create_dir(&victims[1]).unwrap();
+    std::fs::write(victims[1].join("inside"), b"x").unwrap();
+    std::fs::remove_file(&victims[2]).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", &victims[2]).unwrap();
+    // Before the fix verify blocked on the FIFO and read /dev/zero forever: bound it.
+    let output = std::process::Command::new("timeout").arg("60").arg(DRIVER).arg("verify").current_dir(scratch.path()).output().unwrap();
+    let text = stdout(&output) + &stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "verify fails, in time: {text}");
+    for kind in ["FIFO", "directory", "symbolic link"] {
+        assert!(text.contains(&format!("not a regular file but a {kind}")), "{kind}: {text}");
+    }
+    let rerun = scratch.ok(&["run", "--no-progress"]);
+    assert!(counts(&rerun).1 >= 3, "the three are recomputed: {rerun}");
+    assert!(scratch.ok(&["verify"]).contains("all"), "and the store verifies again");
+    assert!(victims.iter().all(|v| std::fs::symlink_metadata(v).unwrap().file_type().is_file()));
+}

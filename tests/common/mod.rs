@@ -95,6 +95,11 @@ pub fn deterministic_files(store: &Path) -> BTreeMap<String, Vec<u8>> {
             if name.ends_with(".run.json") || name.ends_with(".stat") || name.ends_with(".lock") {
                 continue;
             }
+            // The run info (timings) is written last and without fsync: a kill at that moment
+            // leaves its temporary behind, for gc. It is no more deterministic than the file.
+            if name.starts_with(".tmp-") && name.contains(".run.json-") {
+                continue;
+            }
             let relative = path.strip_prefix(store).unwrap().to_string_lossy().into_owned();
             files.insert(relative, std::fs::read(&path).expect("read store file"));
         }
