@@ -458,7 +458,9 @@ impl Store {
         let mut shards: Vec<_> = fs::read_dir(&objects).map_err(io_err(&objects))?.filter_map(Result::ok).collect();
         shards.sort_by_key(|entry| entry.file_name());
         for shard in shards {
-            if !shard.path().is_dir() {
+            // A real directory only: a symlinked shard would lead gc and verify out of the
+            // store's tree (gc deletes key-named files it finds there).
+            if !shard.file_type().is_ok_and(|t| t.is_dir()) {
                 continue;
             }
             let shard_path = shard.path();

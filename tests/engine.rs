@@ -293,3 +293,21 @@ fn verify_treats_a_fifo_a_directory_or_a_link_to_dev_zero_as_corrupt_and_run_rep
     assert!(scratch.ok(&["verify"]).contains("all"), "and the store verifies again");
     assert!(victims.iter().all(|v| std::fs::symlink_metadata(v).unwrap().file_type().is_file()));
 }
+
+#[test]
+fn gc_never_follows_a_symlinked_shard_out_of_the_store() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    // A folder outside the store holding a key-named file, linked in as a shard.
+    let outside = scratch.path().join("elsewhere");
+    std::fs::create_dir(&outside).unwrap();
+    let name = format!("{}.parquet", "f".repeat(64));
+    std::fs::write(outside.join(&name), b"someone else's file").unwrap();
+    std::os::unix::fs::symlink(&outside, scratch.path().join("data/objects/ff")).unwrap();
+    scratch.ok(&["gc"]);
+    scratch.ok(&["verify"]);
+    assert_eq!(std::fs::read(outside.join(&name)).unwrap(), b"someone else's file");
+    let left: Vec<_> = std::fs::read_dir(&outside).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), 1, "nothing written there either (no lock files): {left:?}");
+}
