@@ -257,21 +257,8 @@ impl Table {
     }
 
     pub fn string_column(&self, name: &str) -> Result<Vec<String>, TableError> {
-        let column = self.column(name)?;
-        self.no_nulls(name, column)?;
-        let strings = arrow_array::cast::AsArray::as_string_opt::<i32>(column.as_ref())
-            .map(|a| a.iter().map(|s| s.unwrap_or_default().to_string()).collect())
-            .or_else(|| arrow_array::cast::AsArray::as_string_opt::<i64>(column.as_ref()).map(|a| a.iter().map(|s| s.unwrap_or_default().to_string()).collect()))
-            .or_else(|| {
-                arrow_array::cast::AsArray::as_string_view_opt(column.as_ref())
-                    .map(|a| a.iter().map(|s| s.unwrap_or_default().to_string()).collect())
-            });
-        strings.ok_or_else(|| TableError::WrongType {
-            path: self.path.clone(),
-            column: name.into(),
-            found: column.data_type().to_string(),
-            expected: "Utf8".into(),
-        })
+        self.no_nulls(name, self.column(name)?)?;
+        Ok(self.nullable_string_column(name)?.into_iter().map(Option::unwrap_or_default).collect())
     }
 
     /// A column of equal-length float vectors as (width, flat row-major values): a

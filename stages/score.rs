@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
+use arrow_array::Float64Array;
 use clap::Parser;
 
 use celltopo::stage::analysis::{ClusterOn, Combination, ScoreParams, score};
@@ -61,7 +62,7 @@ fn run(args: Args) -> Result<ExitCode> {
         inputs.push(("catalog", path.as_path()));
     }
     write_standalone(StageKind::Score, &params, &inputs, &batch, &[], &args.out)?;
-    let accuracy = Table { path: args.out.clone(), batch, metadata: BTreeMap::new() }.f64_column("accuracy")?[0];
+    let accuracy = batch.column_by_name("accuracy").and_then(|c| c.as_any().downcast_ref::<Float64Array>()).map_or(f64::NAN, |a| a.value(0));
     eprintln!("wrote {} (one-to-one accuracy {accuracy:.3})", args.out.display());
     Ok(ExitCode::SUCCESS)
 }
