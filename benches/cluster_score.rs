@@ -1,6 +1,6 @@
 //! Ward linkage (n = 1,536 × 60 and × 600) and RBF-SVM 5-fold CV (n = 1,536) timings.
 //!
-//! Run via `bench/cluster_vs_scipy.py` to get scipy/sklearn timings on the same data
+//! Run via `benches/peers/cluster_vs_scipy.py` to get scipy/sklearn timings on the same data
 //! in the same run (it sets CELLTOPO_BENCH_DATA); on its own (`cargo bench --bench
 //! cluster_score`) it generates comparable data itself and skips the peer checks.
 
@@ -53,10 +53,7 @@ fn generated(dim: usize) -> (Vec<Vec<f64>>, Vec<u32>) {
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
     let centres: Vec<Vec<f64>> = (0..CLASSES).map(|_| (0..dim).map(|_| rng.random_range(-1.0..1.0)).collect()).collect();
     let labels: Vec<u32> = (0..N as u32).map(|i| i / (N as u32 / CLASSES)).collect();
-    let points = labels
-        .iter()
-        .map(|&l| centres[l as usize].iter().map(|c| c + rng.random_range(-3.0..3.0)).collect())
-        .collect();
+    let points = labels.iter().map(|&l| centres[l as usize].iter().map(|c| c + rng.random_range(-3.0..3.0)).collect()).collect();
     (points, labels)
 }
 
@@ -69,8 +66,7 @@ fn main() {
     for dim in [60usize, 600] {
         let (points, labels, peer) = match &peer_dir {
             Some(dir) => {
-                let manifest: Manifest =
-                    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).expect("manifest")).expect("parses");
+                let manifest: Manifest = serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).expect("manifest")).expect("parses");
                 let dataset = manifest.datasets.into_iter().find(|d| d.dim == dim).expect("dataset of this dimension");
                 let flat = read_f64(&dir.join(format!("{}.f64", dataset.name)));
                 let points: Vec<Vec<f64>> = flat.chunks_exact(dim).map(<[f64]>::to_vec).collect();
@@ -99,8 +95,7 @@ fn main() {
             Some((dataset, _)) => dataset.folds.clone(),
             None => stratified_folds(&labels, 5, 0).expect("valid"),
         };
-        let (seconds, result) =
-            best_of(|| cross_validate_svm_on_folds(&points, &labels, &params, &folds, &[]).expect("valid"));
+        let (seconds, result) = best_of(|| cross_validate_svm_on_folds(&points, &labels, &params, &folds, &[]).expect("valid"));
         let check = match &peer {
             Some((dataset, _)) => {
                 let disagreements: usize = result
@@ -109,10 +104,7 @@ fn main() {
                     .zip(&dataset.sklearn_predictions)
                     .map(|(fold, theirs)| fold.predicted.iter().zip(theirs).filter(|(a, b)| a != b).count())
                     .sum();
-                format!(
-                    "accuracy {:.4} (sklearn {:.4}), {disagreements} predictions differ",
-                    result.mean_strict_accuracy, dataset.sklearn_accuracy
-                )
+                format!("accuracy {:.4} (sklearn {:.4}), {disagreements} predictions differ", result.mean_strict_accuracy, dataset.sklearn_accuracy)
             }
             None => format!("accuracy {:.4}", result.mean_strict_accuracy),
         };

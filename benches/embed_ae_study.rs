@@ -1,4 +1,4 @@
-//! The autoencoder-defaults study (bench/embed_ae_study.md): a one-factor-at-a-time sweep around
+//! The autoencoder-defaults study (benches/peers/embed_ae_study.md): a one-factor-at-a-time sweep around
 //! the defaults on synthetic blocks shaped like the paper's persistence images, scored by the
 //! downstream Ward clustering.
 //!
@@ -164,14 +164,7 @@ fn score(codes: &[f32], labels: &[usize]) -> (f64, f64) {
 /// 1e-3, no early stopping), written out so that the table stays reproducible; `defaults` runs the
 /// current `AeParams::default()`.
 fn configs() -> Vec<(&'static str, AeParams)> {
-    let base = AeParams {
-        hidden: vec![256],
-        epochs: 100,
-        batch_size: 64,
-        learning_rate: 1e-3,
-        validation_fraction: 0.0,
-        patience: 10,
-    };
+    let base = AeParams { hidden: vec![256], epochs: 100, batch_size: 64, learning_rate: 1e-3, validation_fraction: 0.0, patience: 10 };
     vec![
         ("base", AeParams { epochs: 200, ..base.clone() }),
         ("hidden64", AeParams { hidden: vec![64], ..base.clone() }),
@@ -208,7 +201,12 @@ fn main() {
         let start = Instant::now();
         let pca = embed(&x, &Method::Pca(Default::default()), DIMS, 0).expect("pca");
         let (acc, ari) = score(&pca.data, &labels);
-        println!("| {block} {}×{} | PCA-20 (exact) | – | – | – | – | – | – | – | {acc:.4} | {ari:.4} | – | {:.2} |", x.rows, x.cols, start.elapsed().as_secs_f64());
+        println!(
+            "| {block} {}×{} | PCA-20 (exact) | – | – | – | – | – | – | – | {acc:.4} | {ari:.4} | – | {:.2} |",
+            x.rows,
+            x.cols,
+            start.elapsed().as_secs_f64()
+        );
         for (name, mut params) in configs() {
             let confirmation = matches!(name, "defaults" | "epochs50");
             if !((!confirmation && wanted.iter().any(|w| w == "all")) || wanted.iter().any(|w| w == name)) {
@@ -223,8 +221,7 @@ fn main() {
                     _ => params.epochs = e,
                 }
             }
-            let checkpoints: Vec<usize> =
-                if name == "base" { [25, 50, 100, 200].iter().map(|&e| e * params.epochs / 200).collect() } else { vec![] };
+            let checkpoints: Vec<usize> = if name == "base" { [25, 50, 100, 200].iter().map(|&e| e * params.epochs / 200).collect() } else { vec![] };
             for &seed in &seeds {
                 let start = Instant::now();
                 let (e, snaps) = autoencoder_with_snapshots(&x, DIMS, &params, seed, &checkpoints).expect("autoencoder");

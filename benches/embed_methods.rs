@@ -11,7 +11,7 @@
 //! sizes, as sklearn's default does).
 //!
 //! Each input is also written to `$TMPDIR/celltopo_embed_bench_<cols>.f32` (row-major f32) so that
-//! bench/embed_reference.py can time sklearn, umap-learn and phate on identical data right after.
+//! benches/peers/embed_reference.py can time sklearn, umap-learn and phate on identical data right after.
 
 use celltopo::embed::{AeParams, Matrix, Method, PcaParams, PcaSolver, embed};
 use rand::{RngExt, SeedableRng};
@@ -69,11 +69,8 @@ fn main() {
         Ok(v) => v.split(',').map(|s| s.trim().parse().expect("EMBED_BENCH_COLS: comma-separated integers")).collect(),
         Err(_) => vec![600, 60_000],
     };
-    let wanted: Vec<String> = std::env::var("EMBED_BENCH_METHODS")
-        .unwrap_or_else(|_| "pca,umap,phate,autoencoder".into())
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
+    let wanted: Vec<String> =
+        std::env::var("EMBED_BENCH_METHODS").unwrap_or_else(|_| "pca,umap,phate,autoencoder".into()).split(',').map(|s| s.trim().to_string()).collect();
     let rows = 1536;
     // faer's matrix-product kernels allocate per-thread packing buffers sized from the cache
     // sizes on first use (~1 GB on a machine reporting a 480 MiB L3); warm them up so that the

@@ -1,6 +1,6 @@
 //! Timing table for the three feature families at the paper's parameters.
 //!
-//! `cargo bench --bench features` times synthetic inputs made here; `bench/features_vs_persim.py`
+//! `cargo bench --bench features` times synthetic inputs made here; `benches/peers/features_vs_persim.py`
 //! passes a JSON file of inputs (`cargo bench --bench features -- INPUT.json`) so that persim,
 //! scipy and numpy are timed on exactly the same diagrams and cells in the same run. Besides the
 //! Markdown table, each row is printed as `RESULT <name> <CPU microseconds>` for that script.
@@ -51,11 +51,7 @@ fn synthetic() -> Inputs {
         .iter()
         .map(|&n| {
             let half_width = 10.0 * (n as f64 / 200.0).sqrt(); // the paper's density at every N
-            let mut c = Cells {
-                x: vec![],
-                y: vec![],
-                cell_type: vec![],
-            };
+            let mut c = Cells { x: vec![], y: vec![], cell_type: vec![] };
             for _ in 0..n {
                 c.x.push((2.0 * u() - 1.0) * half_width);
                 c.y.push((2.0 * u() - 1.0) * half_width);
@@ -70,58 +66,25 @@ fn synthetic() -> Inputs {
 fn from_json(path: &str) -> Inputs {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
     let v: Value = serde_json::from_str(&text).expect("bench input is JSON");
-    let pairs = |key: &str| -> Vec<(f64, f64)> {
-        v[key]
-            .as_array()
-            .expect("pairs")
-            .iter()
-            .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
-            .collect()
-    };
-    let floats = |c: &Value, key: &str| -> Vec<f64> {
-        c[key]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect()
-    };
+    let pairs = |key: &str| -> Vec<(f64, f64)> { v[key].as_array().expect("pairs").iter().map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap())).collect() };
+    let floats = |c: &Value, key: &str| -> Vec<f64> { c[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
     let cells = v["cells"]
         .as_array()
         .expect("cells")
         .iter()
         .map(|c| {
-            let cell_type = c["cell_type"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|t| t.as_u64().unwrap() as u8)
-                .collect();
-            (
-                c["name"].as_str().unwrap().to_string(),
-                Cells {
-                    x: floats(c, "x"),
-                    y: floats(c, "y"),
-                    cell_type,
-                },
-            )
+            let cell_type = c["cell_type"].as_array().unwrap().iter().map(|t| t.as_u64().unwrap() as u8).collect();
+            (c["name"].as_str().unwrap().to_string(), Cells { x: floats(c, "x"), y: floats(c, "y"), cell_type })
         })
         .collect();
-    Inputs {
-        h1: pairs("h1"),
-        h0: pairs("h0"),
-        cells,
-    }
+    Inputs { h1: pairs("h1"), h0: pairs("h0"), cells }
 }
 
 /// CPU time consumed so far by the calling thread. The machine these benchmarks run on is shared
 /// (2 cores, several sessions), so wall time mostly measures the neighbours; thread CPU time
 /// does not count the time this thread spends waiting for a core.
 fn thread_cpu_time() -> Duration {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
     // SAFETY: clock_gettime only writes the timespec it is given a valid pointer to.
     let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
     assert_eq!(rc, 0, "CLOCK_THREAD_CPUTIME_ID unavailable");
@@ -154,28 +117,12 @@ fn main() {
     let op = OrderParams::default();
     let subsets = [Subset::All, Subset::Type(0), Subset::Type(1)];
 
-    // (key for bench/features_vs_persim.py, description, median (wall, CPU) time)
+    // (key for benches/peers/features_vs_persim.py, description, median (wall, CPU) time)
     let mut rows: Vec<(String, String, (Duration, Duration))> = vec![
-        (
-            "h1_image".into(),
-            format!("H1 image, {} bars, 200x100", inputs.h1.len()),
-            time(|| h1_image(&inputs.h1, &image).unwrap()),
-        ),
-        (
-            "h0_image".into(),
-            format!("H0 image, {} bars, 200", inputs.h0.len()),
-            time(|| h0_image(&inputs.h0, &image).unwrap()),
-        ),
-        (
-            "curve_h1".into(),
-            format!("Gaussian curve, {} bars, 200 t", inputs.h1.len()),
-            time(|| curve(&inputs.h1, &curve_params).unwrap()),
-        ),
-        (
-            "curve_h0".into(),
-            format!("Gaussian curve, {} bars, 200 t", inputs.h0.len()),
-            time(|| curve(&inputs.h0, &curve_params).unwrap()),
-        ),
+        ("h1_image".into(), format!("H1 image, {} bars, 200x100", inputs.h1.len()), time(|| h1_image(&inputs.h1, &image).unwrap())),
+        ("h0_image".into(), format!("H0 image, {} bars, 200", inputs.h0.len()), time(|| h0_image(&inputs.h0, &image).unwrap())),
+        ("curve_h1".into(), format!("Gaussian curve, {} bars, 200 t", inputs.h1.len()), time(|| curve(&inputs.h1, &curve_params).unwrap())),
+        ("curve_h0".into(), format!("Gaussian curve, {} bars, 200 t", inputs.h0.len()), time(|| curve(&inputs.h0, &curve_params).unwrap())),
     ];
     for (name, c) in &inputs.cells {
         rows.push((
@@ -193,11 +140,7 @@ fn main() {
     println!("| computation | celltopo, thread CPU (median) | wall (median) |");
     println!("|---|---|---|");
     for (_, label, (wall, cpu)) in &rows {
-        println!(
-            "| {label} | {:.1} µs | {:.1} µs |",
-            cpu.as_secs_f64() * 1e6,
-            wall.as_secs_f64() * 1e6
-        );
+        println!("| {label} | {:.1} µs | {:.1} µs |", cpu.as_secs_f64() * 1e6, wall.as_secs_f64() * 1e6);
     }
     for (key, _, (_, cpu)) in &rows {
         println!("RESULT {key} {:.3}", cpu.as_secs_f64() * 1e6);

@@ -3,7 +3,7 @@
 //!
 //! `cargo bench --bench model_step` prints the table. `MODEL_BENCH_SCALE=0.1` runs every case
 //! for a tenth of its steps (quick look); `MODEL_BENCH_PARTS=n200,n2000,grid,prolif` (any
-//! subset, default all) picks the sections. Two other modes serve `bench/model_lammps.py`:
+//! subset, default all) picks the sections. Two other modes serve `benches/peers/model_lammps.py`:
 //! `-- --state L J_BB J_OO J_BO SEED STEPS [WARMUP]` prints the state after WARMUP steps and
 //! STEPS steps later as JSON, and `-- --time L J_BB J_OO J_BO SEED STEPS [WARMUP]` prints the
 //! timing of STEPS steps after an untimed warm-up as JSON.
@@ -42,22 +42,8 @@ impl Measurement {
     }
 }
 
-fn params(
-    half_width: f64,
-    n_cells: usize,
-    j_bb: f64,
-    j_oo: f64,
-    j_bo: f64,
-    steps: u64,
-) -> ModelParams {
-    ModelParams {
-        n_cells,
-        half_width,
-        adhesion: vec![vec![j_bb, j_bo], vec![j_bo, j_oo]],
-        steps,
-        snapshot_every: 0,
-        ..ModelParams::default()
-    }
+fn params(half_width: f64, n_cells: usize, j_bb: f64, j_oo: f64, j_bo: f64, steps: u64) -> ModelParams {
+    ModelParams { n_cells, half_width, adhesion: vec![vec![j_bb, j_bo], vec![j_bo, j_oo]], steps, snapshot_every: 0, ..ModelParams::default() }
 }
 
 fn measure(label: &str, p: &ModelParams, seed: u64, kernel: Option<KernelKind>) -> Measurement {
@@ -65,13 +51,7 @@ fn measure(label: &str, p: &ModelParams, seed: u64, kernel: Option<KernelKind>) 
 }
 
 /// Times steps `warmup..p.steps` of a run (the warm-up is not timed).
-fn measure_after(
-    label: &str,
-    p: &ModelParams,
-    seed: u64,
-    kernel: Option<KernelKind>,
-    warmup: u64,
-) -> Measurement {
+fn measure_after(label: &str, p: &ModelParams, seed: u64, kernel: Option<KernelKind>, warmup: u64) -> Measurement {
     let mut engine = Engine::new(p, seed).expect("valid benchmark parameters");
     if let Some(k) = kernel {
         engine.set_kernel(k).expect("kernel available");
@@ -111,9 +91,7 @@ fn measure_after(
 }
 
 fn print_header() {
-    println!(
-        "| case | kernel | N (start→end) | L | steps | wall s | CPU s | steps/s | ns/particle-step | ns/pair | pairs/cell | steps/rebuild |"
-    );
+    println!("| case | kernel | N (start→end) | L | steps | wall s | CPU s | steps/s | ns/particle-step | ns/pair | pairs/cell | steps/rebuild |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
 }
 
@@ -144,26 +122,15 @@ fn scaled(steps: u64, scale: f64) -> u64 {
 fn table(scale: f64, parts: &str) {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let wanted = |part: &str| parts == "all" || parts.split(',').any(|p| p == part);
-    println!(
-        "Machine: {cores} logical CPUs; one simulation per core. Step-count scale {scale}; parts {parts}.\n"
-    );
+    println!("Machine: {cores} logical CPUs; one simulation per core. Step-count scale {scale}; parts {parts}.\n");
     print_header();
     let full = scaled(5_000_000, scale);
     let mut paper_box = Vec::new();
     if wanted("n200") {
-        let adhesion_sets = [
-            ("weak 0.01/0.01/0.01", 0.01, 0.01, 0.01),
-            ("sorting 0.25/0.25/0", 0.25, 0.25, 0.0),
-            ("strong 0.25/0.25/0.25", 0.25, 0.25, 0.25),
-        ];
+        let adhesion_sets = [("weak 0.01/0.01/0.01", 0.01, 0.01, 0.01), ("sorting 0.25/0.25/0", 0.25, 0.25, 0.0), ("strong 0.25/0.25/0.25", 0.25, 0.25, 0.25)];
         for &half_width in &[20.0, 10.0] {
             for &(name, bb, oo, bo) in &adhesion_sets {
-                let m = measure(
-                    &format!("N=200 {name}"),
-                    &params(half_width, 200, bb, oo, bo, full),
-                    1,
-                    None,
-                );
+                let m = measure(&format!("N=200 {name}"), &params(half_width, 200, bb, oo, bo, full), 1, None);
                 print_row(&m);
                 if half_width == 20.0 {
                     paper_box.push(m);
@@ -171,43 +138,21 @@ fn table(scale: f64, parts: &str) {
             }
         }
         // The portable kernel on the densest case, for comparison.
-        print_row(&measure(
-            "N=200 strong 0.25/0.25/0.25",
-            &params(10.0, 200, 0.25, 0.25, 0.25, scaled(1_000_000, scale)),
-            1,
-            Some(KernelKind::Scalar),
-        ));
+        print_row(&measure("N=200 strong 0.25/0.25/0.25", &params(10.0, 200, 0.25, 0.25, 0.25, scaled(1_000_000, scale)), 1, Some(KernelKind::Scalar)));
     }
     if wanted("n2000") {
         // N = 2,000 at the paper's density (L = 20·√10) and at the reference code's (L = 10·√10).
         for &half_width in &[63.245_553_203_367_59, 31.622_776_601_683_793] {
-            print_row(&measure(
-                "N=2000 strong 0.25/0.25/0.25",
-                &params(half_width, 2_000, 0.25, 0.25, 0.25, scaled(500_000, scale)),
-                1,
-                None,
-            ));
+            print_row(&measure("N=2000 strong 0.25/0.25/0.25", &params(half_width, 2_000, 0.25, 0.25, 0.25, scaled(500_000, scale)), 1, None));
         }
     }
     let mut sample = Vec::new();
     if wanted("grid") {
         // Six points spread over the paper's grid {0, 0.01, 0.05, …, 0.25}³ (each J takes six
         // different values), L = 20, full-length runs.
-        let picks = [
-            (0.0, 0.25, 0.13),
-            (0.05, 0.09, 0.21),
-            (0.13, 0.01, 0.05),
-            (0.17, 0.21, 0.0),
-            (0.21, 0.05, 0.17),
-            (0.25, 0.13, 0.09),
-        ];
+        let picks = [(0.0, 0.25, 0.13), (0.05, 0.09, 0.21), (0.13, 0.01, 0.05), (0.17, 0.21, 0.0), (0.21, 0.05, 0.17), (0.25, 0.13, 0.09)];
         for (k, &(bb, oo, bo)) in picks.iter().enumerate() {
-            let m = measure(
-                &format!("grid J_BB={bb} J_OO={oo} J_BO={bo}"),
-                &params(20.0, 200, bb, oo, bo, full),
-                1 + k as u64,
-                None,
-            );
+            let m = measure(&format!("grid J_BB={bb} J_OO={oo} J_BO={bo}"), &params(20.0, 200, bb, oo, bo, full), 1 + k as u64, None);
             print_row(&m);
             sample.push(m);
         }
@@ -222,18 +167,12 @@ fn table(scale: f64, parts: &str) {
         prolif = Some(m);
     }
     println!();
-    println!(
-        "Projected wall time of the paper's sweeps on this machine ({cores} cores, one simulation per core):"
-    );
+    println!("Projected wall time of the paper's sweeps on this machine ({cores} cores, one simulation per core):");
     println!("| sweep | runs | CPU s per run (5,000,000 steps) | wall time |");
     println!("|---|---|---|---|");
     let constant: Vec<&Measurement> = sample.iter().chain(&paper_box).collect();
     if !constant.is_empty() {
-        let per_run = constant
-            .iter()
-            .map(|m| m.cpu_s / m.steps as f64 * 5e6)
-            .sum::<f64>()
-            / constant.len() as f64;
+        let per_run = constant.iter().map(|m| m.cpu_s / m.steps as f64 * 5e6).sum::<f64>() / constant.len() as f64;
         println!(
             "| constant population, L = 20 (512 × 3), mean of {} runs above | 1536 | {per_run:.1} | {:.2} h |",
             constant.len(),
@@ -242,29 +181,16 @@ fn table(scale: f64, parts: &str) {
     }
     if let Some(m) = prolif {
         let per_run = m.cpu_s / m.steps as f64 * 5e6;
-        println!(
-            "| proliferating, L = 20 (216 × 3), one run | 648 | {per_run:.1} | {:.2} h |",
-            648.0 * per_run / cores as f64 / 3600.0
-        );
+        println!("| proliferating, L = 20 (216 × 3), one run | 648 | {per_run:.1} | {:.2} h |", 648.0 * per_run / cores as f64 / 3600.0);
     }
 }
 
 /// Parses `L J_BB J_OO J_BO SEED STEPS [WARMUP]` into (parameters for WARMUP + STEPS steps, seed, warm-up).
 fn case_args(args: &[String]) -> (ModelParams, u64, u64) {
-    let v: Vec<f64> = args
-        .iter()
-        .map(|a| a.parse().expect("numeric argument"))
-        .collect();
-    assert!(
-        v.len() == 6 || v.len() == 7,
-        "expected L J_BB J_OO J_BO SEED STEPS [WARMUP]"
-    );
+    let v: Vec<f64> = args.iter().map(|a| a.parse().expect("numeric argument")).collect();
+    assert!(v.len() == 6 || v.len() == 7, "expected L J_BB J_OO J_BO SEED STEPS [WARMUP]");
     let warmup = v.get(6).map_or(0, |&w| w as u64);
-    (
-        params(v[0], 200, v[1], v[2], v[3], warmup + v[5] as u64),
-        v[4] as u64,
-        warmup,
-    )
+    (params(v[0], 200, v[1], v[2], v[3], warmup + v[5] as u64), v[4] as u64, warmup)
 }
 
 fn json_list(values: &[f64]) -> String {
@@ -272,10 +198,7 @@ fn json_list(values: &[f64]) -> String {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args()
-        .skip(1)
-        .filter(|a| a != "--bench")
-        .collect();
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
     match args.first().map(String::as_str) {
         Some("--state") => {
             let (p, seed, warmup) = case_args(&args[1..]);
@@ -312,10 +235,7 @@ fn main() {
             );
         }
         _ => {
-            let scale = std::env::var("MODEL_BENCH_SCALE")
-                .ok()
-                .and_then(|s| s.parse().ok())
-                .unwrap_or(1.0);
+            let scale = std::env::var("MODEL_BENCH_SCALE").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0);
             let parts = std::env::var("MODEL_BENCH_PARTS").unwrap_or_else(|_| "all".to_string());
             table(scale, &parts);
         }

@@ -14,10 +14,7 @@ use celltopo::phases::{PhaseParams, classify, measure};
 struct Lcg(u64);
 impl Lcg {
     fn next_f64(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
 }
@@ -35,10 +32,7 @@ fn frame(n: usize, half_width: f64, rng: &mut Lcg) -> (Vec<[f64; 2]>, Vec<u8>) {
         types.push(if rng.next_f64() < 0.6 { 0 } else { 1 });
     }
     while points.len() < n {
-        let p = [
-            half_width * (2.0 * rng.next_f64() - 1.0),
-            half_width * (2.0 * rng.next_f64() - 1.0),
-        ];
+        let p = [half_width * (2.0 * rng.next_f64() - 1.0), half_width * (2.0 * rng.next_f64() - 1.0)];
         points.push(p);
         types.push(if rng.next_f64() < 0.6 { 0 } else { 1 });
     }
@@ -51,24 +45,15 @@ fn main() {
     println!("|---|---|---|---|");
     let mut rng = Lcg(1);
     for &n in &[200usize, 1_000, 2_000, 5_000, 10_000] {
-        let half_width = if n <= 2_000 {
-            20.0
-        } else {
-            20.0 * (n as f64 / 2_000.0).sqrt()
-        };
+        let half_width = if n <= 2_000 { 20.0 } else { 20.0 * (n as f64 / 2_000.0).sqrt() };
         let (points, types) = frame(n, half_width, &mut rng);
         let repeats = (200_000 / n).max(5);
         let start = Instant::now();
         for _ in 0..repeats {
-            let m = measure(black_box(&points), black_box(&types), half_width, &params)
-                .expect("valid frame");
+            let m = measure(black_box(&points), black_box(&types), half_width, &params).expect("valid frame");
             black_box(classify(&m, &params));
         }
         let per_frame = start.elapsed().as_secs_f64() / repeats as f64;
-        println!(
-            "| {n} | {repeats} | {:.1} | {:.0} |",
-            per_frame * 1e6,
-            per_frame * 1e9 / n as f64
-        );
+        println!("| {n} | {repeats} | {:.1} | {:.0} |", per_frame * 1e6, per_frame * 1e9 / n as f64);
     }
 }

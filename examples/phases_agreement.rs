@@ -1,8 +1,8 @@
-//! Classifies the final frames extracted by `bench/phases_agreement.py` and scores the labels
+//! Classifies the final frames extracted by `benches/peers/phases_agreement.py` and scores the labels
 //! against the paper's non-conflicting constant-population claims (paper_phase_claims.csv).
 //!
 //! Usage: cargo run --release --example phases_agreement -- DATA_DIR [CLAIMS_CSV] [--csv OUT]
-//!   DATA_DIR   has index.csv and frames/ (from bench/phases_agreement.py)
+//!   DATA_DIR   has index.csv and frames/ (from benches/peers/phases_agreement.py)
 //!   CLAIMS_CSV default reference/paper_phase_claims.csv of this crate, else /work/main/reference/
 //!   --csv OUT  also writes one row per simulation (labels, reason and all measures)
 //!
@@ -59,22 +59,12 @@ fn split_csv(line: &str) -> Vec<String> {
 fn read_table(path: &Path) -> Result<Vec<BTreeMap<String, String>>, Box<dyn Error>> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines();
-    let header = split_csv(
-        lines
-            .next()
-            .ok_or_else(|| format!("{}: empty", path.display()))?,
-    );
-    Ok(lines
-        .filter(|l| !l.is_empty())
-        .map(|l| header.iter().cloned().zip(split_csv(l)).collect())
-        .collect())
+    let header = split_csv(lines.next().ok_or_else(|| format!("{}: empty", path.display()))?);
+    Ok(lines.filter(|l| !l.is_empty()).map(|l| header.iter().cloned().zip(split_csv(l)).collect()).collect())
 }
 
 fn field<'a>(row: &'a BTreeMap<String, String>, name: &str) -> Result<&'a str, Box<dyn Error>> {
-    Ok(row
-        .get(name)
-        .ok_or_else(|| format!("missing column {name}"))?
-        .as_str())
+    Ok(row.get(name).ok_or_else(|| format!("missing column {name}"))?.as_str())
 }
 
 /// Normalises a J value to two decimals so "0.0" and "0.00" meet.
@@ -94,29 +84,17 @@ fn main() -> Result<(), Box<dyn Error>> {
             positional.push(a.clone());
         }
     }
-    let data = PathBuf::from(
-        positional
-            .first()
-            .ok_or("usage: phases_agreement DATA_DIR [CLAIMS_CSV] [--csv OUT]")?,
-    );
+    let data = PathBuf::from(positional.first().ok_or("usage: phases_agreement DATA_DIR [CLAIMS_CSV] [--csv OUT]")?);
     let claims_path = positional.get(1).map(PathBuf::from).unwrap_or_else(|| {
         let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/paper_phase_claims.csv");
-        if local.exists() {
-            local
-        } else {
-            PathBuf::from("/work/main/reference/paper_phase_claims.csv")
-        }
+        if local.exists() { local } else { PathBuf::from("/work/main/reference/paper_phase_claims.csv") }
     });
 
     // (j_bb, j_oo, j_bo) -> paper label, constant population, non-conflicting claims only.
     let mut claims = BTreeMap::new();
     for row in read_table(&claims_path)? {
         if field(&row, "population")? == "constant" && field(&row, "note")? != "conflict" {
-            let key = (
-                grid_key(field(&row, "j_bb")?)?,
-                grid_key(field(&row, "j_oo")?)?,
-                grid_key(field(&row, "j_bo")?)?,
-            );
+            let key = (grid_key(field(&row, "j_bb")?)?, grid_key(field(&row, "j_oo")?)?, grid_key(field(&row, "j_bo")?)?);
             claims.insert(key, field(&row, "phase")?.to_string());
         }
     }
@@ -128,20 +106,13 @@ fn main() -> Result<(), Box<dyn Error>> {
         let mut points = Vec::with_capacity(frame.len());
         let mut types = Vec::with_capacity(frame.len());
         for cell in &frame {
-            points.push([
-                field(cell, "x")?.parse::<f64>()?,
-                field(cell, "y")?.parse::<f64>()?,
-            ]);
+            points.push([field(cell, "x")?.parse::<f64>()?, field(cell, "y")?.parse::<f64>()?]);
             types.push(field(cell, "cell_type")?.parse::<u8>()?);
         }
         let half_width: f64 = field(&row, "half_width")?.parse()?;
         let measures = measure(&points, &types, half_width, &params)?;
         let label = classify(&measures, &params);
-        let key = (
-            grid_key(field(&row, "j_bb")?)?,
-            grid_key(field(&row, "j_oo")?)?,
-            grid_key(field(&row, "j_bo")?)?,
-        );
+        let key = (grid_key(field(&row, "j_bb")?)?, grid_key(field(&row, "j_oo")?)?, grid_key(field(&row, "j_bo")?)?);
         results.push((key, label, measures));
     }
     results.sort_by(|a, b| (&a.0.2, &a.0.0, &a.0.1).cmp(&(&b.0.2, &b.0.0, &b.0.1)));
@@ -149,12 +120,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     if let Some(out) = &csv_out {
         let mut text = String::new();
         let header_measures = serde_json::to_value(&results.first().ok_or("no simulations")?.2)?;
-        let names: Vec<String> = header_measures
-            .as_object()
-            .ok_or("measures")?
-            .keys()
-            .cloned()
-            .collect();
+        let names: Vec<String> = header_measures.as_object().ok_or("measures")?.keys().cloned().collect();
         text.push_str("j_bb,j_oo,j_bo,paper,ours,");
         text.push_str(&names.join(","));
         text.push_str(",reason\n");
@@ -162,29 +128,13 @@ fn main() -> Result<(), Box<dyn Error>> {
             let values = serde_json::to_value(measures)?;
             let paper = claims.get(key).map(String::as_str).unwrap_or("");
             let cols: Vec<String> = names.iter().map(|n| values[n].to_string()).collect();
-            text.push_str(&format!(
-                "{},{},{},{},{},{},\"{}\"\n",
-                key.0,
-                key.1,
-                key.2,
-                paper,
-                label.phase,
-                cols.join(","),
-                label.reason
-            ));
+            text.push_str(&format!("{},{},{},{},{},{},\"{}\"\n", key.0, key.1, key.2, paper, label.phase, cols.join(","), label.reason));
         }
         std::fs::write(out, text)?;
     }
 
-    println!(
-        "{} simulations classified; claims from {}",
-        results.len(),
-        claims_path.display()
-    );
-    for (group, calibration) in [
-        ("calibration slices (J_BO in {0.00, 0.05, 0.13})", true),
-        ("held-out slices", false),
-    ] {
+    println!("{} simulations classified; claims from {}", results.len(), claims_path.display());
+    for (group, calibration) in [("calibration slices (J_BO in {0.00, 0.05, 0.13})", true), ("held-out slices", false)] {
         println!("\n## {group}\n");
         println!("| J_BO | sims | n (with claim) | agreed | fraction |");
         println!("|---|---|---|---|---|");
@@ -205,20 +155,13 @@ fn main() -> Result<(), Box<dyn Error>> {
         }
         let (mut n, mut agreed) = (0, 0);
         for (slice, (sims, with_claim, ok)) in &per_slice {
-            let fraction = if *with_claim == 0 {
-                "-".to_string()
-            } else {
-                format!("{:.2}", *ok as f64 / *with_claim as f64)
-            };
+            let fraction = if *with_claim == 0 { "-".to_string() } else { format!("{:.2}", *ok as f64 / *with_claim as f64) };
             println!("| {slice} | {sims} | {with_claim} | {ok} | {fraction} |");
             n += with_claim;
             agreed += ok;
         }
         if n > 0 {
-            println!(
-                "| all | | {n} | {agreed} | {:.2} |",
-                agreed as f64 / n as f64
-            );
+            println!("| all | | {n} | {agreed} | {:.2} |", agreed as f64 / n as f64);
         }
         let paper_labels: BTreeSet<Phase> = confusion.keys().map(|k| k.0).collect();
         let our_labels: BTreeSet<Phase> = confusion.keys().map(|k| k.1).collect();
@@ -228,24 +171,13 @@ fn main() -> Result<(), Box<dyn Error>> {
             println!("| paper \\ ours | {} |", header.join(" | "));
             println!("|---|{}", "---|".repeat(header.len()));
             for paper in &paper_labels {
-                let cells: Vec<String> = our_labels
-                    .iter()
-                    .map(|ours| {
-                        confusion
-                            .get(&(*paper, *ours))
-                            .copied()
-                            .unwrap_or(0)
-                            .to_string()
-                    })
-                    .collect();
+                let cells: Vec<String> = our_labels.iter().map(|ours| confusion.get(&(*paper, *ours)).copied().unwrap_or(0).to_string()).collect();
                 println!("| {paper} | {} |", cells.join(" | "));
             }
         }
     }
 
-    println!(
-        "\n## SI-caption consistency (share of our labels that the slice's SI caption lists)\n"
-    );
+    println!("\n## SI-caption consistency (share of our labels that the slice's SI caption lists)\n");
     println!("| J_BO | sims | in caption list | fraction | our labels |");
     println!("|---|---|---|---|---|");
     let mut slices: BTreeMap<&str, Vec<Phase>> = BTreeMap::new();
@@ -254,21 +186,13 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     for (slice, labels) in &slices {
         let allowed = caption_labels(slice);
-        let inside = labels
-            .iter()
-            .filter(|p| allowed.contains(&p.as_str()))
-            .count();
+        let inside = labels.iter().filter(|p| allowed.contains(&p.as_str())).count();
         let mut counts: BTreeMap<Phase, usize> = BTreeMap::new();
         for p in labels {
             *counts.entry(*p).or_default() += 1;
         }
         let summary: Vec<String> = counts.iter().map(|(p, c)| format!("{p}:{c}")).collect();
-        println!(
-            "| {slice} | {} | {inside} | {:.2} | {} |",
-            labels.len(),
-            inside as f64 / labels.len() as f64,
-            summary.join(" ")
-        );
+        println!("| {slice} | {} | {inside} | {:.2} | {} |", labels.len(), inside as f64 / labels.len() as f64, summary.join(" "));
     }
     Ok(())
 }

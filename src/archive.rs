@@ -270,8 +270,11 @@ pub fn verify(archive: &Path) -> Result<usize, ArchiveError> {
     let Some(manifest_bytes) = manifest_bytes else {
         return Err(ArchiveError::Mismatch { archive: archive.into(), problems: 1, details: format!("  no {MANIFEST} (truncated archive?)") });
     };
-    let manifest: Manifest = serde_json::from_slice(&manifest_bytes)
-        .map_err(|e| ArchiveError::Mismatch { archive: archive.into(), problems: 1, details: format!("  {MANIFEST}: {e}") })?;
+    let manifest: Manifest = serde_json::from_slice(&manifest_bytes).map_err(|e| ArchiveError::Mismatch {
+        archive: archive.into(),
+        problems: 1,
+        details: format!("  {MANIFEST}: {e}"),
+    })?;
     for (name, expected) in &manifest.members {
         match seen.get(name) {
             None => problems.push(format!("{name}: listed in the manifest but missing")),
@@ -301,7 +304,11 @@ pub fn verify(archive: &Path) -> Result<usize, ArchiveError> {
     if problems.is_empty() {
         Ok(seen.len())
     } else {
-        Err(ArchiveError::Mismatch { archive: archive.into(), problems: problems.len(), details: problems.iter().map(|p| format!("  {p}")).collect::<Vec<_>>().join("\n") })
+        Err(ArchiveError::Mismatch {
+            archive: archive.into(),
+            problems: problems.len(),
+            details: problems.iter().map(|p| format!("  {p}")).collect::<Vec<_>>().join("\n"),
+        })
     }
 }
 

@@ -10,8 +10,8 @@ use arrow_array::{ArrayRef, BooleanArray, RecordBatch, StringArray, UInt32Array,
 use arrow_schema::{DataType, Field, Schema};
 
 use crate::config::Pipeline;
-use crate::pipeline::Task;
 use crate::pipeline::Graph;
+use crate::pipeline::Task;
 use crate::stage::StageKind;
 use crate::stage::simulate::SimulateParams;
 use crate::store::Store;
@@ -40,7 +40,8 @@ pub fn write(graph: &Graph, store: &Store, catalog: &Task, out: &Path) -> Result
         }
         paths.entry(role.clone()).or_insert_with(|| vec![String::new(); n])[point] = store.relative_artifact_path(&task.key);
     }
-    let mut fields = vec![Field::new("sim", DataType::Utf8, false), Field::new("replicate", DataType::UInt32, false), Field::new("seed", DataType::UInt64, false)];
+    let mut fields =
+        vec![Field::new("sim", DataType::Utf8, false), Field::new("replicate", DataType::UInt32, false), Field::new("seed", DataType::UInt64, false)];
     let mut columns: Vec<ArrayRef> = vec![
         Arc::new(StringArray::from(sims)),
         Arc::new(UInt32Array::from(pipeline.points.iter().map(|p| p.replicate).collect::<Vec<_>>())),

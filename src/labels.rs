@@ -125,7 +125,8 @@ pub fn paper_grid() -> Result<LabelSet, LabelError> {
     let path = Path::new("paper_grid_labels.csv");
     let table = Table::parse_csv(path, PAPER_GRID.as_bytes())?;
     let (j_bb, j_oo, j_bo, phases) = (table.f64_column("j_bb")?, table.f64_column("j_oo")?, table.f64_column("j_bo")?, table.string_column("phase")?);
-    let rows = (0..table.num_rows()).map(|r| (Target::Grid { j_bb: j_bb[r], j_oo: j_oo[r], j_bo: j_bo[r], proliferation: Some(false) }, phases[r].clone())).collect();
+    let rows =
+        (0..table.num_rows()).map(|r| (Target::Grid { j_bb: j_bb[r], j_oo: j_oo[r], j_bo: j_bo[r], proliferation: Some(false) }, phases[r].clone())).collect();
     Ok(LabelSet { rows, dropped: Vec::new() })
 }
 
@@ -145,7 +146,8 @@ pub fn read_label_file(path: &Path) -> Result<LabelSet, LabelError> {
     } else if table.has_column("j_bb") && table.has_column("j_oo") && table.has_column("j_bo") {
         let (j_bb, j_oo, j_bo) = (table.f64_column("j_bb")?, table.f64_column("j_oo")?, table.f64_column("j_bo")?);
         let proliferation: Option<Vec<bool>> = if table.has_column("proliferation") {
-            let values = table.string_column("proliferation").or_else(|_| table.f64_column("proliferation").map(|v| v.iter().map(|x| x.to_string()).collect()))?;
+            let values =
+                table.string_column("proliferation").or_else(|_| table.f64_column("proliferation").map(|v| v.iter().map(|x| x.to_string()).collect()))?;
             Some(
                 values
                     .iter()
@@ -216,6 +218,13 @@ pub const SI_CAPTION_PHASES: [(f64, &[&str]); 8] = [
     (0.25, &["v", "vi", "viii", "x", "xi", "xii"]),
 ];
 
+/// Sort key of a phase name: the paper's numerals i, ii, …, xv in order, any other name after
+/// them, alphabetically.
+pub fn phase_order(name: &str) -> (usize, String) {
+    const NUMERALS: [&str; 15] = ["i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii", "xiii", "xiv", "xv"];
+    (NUMERALS.iter().position(|n| *n == name).unwrap_or(NUMERALS.len()), name.to_string())
+}
+
 /// Labelled constant-population simulations on one of the paper's J_BO slices whose phase that
 /// slice's SI caption does not list, one line per grid point (replicates share a line).
 pub fn caption_disagreements(sims: &[SimPoint], phases: &[Option<String>]) -> Vec<String> {
@@ -227,7 +236,12 @@ pub fn caption_disagreements(sims: &[SimPoint], phases: &[Option<String>]) -> Ve
         }
         let Some((slice, listed)) = SI_CAPTION_PHASES.iter().find(|(j_bo, _)| (j_bo - sim.j_bo).abs() <= GRID_TOLERANCE) else { continue };
         if !listed.contains(&phase.as_str()) {
-            let line = format!("j_bb={}, j_oo={}, j_bo={slice}: phase {phase}, which the SI caption of that slice does not list ({})", sim.j_bb, sim.j_oo, listed.join(", "));
+            let line = format!(
+                "j_bb={}, j_oo={}, j_bo={slice}: phase {phase}, which the SI caption of that slice does not list ({})",
+                sim.j_bb,
+                sim.j_oo,
+                listed.join(", ")
+            );
             if !lines.contains(&line) {
                 lines.push(line);
             }
@@ -300,13 +314,14 @@ mod tests {
         points.dedup();
         assert_eq!(points.len(), 512);
         let mut phases: Vec<&str> = set.rows.iter().map(|(_, p)| p.as_str()).collect();
-        phases.sort_by_key(|p| crate::stage::analysis::roman(p));
+        phases.sort_by_key(|p| phase_order(p));
         phases.dedup();
         assert_eq!(phases, ["i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii"]);
         // The J_BO = 0 slice is the text's rule exactly (paper_grid_labels.md: 64/64).
         let text = claims(Conflicts::Drop);
         let zero = |set: &LabelSet| -> Vec<(String, String)> {
-            let mut v: Vec<(String, String)> = set.rows.iter().filter(|(t, _)| matches!(t, Target::Grid { j_bo, .. } if *j_bo == 0.0)).map(|(t, p)| (t.to_string(), p.clone())).collect();
+            let mut v: Vec<(String, String)> =
+                set.rows.iter().filter(|(t, _)| matches!(t, Target::Grid { j_bo, .. } if *j_bo == 0.0)).map(|(t, p)| (t.to_string(), p.clone())).collect();
             v.sort();
             v
         };

@@ -12,16 +12,21 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::canonical::Key;
+use crate::config::family_features;
 use crate::config::{Pipeline, SweepPoint};
-use crate::stage::StageKind;
-use crate::stage::diagrams::{DiagramsParams, FrameSelection};
 use crate::labels::Population;
-use crate::stage::steady::SteadyTaskParams;
-use crate::stage::analysis::{Block, ClusterParams, Combination, EmbedParams, LabelSource, LabelsParams, ScoreParams, SvmTaskParams, family_features, reduction_name};
+use crate::stage::StageKind;
+use crate::stage::cluster::ClusterParams;
+use crate::stage::diagrams::{DiagramsParams, FrameSelection};
+use crate::stage::embed::{Block, EmbedParams};
 use crate::stage::features::{CurvesParams, ImagesParams, OrderparamsParams};
+use crate::stage::labels::{LabelSource, LabelsParams};
 use crate::stage::phases::PhasesParams;
 use crate::stage::report::ReportParams;
+use crate::stage::score::{Combination, ScoreParams};
 use crate::stage::simulate::{SimulateParams, derive_seed};
+use crate::stage::steady::SteadyTaskParams;
+use crate::stage::svm::SvmTaskParams;
 use crate::store::{InputRef, Lookup, Preimage, Store, StoreError};
 
 /// One unit of work.
@@ -98,17 +103,21 @@ impl Graph {
             per_simulation.push(("curves".to_string(), curves));
             let mut order = pipeline.orderparams.clone();
             order.periodic = pipeline.features.periodic.then_some(point.model.half_width);
-            let orderparams = OrderparamsParams {
-                frames,
-                subsets: pipeline.subsets.iter().filter(|s| s.name == "all" || s.types.len() == 1).cloned().collect(),
-                order,
-            };
-            let orderparams = graph.push(format!("orderparams[{label}]"), StageKind::Orderparams, to_value(&orderparams), vec![("positions".into(), simulation)], Some(index))?;
+            let orderparams =
+                OrderparamsParams { frames, subsets: pipeline.subsets.iter().filter(|s| s.name == "all" || s.types.len() == 1).cloned().collect(), order };
+            let orderparams = graph.push(
+                format!("orderparams[{label}]"),
+                StageKind::Orderparams,
+                to_value(&orderparams),
+                vec![("positions".into(), simulation)],
+                Some(index),
+            )?;
             per_simulation.push(("orderparams".to_string(), orderparams));
             // The annotator names the paper's two-type phases.
             if pipeline.cell_types.len() == 2 {
                 let params = PhasesParams { half_width: point.model.half_width, annotator: pipeline.phases.clone() };
-                let phases = graph.push(format!("phases[{label}]"), StageKind::Phases, to_value(&params), vec![("positions".into(), simulation)], Some(index))?;
+                let phases =
+                    graph.push(format!("phases[{label}]"), StageKind::Phases, to_value(&params), vec![("positions".into(), simulation)], Some(index))?;
                 per_simulation.push(("phases".to_string(), phases));
             }
             let params = SteadyTaskParams { half_width: point.model.half_width, threshold: pipeline.diagrams.threshold, test: pipeline.steady.clone() };
@@ -137,13 +146,22 @@ impl Graph {
     fn add_scatter(&mut self, per_simulation: &[(String, usize)]) -> Result<Vec<usize>, PipelineError> {
         let analysis = self.pipeline.analysis.clone();
         let Some(scatter) = &analysis.scatter else { return Ok(Vec::new()) };
-        let columns = family_features(&scatter.family).expect("validated family").into_iter().find(|(name, _)| *name == scatter.feature).expect("validated feature").1;
+        let columns =
+            family_features(&scatter.family).expect("validated family").into_iter().find(|(name, _)| *name == scatter.feature).expect("validated feature").1;
         let blocks = self.blocks(&scatter.cell_types, columns);
-        let inputs: Vec<(String, usize)> = per_simulation.iter().filter(|(role, _)| *role == scatter.family).map(|(_, task)| ("features".to_string(), *task)).collect();
+        let inputs: Vec<(String, usize)> =
+            per_simulation.iter().filter(|(role, _)| *role == scatter.family).map(|(_, task)| ("features".to_string(), *task)).collect();
         let mut tasks = Vec::new();
         for reduction in analysis.reductions.iter().filter(|r| !matches!(r, crate::embed::Method::None)) {
-            let params = EmbedParams { blocks: blocks.clone(), reduction: reduction.clone(), preprocess: analysis.preprocess, dims: 2, seed: self.pipeline.seed, joint: true };
-            let id = format!("embed2d[{},{},{},{}]", scatter.family, scatter.cell_types, scatter.feature, reduction_name(reduction));
+            let params = EmbedParams {
+                blocks: blocks.clone(),
+                reduction: reduction.clone(),
+                preprocess: analysis.preprocess,
+                dims: 2,
+                seed: self.pipeline.seed,
+                joint: true,
+            };
+            let id = format!("embed2d[{},{},{},{}]", scatter.family, scatter.cell_types, scatter.feature, reduction.name());
             tasks.push(self.push(id, StageKind::Embed, to_value(&params), inputs.clone(), None)?);
         }
         Ok(tasks)
@@ -186,9 +204,9 @@ impl Graph {
                             family: family.clone(),
                             cell_types: cells.clone(),
                             feature: feature.to_string(),
-                            reduction: reduction_name(reduction).to_string(),
+                            reduction: reduction.name().to_string(),
                         };
-                        let id = format!("{family},{cells},{feature},{}", reduction_name(reduction));
+                        let id = format!("{family},{cells},{feature},{}", reduction.name());
                         let embed = EmbedParams {
                             blocks: blocks.clone(),
                             reduction: reduction.clone(),
@@ -200,7 +218,13 @@ impl Graph {
                         let inputs = features_of_family.iter().map(|(_, task)| ("features".to_string(), *task)).collect();
                         let embed = self.push(format!("embed[{id}]"), StageKind::Embed, to_value(&embed), inputs, None)?;
                         let cluster = ClusterParams { k: analysis.clusters, on: analysis.cluster_on };
-                        let cluster = self.push(format!("cluster[{id}]"), StageKind::Cluster, to_value(&cluster), vec![("embedding".into(), embed), ("labels".into(), labels)], None)?;
+                        let cluster = self.push(
+                            format!("cluster[{id}]"),
+                            StageKind::Cluster,
+                            to_value(&cluster),
+                            vec![("embedding".into(), embed), ("labels".into(), labels)],
+                            None,
+                        )?;
                         if let Some(svm) = analysis.svm.as_ref().filter(|svm| svm.families.contains(family)) {
                             let params = SvmTaskParams {
                                 combination: combination.clone(),
@@ -209,7 +233,13 @@ impl Graph {
                                 seed: pipeline.seed,
                                 adjacent: pipeline.labels.adjacent.clone(),
                             };
-                            let task = self.push(format!("svm[{id}]"), StageKind::Svm, to_value(&params), vec![("embedding".into(), embed), ("labels".into(), labels)], None)?;
+                            let task = self.push(
+                                format!("svm[{id}]"),
+                                StageKind::Svm,
+                                to_value(&params),
+                                vec![("embedding".into(), embed), ("labels".into(), labels)],
+                                None,
+                            )?;
                             scores.push(("svm".to_string(), task));
                         }
                         let score = ScoreParams { combination, cluster_on: analysis.cluster_on };

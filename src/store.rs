@@ -226,11 +226,7 @@ impl Store {
     pub fn temporary_path(&self, key: &Key) -> Result<PathBuf, StoreError> {
         let shard = self.shard(key);
         fs::create_dir_all(&shard).map_err(io_err(&shard))?;
-        let file = tempfile::Builder::new()
-            .prefix(&format!(".tmp-{key}-"))
-            .suffix(".parquet")
-            .tempfile_in(&shard)
-            .map_err(io_err(&shard))?;
+        let file = tempfile::Builder::new().prefix(&format!(".tmp-{key}-")).suffix(".parquet").tempfile_in(&shard).map_err(io_err(&shard))?;
         let (_, path) = file.keep().map_err(|e| StoreError::Io { path: shard.clone(), source: e.error })?;
         Ok(path)
     }
@@ -324,8 +320,7 @@ impl Store {
             Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(io_err(&path)(e)),
         };
-        let record: Record = serde_json::from_str(&text)
-            .map_err(|e| StoreError::BadRecord { path: path.clone(), message: e.to_string() })?;
+        let record: Record = serde_json::from_str(&text).map_err(|e| StoreError::BadRecord { path: path.clone(), message: e.to_string() })?;
         if record.key != *key || record.format != RECORD_FORMAT {
             return Err(StoreError::BadRecord { path, message: format!("record is for {} ({})", record.key, record.format) });
         }
@@ -357,9 +352,7 @@ impl Store {
             Err(e) => return Err(io_err(&path)(e)),
         };
         if meta.len() != record.artifact.bytes {
-            return Ok(Lookup::Corrupt {
-                reason: format!("truncated or altered: {} bytes, record says {}", meta.len(), record.artifact.bytes),
-            });
+            return Ok(Lookup::Corrupt { reason: format!("truncated or altered: {} bytes, record says {}", meta.len(), record.artifact.bytes) });
         }
         match self.verify_bytes(key, &record)? {
             Some(reason) => Ok(Lookup::Corrupt { reason }),
@@ -478,12 +471,7 @@ impl Store {
     /// leaves an unrecorded file (ignored) rather than a record without its artifact.
     pub fn remove(&self, key: &Key) -> Result<(), StoreError> {
         let _lock = self.lock(key)?;
-        for path in [
-            self.record_path(key),
-            self.artifact_path(key),
-            self.run_info_path(key),
-            self.fingerprint_path(key),
-        ] {
+        for path in [self.record_path(key), self.artifact_path(key), self.run_info_path(key), self.fingerprint_path(key)] {
             match fs::remove_file(&path) {
                 Ok(()) => {}
                 Err(e) if e.kind() == io::ErrorKind::NotFound => {}

@@ -47,9 +47,7 @@ fn writer_properties(metadata: &BTreeMap<String, String>) -> WriterProperties {
         .set_compression(Compression::SNAPPY)
         .set_statistics_enabled(EnabledStatistics::Chunk)
         .set_max_row_group_row_count(Some(1 << 20))
-        .set_key_value_metadata(Some(
-            metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect(),
-        ))
+        .set_key_value_metadata(Some(metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect()))
         .build()
 }
 
@@ -98,9 +96,7 @@ impl Table {
             .unwrap_or_default();
         let schema = builder.schema().clone();
         let reader = builder.build().map_err(parquet)?;
-        let batches: Vec<RecordBatch> = reader
-            .collect::<Result<_, _>>()
-            .map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;
+        let batches: Vec<RecordBatch> = reader.collect::<Result<_, _>>().map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;
         let batch = arrow_select_concat(&schema, &batches).map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;
         Ok(Table { path: path.to_path_buf(), batch, metadata })
     }
@@ -253,7 +249,12 @@ impl Table {
             .map(|a| a.iter().map(owned).collect())
             .or_else(|| column.as_string_opt::<i64>().map(|a| a.iter().map(owned).collect()))
             .or_else(|| column.as_string_view_opt().map(|a| a.iter().map(owned).collect()));
-        strings.ok_or_else(|| TableError::WrongType { path: self.path.clone(), column: name.into(), found: column.data_type().to_string(), expected: "Utf8".into() })
+        strings.ok_or_else(|| TableError::WrongType {
+            path: self.path.clone(),
+            column: name.into(),
+            found: column.data_type().to_string(),
+            expected: "Utf8".into(),
+        })
     }
 
     pub fn string_column(&self, name: &str) -> Result<Vec<String>, TableError> {
@@ -288,7 +289,12 @@ impl Table {
         let equal_rows = |lengths: Vec<usize>| -> Result<usize, TableError> {
             let width = lengths.first().copied().unwrap_or(0);
             match lengths.iter().position(|&l| l != width) {
-                Some(row) => Err(TableError::BadValue { path: self.path.clone(), column: name.into(), row, message: format!("a vector of {} values where row 0 has {width}", lengths[row]) }),
+                Some(row) => Err(TableError::BadValue {
+                    path: self.path.clone(),
+                    column: name.into(),
+                    row,
+                    message: format!("a vector of {} values where row 0 has {width}", lengths[row]),
+                }),
                 None => Ok(width),
             }
         };
@@ -394,11 +400,7 @@ mod tests {
             Field::new("x", DataType::Float64, false),
             Field::new("v", vectors.data_type().clone(), false),
         ]);
-        RecordBatch::try_new(
-            Arc::new(schema),
-            vec![Arc::new(StringArray::from(vec!["a", "b"])), f64_array(vec![0.5, -1.0]), Arc::new(vectors)],
-        )
-        .unwrap()
+        RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(vec!["a", "b"])), f64_array(vec![0.5, -1.0]), Arc::new(vectors)]).unwrap()
     }
 
     #[test]

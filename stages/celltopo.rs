@@ -98,7 +98,7 @@ enum Command {
         #[arg(long, default_value = "data")]
         store: PathBuf,
     },
-    /// Compute one task, given by its key, into the store; for engines that schedule tasks
+    /// Compute one task, given by its key, into the store; for workflow managers that schedule tasks
     /// themselves (the workflow `export snakemake` writes calls this). Its inputs must be there.
     Task {
         #[command(flatten)]
@@ -110,10 +110,10 @@ enum Command {
         #[arg(long)]
         receipt: Option<PathBuf>,
     },
-    /// Write a workflow that runs this pipeline on another engine, into the same store.
+    /// Write a workflow that runs this pipeline on a workflow manager, into the same store.
     Export {
         #[command(subcommand)]
-        engine: Engine,
+        manager: WorkflowManager,
     },
     /// Run one stage on a task file (what `run` spawns for each task).
     #[command(hide = true)]
@@ -127,7 +127,7 @@ enum Command {
 }
 
 #[derive(Subcommand)]
-enum Engine {
+enum WorkflowManager {
     /// A Snakefile (one rule per stage), its task table, and local and SLURM profiles.
     Snakemake {
         #[command(flatten)]
@@ -259,12 +259,7 @@ fn run() -> Result<ExitCode> {
             for key in &report.artifacts {
                 println!("{verb} {}", store.relative_artifact_path(key));
             }
-            println!(
-                "{verb} {} artifacts ({:.1} MB) and {} leftover files",
-                report.artifacts.len(),
-                report.bytes as f64 / 1e6,
-                report.leftovers.len()
-            );
+            println!("{verb} {} artifacts ({:.1} MB) and {} leftover files", report.artifacts.len(), report.bytes as f64 / 1e6, report.leftovers.len());
         }
         Command::Archive { out, target } => {
             let (graph, store) = load(&target)?;
@@ -316,14 +311,19 @@ fn run() -> Result<ExitCode> {
                 celltopo::store::write_atomically(&receipt, format!("{key}\n").as_bytes(), false)?;
             }
         }
-        Command::Export { engine: Engine::Snakemake { target, out } } => {
+        Command::Export { manager: WorkflowManager::Snakemake { target, out } } => {
             let (graph, store) = load(&target)?;
             let executable = std::env::current_exe().context("cannot find the celltopo executable")?;
             let workflow = Workflow { graph: &graph, store: &store, pipeline_file: &target.pipeline, executable: &executable, out: &out };
             celltopo::export::snakemake::export(&workflow)?;
-            println!("wrote {}/Snakefile ({} tasks); run it with: cd {} && snakemake --profile profiles/local", out.display(), graph.tasks.len(), celltopo::export::shell_quote(&out));
+            println!(
+                "wrote {}/Snakefile ({} tasks); run it with: cd {} && snakemake --profile profiles/local",
+                out.display(),
+                graph.tasks.len(),
+                celltopo::export::shell_quote(&out)
+            );
         }
-        Command::Export { engine: Engine::Slurm { target, out, shards, throttle, cpus_per_task, partition, account } } => {
+        Command::Export { manager: WorkflowManager::Slurm { target, out, shards, throttle, cpus_per_task, partition, account } } => {
             let (graph, store) = load(&target)?;
             let executable = std::env::current_exe().context("cannot find the celltopo executable")?;
             let spec = celltopo::export::slurm::SlurmExport {
@@ -335,7 +335,11 @@ fn run() -> Result<ExitCode> {
                 account,
             };
             celltopo::export::slurm::export(&spec)?;
-            println!("wrote {0}/shards.sbatch, {0}/gather.sbatch; submit both with: bash {1}", out.display(), celltopo::export::shell_quote(&out.join("submit.sh")));
+            println!(
+                "wrote {0}/shards.sbatch, {0}/gather.sbatch; submit both with: bash {1}",
+                out.display(),
+                celltopo::export::shell_quote(&out.join("submit.sh"))
+            );
         }
         Command::Stage { name, task, out } => {
             let stage = StageKind::from_name(&name).with_context(|| format!("unknown stage `{name}`"))?;

@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use arrow_array::UInt32Array;
 use clap::Parser;
 
-use celltopo::stage::analysis::{ClusterOn, ClusterParams, META_LINKAGE, cluster};
+use celltopo::stage::cluster::{ClusterOn, ClusterParams, META_LINKAGE, cluster};
 use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
 

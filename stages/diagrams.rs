@@ -60,7 +60,11 @@ fn diagrams(args: Args) -> Result<ExitCode> {
             .enumerate()
             .map(|(row, name)| {
                 cell_types.iter().position(|t| t == name).map(|i| i as u8).with_context(|| {
-                    format!("{}: column `cell_type`, row {row}: unknown cell type {name:?} (known: {}; set --cell-types)", input.display(), cell_types.join(", "))
+                    format!(
+                        "{}: column `cell_type`, row {row}: unknown cell type {name:?} (known: {}; set --cell-types)",
+                        input.display(),
+                        cell_types.join(", ")
+                    )
                 })
             })
             .collect::<Result<Vec<u8>>>()?;

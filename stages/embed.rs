@@ -7,8 +7,9 @@ use anyhow::{Context, Result, bail};
 use arrow_schema::DataType;
 use clap::Parser;
 
+use celltopo::config::AnalysisSection;
 use celltopo::embed::{AeParams, Matrix, Method, PcaParams, PhateParams, Preprocess, UmapParams};
-use celltopo::stage::analysis::{AnalysisSection, Block, EmbedParams, META_INFO, embed_matrices};
+use celltopo::stage::embed::{Block, EmbedParams, META_INFO, embed_matrices};
 use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
 

@@ -8,7 +8,8 @@ use anyhow::Result;
 use arrow_array::Float64Array;
 use clap::Parser;
 
-use celltopo::stage::analysis::{ClusterOn, Combination, ScoreParams, score};
+use celltopo::stage::cluster::ClusterOn;
+use celltopo::stage::score::{Combination, ScoreParams, score};
 use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
 

@@ -142,7 +142,8 @@ fn simulate(args: Args) -> Result<ExitCode> {
         let table = celltopo::table::Table { path: args.out.clone(), batch, metadata: Default::default() };
         let frames = celltopo::stage::diagrams::frames(&table, &celltopo::stage::diagrams::FrameSelection::Final)?;
         let last = frames.last().context("the simulation recorded no frame")?;
-        let (x, y, t): (Vec<f64>, Vec<f64>, Vec<u8>) = (last.points.iter().map(|p| p.0[0]).collect(), last.points.iter().map(|p| p.0[1]).collect(), last.points.iter().map(|p| p.1).collect());
+        let (x, y, t): (Vec<f64>, Vec<f64>, Vec<u8>) =
+            (last.points.iter().map(|p| p.0[0]).collect(), last.points.iter().map(|p| p.0[1]).collect(), last.points.iter().map(|p| p.1).collect());
         let title = format!("sim {} at step {}", params.sim_id(), last.step);
         let snapshot = celltopo::report::Snapshot { x: &x, y: &y, cell_type: &t, half_width: params.model.half_width, title };
         let bytes = celltopo::report::snapshot_png(&snapshot, 600)?;

@@ -6,7 +6,9 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 
-use celltopo::stage::analysis::{Combination, SvmSection, SvmTaskParams, svm};
+use celltopo::config::SvmSection;
+use celltopo::stage::score::Combination;
+use celltopo::stage::svm::{SvmTaskParams, svm};
 use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
 

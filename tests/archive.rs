@@ -1,10 +1,8 @@
 //! Archives, restore and reading artifacts from Python Polars.
 
-mod common;
-
 use std::io::Write;
 
-use common::*;
+use crate::common::*;
 
 #[test]
 fn every_artifact_reads_in_polars_with_proper_dtypes() {

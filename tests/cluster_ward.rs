@@ -80,13 +80,8 @@ fn three_points_on_a_line_by_hand() {
 #[test]
 fn result_does_not_depend_on_thread_count() {
     let fixture = load("blobs_150x12");
-    let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("pool")
-            .install(|| ward_linkage(&fixture.points).expect("valid"))
-    };
+    let run =
+        |threads: usize| rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool").install(|| ward_linkage(&fixture.points).expect("valid"));
     assert_eq!(run(1), run(4));
 }
 
@@ -94,14 +89,8 @@ fn result_does_not_depend_on_thread_count() {
 fn invalid_inputs_are_errors() {
     assert_eq!(ward_linkage(&[vec![1.0]]), Err(ClusterError::TooFewPoints { count: 1 }));
     assert_eq!(ward_linkage(&[vec![], vec![]]), Err(ClusterError::ZeroDimension));
-    assert_eq!(
-        ward_linkage(&[vec![1.0, 2.0], vec![1.0]]),
-        Err(ClusterError::RaggedRows { row: 1, expected: 2, found: 1 })
-    );
-    assert!(matches!(
-        ward_linkage(&[vec![1.0], vec![f64::NAN]]),
-        Err(ClusterError::NonFinite { row: 1, column: 0, .. })
-    ));
+    assert_eq!(ward_linkage(&[vec![1.0, 2.0], vec![1.0]]), Err(ClusterError::RaggedRows { row: 1, expected: 2, found: 1 }));
+    assert!(matches!(ward_linkage(&[vec![1.0], vec![f64::NAN]]), Err(ClusterError::NonFinite { row: 1, column: 0, .. })));
     let linkage = ward_linkage(&[vec![0.0], vec![1.0]]).expect("valid");
     assert_eq!(cut_maxclust(&linkage, 0), Err(ClusterError::ZeroClusters));
     let reused = Linkage { merges: vec![[0.0, 1.0, 1.0, 2.0], [0.0, 2.0, 2.0, 3.0]] };

@@ -27,10 +27,7 @@ fn preprocessing_by_hand() {
     let p = preprocess(&x, &Preprocess { standardise: true, ..Default::default() }).unwrap();
     assert_eq!(p.data, vec![1.0, 1.0, -1.0, -1.0]);
     let neg = Matrix::new(1, 2, vec![0.0, -1.0]).unwrap();
-    assert!(matches!(
-        preprocess(&neg, &Preprocess { log1p: true, ..Default::default() }),
-        Err(EmbedError::Log1pDomain { row: 0, col: 1, .. })
-    ));
+    assert!(matches!(preprocess(&neg, &Preprocess { log1p: true, ..Default::default() }), Err(EmbedError::Log1pDomain { row: 0, col: 1, .. })));
     let p: Preprocess = serde_json::from_str(r#"{"normalise_max": true}"#).unwrap();
     assert_eq!(p, Preprocess { normalise_max: true, log1p: false, standardise: false });
 }

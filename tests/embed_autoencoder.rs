@@ -2,9 +2,8 @@
 //! with sklearn's explained variances from the fixture), training is deterministic, early stopping
 //! keeps the best held-out epoch.
 
-mod embed_common;
+use crate::embed_common::*;
 use celltopo::embed::{AeParams, EmbedError, Matrix, Method, embed};
-use embed_common::*;
 
 #[test]
 fn linear_autoencoder_reaches_the_pca_optimum() {
@@ -30,9 +29,8 @@ fn linear_autoencoder_reaches_the_pca_optimum() {
 fn deterministic_across_thread_counts_and_seeded() {
     let f = fixture();
     let method = Method::Autoencoder(AeParams { hidden: vec![32], epochs: 5, ..AeParams::default() });
-    let run = |threads: usize, seed: u64| {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| embed(&f.x, &method, 4, seed).unwrap())
-    };
+    let run =
+        |threads: usize, seed: u64| rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| embed(&f.x, &method, 4, seed).unwrap());
     let one = run(1, 9);
     assert_eq!(one, run(2, 9));
     assert_ne!(one.data, run(1, 10).data);

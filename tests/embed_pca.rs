@@ -1,8 +1,7 @@
 //! PCA against sklearn's `PCA(svd_solver="full")` on the fixture (see tests/fixtures/embed).
 
-mod embed_common;
+use crate::embed_common::{fixture, floats};
 use celltopo::embed::{EmbedError, Matrix, Method, PcaParams, embed, embed_blocks, pca};
-use embed_common::{fixture, floats};
 
 fn assert_rel(ours: &[f64], theirs: &[f64], tol: f64, what: &str) {
     assert_eq!(ours.len(), theirs.len(), "{what}: length");

@@ -2,9 +2,8 @@
 //! decaying spectrum (tests/fixtures/embed/randomized.json), and the `auto` policy against the
 //! solver sklearn picks.
 
-mod embed_common;
+use crate::embed_common::{floats, randomized_fixture};
 use celltopo::embed::{EmbedError, Matrix, Method, PcaFit, PcaParams, PcaSolver, embed, pca};
-use embed_common::{floats, randomized_fixture};
 
 fn randomized() -> PcaParams {
     PcaParams { solver: PcaSolver::Randomized, ..PcaParams::default() }
@@ -107,7 +106,8 @@ fn auto_chooses_what_sklearn_chooses() {
     let cases = json["auto_policy"].as_array().unwrap();
     assert!(cases.len() >= 10);
     for case in cases {
-        let (rows, cols, k) = (case["rows"].as_u64().unwrap() as usize, case["cols"].as_u64().unwrap() as usize, case["n_components"].as_u64().unwrap() as usize);
+        let (rows, cols, k) =
+            (case["rows"].as_u64().unwrap() as usize, case["cols"].as_u64().unwrap() as usize, case["n_components"].as_u64().unwrap() as usize);
         // sklearn's covariance_eigh is an exact solver, as ours is on tall data.
         let expected = match case["sklearn_solver"].as_str().unwrap() {
             "randomized" => PcaSolver::Randomized,

@@ -1,8 +1,7 @@
 //! PHATE against the `phate` package on the fixture, and downstream Ward recovery.
 
-mod embed_common;
+use crate::embed_common::*;
 use celltopo::embed::{EmbedError, Matrix, Method, PhateParams, embed};
-use embed_common::*;
 
 #[test]
 fn distance_correlation_helper_matches_numpy() {
@@ -30,9 +29,7 @@ fn chooses_phates_t_and_correlates_with_its_embedding() {
 fn deterministic_across_thread_counts() {
     let f = fixture();
     let method = Method::Phate(PhateParams { mds_max_iter: 20, ..PhateParams::default() });
-    let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| embed(&f.x, &method, 3, 0).unwrap())
-    };
+    let run = |threads: usize| rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| embed(&f.x, &method, 3, 0).unwrap());
     assert_eq!(run(1), run(2));
 }
 

@@ -1,8 +1,7 @@
 //! UMAP against umap-learn on the fixture, and downstream Ward recovery on synthetic data.
 
-mod embed_common;
+use crate::embed_common::*;
 use celltopo::embed::{EmbedError, Matrix, Method, UmapParams, embed, find_ab_params};
-use embed_common::*;
 
 fn to_f64(v: &[f32]) -> Vec<f64> {
     v.iter().map(|&x| x as f64).collect()
@@ -42,9 +41,8 @@ fn trustworthiness_within_001_of_umap_learn() {
 fn deterministic_for_a_seed_and_across_thread_counts() {
     let f = fixture();
     let method = Method::Umap(UmapParams { n_epochs: Some(50), ..UmapParams::default() });
-    let run = |threads: usize, seed: u64| {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| embed(&f.x, &method, 2, seed).unwrap())
-    };
+    let run =
+        |threads: usize, seed: u64| rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| embed(&f.x, &method, 2, seed).unwrap());
     let one = run(1, 3);
     assert_eq!(one, run(2, 3));
     assert_eq!(one, run(1, 3));

@@ -3,9 +3,8 @@
 //! recover the clusters. One floor for all methods, below the measured scores (printed
 //! with `--nocapture`); the raw features give the baseline.
 
-mod embed_common;
+use crate::embed_common::*;
 use celltopo::embed::{Method, embed};
-use embed_common::*;
 
 /// Measured here: raw 0.885, PCA 0.885, UMAP 0.915, PHATE 0.871, AE 0.881 with the default 50
 /// epochs (0.890 with the earlier 100) (the clusters overlap a little

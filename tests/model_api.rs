@@ -3,13 +3,7 @@
 use celltopo::model::{ModelError, ModelParams, Proliferation, simulate};
 
 fn small() -> ModelParams {
-    ModelParams {
-        n_cells: 60,
-        half_width: 8.0,
-        steps: 3_000,
-        snapshot_every: 1_000,
-        ..ModelParams::default()
-    }
+    ModelParams { n_cells: 60, half_width: 8.0, steps: 3_000, snapshot_every: 1_000, ..ModelParams::default() }
 }
 
 fn invalid_field(params: &ModelParams) -> String {
@@ -22,43 +16,13 @@ fn invalid_field(params: &ModelParams) -> String {
 #[test]
 fn defaults_are_the_papers_values() {
     let p = ModelParams::default();
-    assert_eq!(
-        (p.n_cells, p.half_width, p.fractions.clone()),
-        (200, 20.0, vec![0.6, 0.4])
-    );
+    assert_eq!((p.n_cells, p.half_width, p.fractions.clone()), (200, 20.0, vec![0.6, 0.4]));
     assert_eq!((p.dt, p.eta, p.r_max), (0.02, 1.0, 1.5));
-    assert_eq!(
-        (
-            p.attraction_length,
-            p.repulsion_length,
-            p.repulsion_ratio,
-            p.propulsion
-        ),
-        (14.0, 0.5, 0.25, 0.005)
-    );
-    assert_eq!(
-        (
-            p.repolarisation_interval,
-            p.initial_timer_max,
-            p.min_separation
-        ),
-        (2_500, 2_000, 1.0)
-    );
-    assert_eq!(
-        (p.steps, p.snapshot_every, p.proliferation.clone()),
-        (5_000_000, 50_000, None)
-    );
+    assert_eq!((p.attraction_length, p.repulsion_length, p.repulsion_ratio, p.propulsion), (14.0, 0.5, 0.25, 0.005));
+    assert_eq!((p.repolarisation_interval, p.initial_timer_max, p.min_separation), (2_500, 2_000, 1.0));
+    assert_eq!((p.steps, p.snapshot_every, p.proliferation.clone()), (5_000_000, 50_000, None));
     let q = Proliferation::default();
-    assert_eq!(
-        (
-            q.cycle_steps,
-            q.initial_phase_max,
-            q.max_neighbours,
-            q.neighbour_radius,
-            q.daughter_offset
-        ),
-        (80_000, 0.8, 4, 1.5, 0.2)
-    );
+    assert_eq!((q.cycle_steps, q.initial_phase_max, q.max_neighbours, q.neighbour_radius, q.daughter_offset), (80_000, 0.8, 4, 1.5, 0.2));
     let r = ModelParams::reference_code();
     assert_eq!((r.half_width, r.edge_margin), (10.0, 1.6));
     p.validate().unwrap();
@@ -68,227 +32,51 @@ fn defaults_are_the_papers_values() {
 #[test]
 fn validation_names_the_field() {
     let cases: Vec<(ModelParams, &str)> = vec![
-        (
-            ModelParams {
-                n_cells: 0,
-                ..small()
-            },
-            "n_cells",
-        ),
-        (
-            ModelParams {
-                half_width: f64::NAN,
-                ..small()
-            },
-            "half_width",
-        ),
-        (
-            ModelParams {
-                fractions: vec![0.6, 0.3],
-                ..small()
-            },
-            "fractions",
-        ),
-        (
-            ModelParams {
-                fractions: vec![],
-                adhesion: vec![],
-                ..small()
-            },
-            "fractions",
-        ),
-        (
-            ModelParams {
-                fractions: vec![1.2, -0.2],
-                ..small()
-            },
-            "fractions[1]",
-        ),
-        (
-            ModelParams {
-                adhesion: vec![vec![0.1, 0.2], vec![0.3, 0.1]],
-                ..small()
-            },
-            "adhesion[1][0]",
-        ),
-        (
-            ModelParams {
-                adhesion: vec![vec![0.1, -0.2], vec![-0.2, 0.1]],
-                ..small()
-            },
-            "adhesion[0][1]",
-        ),
-        (
-            ModelParams {
-                adhesion: vec![vec![0.1, 0.0]],
-                ..small()
-            },
-            "adhesion",
-        ),
-        (
-            ModelParams {
-                adhesion: vec![vec![0.1], vec![0.0, 0.1]],
-                ..small()
-            },
-            "adhesion[0]",
-        ),
+        (ModelParams { n_cells: 0, ..small() }, "n_cells"),
+        (ModelParams { half_width: f64::NAN, ..small() }, "half_width"),
+        (ModelParams { fractions: vec![0.6, 0.3], ..small() }, "fractions"),
+        (ModelParams { fractions: vec![], adhesion: vec![], ..small() }, "fractions"),
+        (ModelParams { fractions: vec![1.2, -0.2], ..small() }, "fractions[1]"),
+        (ModelParams { adhesion: vec![vec![0.1, 0.2], vec![0.3, 0.1]], ..small() }, "adhesion[1][0]"),
+        (ModelParams { adhesion: vec![vec![0.1, -0.2], vec![-0.2, 0.1]], ..small() }, "adhesion[0][1]"),
+        (ModelParams { adhesion: vec![vec![0.1, 0.0]], ..small() }, "adhesion"),
+        (ModelParams { adhesion: vec![vec![0.1], vec![0.0, 0.1]], ..small() }, "adhesion[0]"),
         (ModelParams { dt: 0.0, ..small() }, "dt"),
+        (ModelParams { eta: -1.0, ..small() }, "eta"),
+        (ModelParams { r_max: 9.0, ..small() }, "r_max"),
+        (ModelParams { attraction_length: f64::INFINITY, ..small() }, "attraction_length"),
+        (ModelParams { repulsion_length: 0.0, ..small() }, "repulsion_length"),
+        (ModelParams { repulsion_ratio: -0.1, ..small() }, "repulsion_ratio"),
+        (ModelParams { propulsion: f64::NAN, ..small() }, "propulsion"),
+        (ModelParams { repolarisation_interval: 0, ..small() }, "repolarisation_interval"),
+        (ModelParams { initial_timer_max: 2_500, ..small() }, "initial_timer_max"),
+        (ModelParams { min_separation: -1.0, ..small() }, "min_separation"),
+        (ModelParams { edge_margin: 8.0, ..small() }, "edge_margin"),
+        (ModelParams { proliferation: Some(Proliferation { cycle_steps: 0, ..Proliferation::default() }), ..small() }, "proliferation.cycle_steps"),
         (
-            ModelParams {
-                eta: -1.0,
-                ..small()
-            },
-            "eta",
-        ),
-        (
-            ModelParams {
-                r_max: 9.0,
-                ..small()
-            },
-            "r_max",
-        ),
-        (
-            ModelParams {
-                attraction_length: f64::INFINITY,
-                ..small()
-            },
-            "attraction_length",
-        ),
-        (
-            ModelParams {
-                repulsion_length: 0.0,
-                ..small()
-            },
-            "repulsion_length",
-        ),
-        (
-            ModelParams {
-                repulsion_ratio: -0.1,
-                ..small()
-            },
-            "repulsion_ratio",
-        ),
-        (
-            ModelParams {
-                propulsion: f64::NAN,
-                ..small()
-            },
-            "propulsion",
-        ),
-        (
-            ModelParams {
-                repolarisation_interval: 0,
-                ..small()
-            },
-            "repolarisation_interval",
-        ),
-        (
-            ModelParams {
-                initial_timer_max: 2_500,
-                ..small()
-            },
-            "initial_timer_max",
-        ),
-        (
-            ModelParams {
-                min_separation: -1.0,
-                ..small()
-            },
-            "min_separation",
-        ),
-        (
-            ModelParams {
-                edge_margin: 8.0,
-                ..small()
-            },
-            "edge_margin",
-        ),
-        (
-            ModelParams {
-                proliferation: Some(Proliferation {
-                    cycle_steps: 0,
-                    ..Proliferation::default()
-                }),
-                ..small()
-            },
-            "proliferation.cycle_steps",
-        ),
-        (
-            ModelParams {
-                proliferation: Some(Proliferation {
-                    initial_phase_max: 1.5,
-                    ..Proliferation::default()
-                }),
-                ..small()
-            },
+            ModelParams { proliferation: Some(Proliferation { initial_phase_max: 1.5, ..Proliferation::default() }), ..small() },
             "proliferation.initial_phase_max",
         ),
-        (
-            ModelParams {
-                proliferation: Some(Proliferation {
-                    neighbour_radius: 0.0,
-                    ..Proliferation::default()
-                }),
-                ..small()
-            },
-            "proliferation.neighbour_radius",
-        ),
-        (
-            ModelParams {
-                proliferation: Some(Proliferation {
-                    daughter_offset: -0.1,
-                    ..Proliferation::default()
-                }),
-                ..small()
-            },
-            "proliferation.daughter_offset",
-        ),
-        (
-            ModelParams {
-                proliferation: Some(Proliferation {
-                    max_cells: 10,
-                    ..Proliferation::default()
-                }),
-                ..small()
-            },
-            "n_cells",
-        ),
+        (ModelParams { proliferation: Some(Proliferation { neighbour_radius: 0.0, ..Proliferation::default() }), ..small() }, "proliferation.neighbour_radius"),
+        (ModelParams { proliferation: Some(Proliferation { daughter_offset: -0.1, ..Proliferation::default() }), ..small() }, "proliferation.daughter_offset"),
+        (ModelParams { proliferation: Some(Proliferation { max_cells: 10, ..Proliferation::default() }), ..small() }, "n_cells"),
     ];
     for (params, field) in cases {
         assert_eq!(invalid_field(&params), field);
         // simulate validates before any work.
-        assert!(matches!(
-            simulate(&params, 1, &mut |_| {}),
-            Err(ModelError::Invalid { .. })
-        ));
+        assert!(matches!(simulate(&params, 1, &mut |_| {}), Err(ModelError::Invalid { .. })));
     }
-    let message = ModelParams {
-        dt: -0.5,
-        ..small()
-    }
-    .validate()
-    .unwrap_err()
-    .to_string();
-    assert!(
-        message.contains("dt") && message.contains("-0.5") && message.contains("> 0"),
-        "{message}"
-    );
+    let message = ModelParams { dt: -0.5, ..small() }.validate().unwrap_err().to_string();
+    assert!(message.contains("dt") && message.contains("-0.5") && message.contains("> 0"), "{message}");
 }
 
 #[test]
 fn placement_failure_is_a_clear_error() {
     // 400 unit-spaced cells fit a 20 × 20 box hexagonally (up to 461) but not by random
     // placement, which jams near 0.547 × 400 / (π/4) ≈ 278 cells.
-    let params = ModelParams {
-        n_cells: 400,
-        half_width: 10.0,
-        ..small()
-    };
+    let params = ModelParams { n_cells: 400, half_width: 10.0, ..small() };
     let message = simulate(&params, 1, &mut |_| {}).unwrap_err().to_string();
-    assert!(
-        message.contains("400 cells") && message.contains("[-10, 10)"),
-        "{message}"
-    );
+    assert!(message.contains("400 cells") && message.contains("[-10, 10)"), "{message}");
 }
 
 #[test]
@@ -302,16 +90,9 @@ fn more_cells_than_the_box_can_hold_are_refused_before_any_work() {
 #[test]
 fn frame_schedule_progress_and_wrapping() {
     let mut reported = Vec::new();
-    let params = ModelParams {
-        steps: 25_000,
-        snapshot_every: 10_000,
-        ..small()
-    };
+    let params = ModelParams { steps: 25_000, snapshot_every: 10_000, ..small() };
     let t = simulate(&params, 5, &mut |s| reported.push(s)).unwrap();
-    assert_eq!(
-        t.frames.iter().map(|f| f.step).collect::<Vec<_>>(),
-        vec![0, 10_000, 20_000, 25_000]
-    );
+    assert_eq!(t.frames.iter().map(|f| f.step).collect::<Vec<_>>(), vec![0, 10_000, 20_000, 25_000]);
     assert_eq!(reported, vec![10_000, 20_000, 25_000]);
     for f in &t.frames {
         assert_eq!((f.x.len(), f.y.len(), f.cell_type.len()), (60, 60, 60));
@@ -319,33 +100,14 @@ fn frame_schedule_progress_and_wrapping() {
         // 60 % / 40 % of 60 cells exactly.
         assert_eq!(f.cell_type.iter().filter(|&&t| t == 0).count(), 36);
     }
-    let final_only = simulate(
-        &ModelParams {
-            snapshot_every: 0,
-            ..params
-        },
-        5,
-        &mut |_| {},
-    )
-    .unwrap();
+    let final_only = simulate(&ModelParams { snapshot_every: 0, ..params }, 5, &mut |_| {}).unwrap();
     assert_eq!(final_only.frames.len(), 1);
-    assert_eq!(
-        final_only.frames[0], t.frames[3],
-        "the snapshot schedule does not change the physics"
-    );
+    assert_eq!(final_only.frames[0], t.frames[3], "the snapshot schedule does not change the physics");
 }
 
 #[test]
 fn initial_frame_satisfies_the_placement_rules() {
-    let t = simulate(
-        &ModelParams {
-            steps: 0,
-            ..ModelParams::reference_code()
-        },
-        9,
-        &mut |_| {},
-    )
-    .unwrap();
+    let t = simulate(&ModelParams { steps: 0, ..ModelParams::reference_code() }, 9, &mut |_| {}).unwrap();
     let f = &t.frames[0];
     assert_eq!(f.step, 0);
     assert_eq!(f.cell_type.iter().filter(|&&t| t == 1).count(), 80);
@@ -361,10 +123,7 @@ fn initial_frame_satisfies_the_placement_rules() {
 
 #[test]
 fn same_seed_same_bits_on_any_thread_and_different_seeds_differ() {
-    let params = ModelParams {
-        adhesion: vec![vec![0.25, 0.1], vec![0.1, 0.25]],
-        ..small()
-    };
+    let params = ModelParams { adhesion: vec![vec![0.25, 0.1], vec![0.1, 0.25]], ..small() };
     let reference = simulate(&params, 11, &mut |_| {}).unwrap();
     let threads: Vec<_> = (0..2)
         .map(|_| {
@@ -375,14 +134,8 @@ fn same_seed_same_bits_on_any_thread_and_different_seeds_differ() {
     for handle in threads {
         let other = handle.join().unwrap();
         for (a, b) in reference.frames.iter().zip(&other.frames) {
-            assert_eq!(
-                a.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-                b.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
-            );
-            assert_eq!(
-                a.y.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-                b.y.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
-            );
+            assert_eq!(a.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.x.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+            assert_eq!(a.y.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.y.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
         }
     }
     let different = simulate(&params, 12, &mut |_| {}).unwrap();
@@ -395,50 +148,28 @@ fn three_types_and_serde_round_trip() {
         "adhesion": [[0.2, 0.0, 0.1], [0.0, 0.2, 0.0], [0.1, 0.0, 0.2]], "steps": 500, "snapshot_every": 0,
         "proliferation": {"cycle_steps": 2000}}"#;
     let params: ModelParams = serde_json::from_str(json).unwrap();
-    assert_eq!(
-        params.proliferation.as_ref().unwrap().max_neighbours,
-        4,
-        "unset fields take their defaults"
-    );
+    assert_eq!(params.proliferation.as_ref().unwrap().max_neighbours, 4, "unset fields take their defaults");
     let t = simulate(&params, 2, &mut |_| {}).unwrap();
-    let counts: Vec<usize> = (0..3)
-        .map(|k| t.frames[0].cell_type.iter().filter(|&&c| c == k).count())
-        .collect();
-    assert!(
-        counts[0] >= 25 && counts[1] >= 15 && counts[2] >= 10,
-        "{counts:?}"
-    );
+    let counts: Vec<usize> = (0..3).map(|k| t.frames[0].cell_type.iter().filter(|&&c| c == k).count()).collect();
+    assert!(counts[0] >= 25 && counts[1] >= 15 && counts[2] >= 10, "{counts:?}");
     let back: ModelParams = serde_json::from_str(&serde_json::to_string(&params).unwrap()).unwrap();
     assert_eq!(back, params);
-    assert!(
-        serde_json::from_str::<ModelParams>(r#"{"n_cell": 3}"#).is_err(),
-        "unknown fields are rejected"
-    );
+    assert!(serde_json::from_str::<ModelParams>(r#"{"n_cell": 3}"#).is_err(), "unknown fields are rejected");
 }
 
 #[test]
 fn runaway_positions_are_an_error_not_nan_frames() {
     // Δt/η overflows to infinity although both are finite and positive: the first move sends the
     // cells to ±∞/NaN, which the next list rebuild reports.
-    let params = ModelParams {
-        eta: 1e-310,
-        ..small()
-    };
-    assert!(matches!(
-        simulate(&params, 1, &mut |_| {}),
-        Err(ModelError::NonFinite { step: 1, .. })
-    ));
+    let params = ModelParams { eta: 1e-310, ..small() };
+    assert!(matches!(simulate(&params, 1, &mut |_| {}), Err(ModelError::NonFinite { step: 1, .. })));
 }
 
 #[test]
 fn kernels_are_selectable_and_agree() {
     use celltopo::model::Engine;
     use celltopo::model::kernel::KernelKind;
-    let params = ModelParams {
-        half_width: 5.0,
-        adhesion: vec![vec![0.25, 0.1], vec![0.1, 0.2]],
-        ..small()
-    };
+    let params = ModelParams { half_width: 5.0, adhesion: vec![vec![0.25, 0.1], vec![0.1, 0.2]], ..small() };
     let mut scalar = Engine::new(&params, 3).unwrap();
     scalar.set_kernel(KernelKind::Scalar).unwrap();
     scalar.advance(2_000).unwrap();
@@ -450,11 +181,7 @@ fn kernels_are_selectable_and_agree() {
         let mut simd = Engine::new(&params, 3).unwrap();
         simd.set_kernel(KernelKind::Avx2).unwrap();
         simd.advance(2_000).unwrap();
-        assert_eq!(
-            scalar.frame().unwrap(),
-            simd.frame().unwrap(),
-            "bit-identical trajectories"
-        );
+        assert_eq!(scalar.frame().unwrap(), simd.frame().unwrap(), "bit-identical trajectories");
     } else {
         assert!(scalar.set_kernel(KernelKind::Avx2).is_err());
     }

@@ -13,19 +13,9 @@ const SPARSE_L: f64 = 14.142_135_623_730_951;
 const DENSE_L: f64 = 7.071_067_811_865_476;
 
 fn run(half_width: f64, j_bb: f64, j_oo: f64, j_bo: f64, steps: u64, seed: u64) -> Frame {
-    let params = ModelParams {
-        n_cells: 100,
-        half_width,
-        adhesion: vec![vec![j_bb, j_bo], vec![j_bo, j_oo]],
-        steps,
-        snapshot_every: 0,
-        ..ModelParams::default()
-    };
-    simulate(&params, seed, &mut |_| {})
-        .unwrap()
-        .frames
-        .pop()
-        .unwrap()
+    let params =
+        ModelParams { n_cells: 100, half_width, adhesion: vec![vec![j_bb, j_bo], vec![j_bo, j_oo]], steps, snapshot_every: 0, ..ModelParams::default() };
+    simulate(&params, seed, &mut |_| {}).unwrap().frames.pop().unwrap()
 }
 
 #[test]
@@ -35,25 +25,11 @@ fn weak_adhesion_leaves_cells_dispersed_strong_adhesion_aggregates() {
     // weak attraction (≤ 6.4e-4) but not the strong one (≤ 0.016).
     let weak = run(SPARSE_L, 0.01, 0.01, 0.01, 100_000, 1);
     let strong = run(SPARSE_L, 0.25, 0.25, 0.25, 100_000, 1);
-    let (w, s) = (
-        contact_summary(&weak, SPARSE_L, 1.5),
-        contact_summary(&strong, SPARSE_L, 1.5),
-    );
-    assert!(
-        w.mean_coordination < 1.3,
-        "weak adhesion coordination {}",
-        w.mean_coordination
-    );
-    assert!(
-        s.mean_coordination > 1.5,
-        "strong adhesion coordination {}",
-        s.mean_coordination
-    );
+    let (w, s) = (contact_summary(&weak, SPARSE_L, 1.5), contact_summary(&strong, SPARSE_L, 1.5));
+    assert!(w.mean_coordination < 1.3, "weak adhesion coordination {}", w.mean_coordination);
+    assert!(s.mean_coordination > 1.5, "strong adhesion coordination {}", s.mean_coordination);
     // Dispersed: most cells in clusters of at most 3.
-    let in_small: usize = cluster_sizes(&weak, SPARSE_L, 1.5, None)
-        .iter()
-        .filter(|&&c| c <= 3)
-        .sum();
+    let in_small: usize = cluster_sizes(&weak, SPARSE_L, 1.5, None).iter().filter(|&&c| c <= 3).sum();
     assert!(in_small >= 70, "{in_small} of 100 cells in clusters of ≤ 3");
 }
 
@@ -63,17 +39,8 @@ fn strong_homotypic_zero_heterotypic_adhesion_sorts_the_types() {
     // mixing, coordination 4.1–4.6 (initially 2.8–2.9).
     let f = run(DENSE_L, 0.25, 0.25, 0.0, 100_000, 2);
     let s = contact_summary(&f, DENSE_L, 1.5);
-    assert!(
-        s.heterotypic_fraction < 0.6 * s.random_mixing_fraction,
-        "heterotypic {} vs random {}",
-        s.heterotypic_fraction,
-        s.random_mixing_fraction
-    );
-    assert!(
-        s.mean_coordination > 3.6,
-        "coordination {}",
-        s.mean_coordination
-    );
+    assert!(s.heterotypic_fraction < 0.6 * s.random_mixing_fraction, "heterotypic {} vs random {}", s.heterotypic_fraction, s.random_mixing_fraction);
+    assert!(s.mean_coordination > 3.6, "coordination {}", s.mean_coordination);
 }
 
 #[test]
@@ -82,17 +49,8 @@ fn strong_all_round_adhesion_intermixes_the_types() {
     // cluster of all 100 cells, coordination 4.0–4.2 (initially 2.8–2.9).
     let f = run(DENSE_L, 0.25, 0.25, 0.25, 50_000, 1);
     let s = contact_summary(&f, DENSE_L, 1.5);
-    assert!(
-        s.heterotypic_fraction > 0.85 * s.random_mixing_fraction,
-        "heterotypic {} vs random {}",
-        s.heterotypic_fraction,
-        s.random_mixing_fraction
-    );
-    assert!(
-        s.mean_coordination > 3.6,
-        "coordination {}",
-        s.mean_coordination
-    );
+    assert!(s.heterotypic_fraction > 0.85 * s.random_mixing_fraction, "heterotypic {} vs random {}", s.heterotypic_fraction, s.random_mixing_fraction);
+    assert!(s.mean_coordination > 3.6, "coordination {}", s.mean_coordination);
     assert!(cluster_sizes(&f, DENSE_L, 1.5, None)[0] >= 90);
 }
 
@@ -108,31 +66,19 @@ fn contact_inhibited_proliferation_grows_then_stops() {
         adhesion: vec![vec![0.25, 0.25], vec![0.25, 0.25]],
         steps: 30_000,
         snapshot_every: 10_000,
-        proliferation: Some(Proliferation {
-            cycle_steps: 2_000,
-            ..Proliferation::default()
-        }),
+        proliferation: Some(Proliferation { cycle_steps: 2_000, ..Proliferation::default() }),
         ..ModelParams::default()
     };
     let t = simulate(&params, 4, &mut |_| {}).unwrap();
     let sizes: Vec<usize> = t.frames.iter().map(|f| f.x.len()).collect();
-    assert!(
-        sizes.windows(2).all(|w| w[0] <= w[1]),
-        "no cell dies: {sizes:?}"
-    );
+    assert!(sizes.windows(2).all(|w| w[0] <= w[1]), "no cell dies: {sizes:?}");
     assert!(sizes[sizes.len() - 1] >= 40, "population grows: {sizes:?}");
-    assert!(
-        sizes[sizes.len() - 1] < 115,
-        "contact inhibition caps growth: {sizes:?}"
-    );
+    assert!(sizes[sizes.len() - 1] < 115, "contact inhibition caps growth: {sizes:?}");
     let last = &t.frames[t.frames.len() - 1];
     // Daughters keep the mother's type, so the type counts only grow.
     let first = &t.frames[0];
     for k in 0..2u8 {
-        assert!(
-            last.cell_type.iter().filter(|&&c| c == k).count()
-                >= first.cell_type.iter().filter(|&&c| c == k).count()
-        );
+        assert!(last.cell_type.iter().filter(|&&c| c == k).count() >= first.cell_type.iter().filter(|&&c| c == k).count());
     }
     // Stable ids: the cells present at step 0 keep their types in later frames.
     assert_eq!(&last.cell_type[..20], &first.cell_type[..]);

@@ -1,9 +1,7 @@
 //! Hand-built configurations with the phase the paper's description gives them.
 
-mod phases_support;
-
+use crate::phases_support::*;
 use celltopo::phases::{Phase, PhaseParams, classify, measure};
-use phases_support::*;
 
 const L: f64 = 20.0;
 
@@ -25,14 +23,7 @@ fn uniformly_dispersed_cells_at_low_density_are_i() {
     let mut f = Frame::default();
     for k in 0..200 {
         let t = if k % 5 < 3 { BLUE } else { ORANGE };
-        dispersed(
-            &mut f,
-            [-19.0 + 2.5 * (k % 15) as f64, -19.0 + 2.5 * (k / 15) as f64],
-            1.0,
-            1,
-            1,
-            t,
-        );
+        dispersed(&mut f, [-19.0 + 2.5 * (k % 15) as f64, -19.0 + 2.5 * (k / 15) as f64], 1.0, 1, 1, t);
     }
     assert_phase(&f, Phase::I);
 }
@@ -75,9 +66,7 @@ fn one_cluster_of_randomly_intermixed_types_is_v() {
     for seed in 1..=10 {
         let mut f = Frame::default();
         let mut rng = Lcg(seed);
-        hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, _| {
-            if rng.next_f64() < 0.6 { BLUE } else { ORANGE }
-        });
+        hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, _| if rng.next_f64() < 0.6 { BLUE } else { ORANGE });
         assert_phase(&f, Phase::V);
     }
 }
@@ -86,23 +75,17 @@ fn one_cluster_of_randomly_intermixed_types_is_v() {
 fn alternating_single_cell_stripes_are_vi() {
     // Alternate lattice rows: every cell has 2 same-type and 4 other-type neighbours.
     let mut f = Frame::default();
-    hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, j| {
-        if j.rem_euclid(2) == 0 { BLUE } else { ORANGE }
-    });
+    hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, j| if j.rem_euclid(2) == 0 { BLUE } else { ORANGE });
     assert_phase(&f, Phase::Vi);
 }
 
 #[test]
 fn two_cell_stripes_are_vi_and_four_cell_fingers_are_xii() {
     let mut f = Frame::default();
-    hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, j| {
-        if j.rem_euclid(4) < 2 { BLUE } else { ORANGE }
-    });
+    hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, j| if j.rem_euclid(4) < 2 { BLUE } else { ORANGE });
     assert_phase(&f, Phase::Vi);
     let mut g = Frame::default();
-    hex_cluster(&mut g, [0.0, 0.0], 7.5, |_, j| {
-        if j.rem_euclid(8) < 4 { BLUE } else { ORANGE }
-    });
+    hex_cluster(&mut g, [0.0, 0.0], 7.5, |_, j| if j.rem_euclid(8) < 4 { BLUE } else { ORANGE });
     // Four rows thick: elongated, but half the cells have no contact with the other type.
     assert_phase(&g, Phase::Xii);
 }
@@ -115,11 +98,7 @@ fn orange_core_with_blue_shell_is_ix() {
     let mut f = Frame::default();
     hex_cluster(&mut f, [0.0, 0.0], radius, |i, j| {
         let p = hex_site([0.0, 0.0], 1.0, i, j);
-        if (p[0] * p[0] + p[1] * p[1]).sqrt() <= core {
-            ORANGE
-        } else {
-            BLUE
-        }
+        if (p[0] * p[0] + p[1] * p[1]).sqrt() <= core { ORANGE } else { BLUE }
     });
     assert_phase(&f, Phase::Ix);
 }
@@ -131,11 +110,7 @@ fn blue_core_with_orange_shell_is_not_ix() {
     let mut f = Frame::default();
     hex_cluster(&mut f, [0.0, 0.0], radius, |i, j| {
         let p = hex_site([0.0, 0.0], 1.0, i, j);
-        if (p[0] * p[0] + p[1] * p[1]).sqrt() <= core {
-            BLUE
-        } else {
-            ORANGE
-        }
+        if (p[0] * p[0] + p[1] * p[1]).sqrt() <= core { BLUE } else { ORANGE }
     });
     assert_ne!(phase_of(&f).0, Phase::Ix);
 }
@@ -149,9 +124,7 @@ fn sublattice(i: i32, j: i32) -> bool {
 fn single_orange_cells_in_a_packed_blue_lattice_are_xi() {
     // "orange cells dispersed in a hexagonal configuration, surrounded by tightly packed blue".
     let mut f = Frame::default();
-    hex_cluster(&mut f, [0.0, 0.0], 7.5, |i, j| {
-        if sublattice(i, j) { ORANGE } else { BLUE }
-    });
+    hex_cluster(&mut f, [0.0, 0.0], 7.5, |i, j| if sublattice(i, j) { ORANGE } else { BLUE });
     assert_phase(&f, Phase::Xi);
 }
 
@@ -159,9 +132,7 @@ fn single_orange_cells_in_a_packed_blue_lattice_are_xi() {
 fn single_blue_cells_in_an_orange_lattice_are_viii() {
     // The mirror: "blue cells dispersed in a hexagonal configuration, surrounded by orange".
     let mut f = Frame::default();
-    hex_cluster(&mut f, [0.0, 0.0], 7.5, |i, j| {
-        if sublattice(i, j) { BLUE } else { ORANGE }
-    });
+    hex_cluster(&mut f, [0.0, 0.0], 7.5, |i, j| if sublattice(i, j) { BLUE } else { ORANGE });
     assert_phase(&f, Phase::Viii);
 }
 
@@ -215,18 +186,12 @@ fn stacks_of_orange_cells_on_single_sites_are_xi() {
 
 #[test]
 fn labels_are_the_papers_roman_numerals() {
-    let expected = [
-        "i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii", "xiii", "xiv",
-        "xv",
-    ];
+    let expected = ["i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii", "xiii", "xiv", "xv"];
     let ours: Vec<&str> = Phase::ALL.iter().map(|p| p.as_str()).collect();
     assert_eq!(ours, expected);
     for p in Phase::ALL {
         assert_eq!(Phase::parse(p.as_str()), Some(p));
-        assert_eq!(
-            serde_json::to_string(&p).unwrap(),
-            format!("\"{}\"", p.as_str())
-        );
+        assert_eq!(serde_json::to_string(&p).unwrap(), format!("\"{}\"", p.as_str()));
     }
     assert_eq!(Phase::parse("xvi"), None);
 }

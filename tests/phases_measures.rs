@@ -1,9 +1,7 @@
 //! Each measure against a hand calculation, periodic-boundary invariance, and input errors.
 
-mod phases_support;
-
+use crate::phases_support::*;
 use celltopo::phases::{Measures, PhaseParams, PhasesError, measure};
-use phases_support::*;
 
 const L: f64 = 20.0;
 
@@ -40,9 +38,7 @@ fn heterotypic_fraction_of_a_hexagonal_patch_by_hand() {
     // A centre orange cell and its 6 blue neighbours at distance 1 (ring neighbours are 1 apart
     // too): 6 spokes (heterotypic) + 6 ring contacts (blue-blue) = 12 contacts, h = 1/2.
     let mut f = Frame::default();
-    hex_cluster(&mut f, [0.0, 0.0], 1.0, |i, j| {
-        if (i, j) == (0, 0) { ORANGE } else { BLUE }
-    });
+    hex_cluster(&mut f, [0.0, 0.0], 1.0, |i, j| if (i, j) == (0, 0) { ORANGE } else { BLUE });
     let m = measured(&f);
     assert_eq!(m.contacts, 12);
     assert!(close(m.heterotypic_fraction, 0.5));
@@ -69,11 +65,7 @@ fn core_shell() -> Frame {
     let mut f = Frame::default();
     hex_cluster(&mut f, [0.0, 0.0], 2.0, |i, j| {
         let p = hex_site([0.0, 0.0], 1.0, i, j);
-        if p[0] * p[0] + p[1] * p[1] <= 1.0 + 1e-9 {
-            ORANGE
-        } else {
-            BLUE
-        }
+        if p[0] * p[0] + p[1] * p[1] <= 1.0 + 1e-9 { ORANGE } else { BLUE }
     });
     f
 }
@@ -87,11 +79,7 @@ fn radial_segregation_of_a_core_shell_patch_by_hand() {
     let s3 = 3f64.sqrt();
     let (orange, blue, all) = (6.0 / 7.0, (2.0 + s3) / 2.0, (18.0 + 6.0 * s3) / 19.0);
     assert_eq!(m.radial_clusters, 1);
-    assert!(
-        close(m.radial_segregation, (blue - orange) / all),
-        "{}",
-        m.radial_segregation
-    );
+    assert!(close(m.radial_segregation, (blue - orange) / all), "{}", m.radial_segregation);
     // Orange forms one domain of 7; blue one ring domain of 12.
     assert_eq!((m.orange_domains, m.blue_domains), (1, 1));
     assert!(close(m.orange_domain_size, 7.0) && close(m.blue_domain_size, 12.0));
@@ -114,10 +102,7 @@ fn elongation_of_a_line_and_of_a_hexagon_by_hand() {
     let mut f = Frame::default();
     for j in 0..4 {
         for i in 0..6 {
-            f.push(
-                hex_site([0.0, 0.0], 1.0, i, j),
-                if j % 2 == 0 { BLUE } else { ORANGE },
-            );
+            f.push(hex_site([0.0, 0.0], 1.0, i, j), if j % 2 == 0 { BLUE } else { ORANGE });
         }
     }
     let m = measured(&f);
@@ -132,13 +117,7 @@ fn elongation_of_a_line_and_of_a_hexagon_by_hand() {
 fn spots_and_singles_by_hand() {
     // Orange on the √3×√3 sublattice of a blue hexagonal patch: every orange cell is single.
     let mut f = Frame::default();
-    hex_cluster(&mut f, [0.0, 0.0], 4.0, |i, j| {
-        if (i - j).rem_euclid(3) == 0 {
-            ORANGE
-        } else {
-            BLUE
-        }
-    });
+    hex_cluster(&mut f, [0.0, 0.0], 4.0, |i, j| if (i - j).rem_euclid(3) == 0 { ORANGE } else { BLUE });
     let m = measured(&f);
     assert!(close(m.orange_single, 1.0) && close(m.orange_domain_size, 1.0));
     assert!(close(m.orange_matrix, 0.0));
@@ -152,9 +131,7 @@ fn spots_and_singles_by_hand() {
 fn clusters_straddling_the_boundary_measure_as_in_the_middle() {
     let mut centred = Frame::default();
     let mut rng = Lcg(11);
-    hex_cluster(&mut centred, [0.0, 0.0], 5.5, |_, _| {
-        if rng.next_f64() < 0.6 { BLUE } else { ORANGE }
-    });
+    hex_cluster(&mut centred, [0.0, 0.0], 5.5, |_, _| if rng.next_f64() < 0.6 { BLUE } else { ORANGE });
     hex_cluster(&mut centred, [10.0, 9.0], 2.5, |_, _| ORANGE);
     dispersed(&mut centred, [-15.0, -15.0], 2.0, 5, 20, BLUE);
     let reference = serde_json::to_value(measured(&centred)).unwrap();
@@ -163,10 +140,7 @@ fn clusters_straddling_the_boundary_measure_as_in_the_middle() {
         let moved = serde_json::to_value(measured(&centred.translated(shift, L))).unwrap();
         for (name, value) in reference.as_object().unwrap() {
             let (a, b) = (value.as_f64().unwrap(), moved[name].as_f64().unwrap());
-            assert!(
-                (a - b).abs() < 1e-9,
-                "{name}: {a} centred vs {b} shifted by {shift:?}"
-            );
+            assert!((a - b).abs() < 1e-9, "{name}: {a} centred vs {b} shifted by {shift:?}");
         }
     }
 }
@@ -175,66 +149,24 @@ fn clusters_straddling_the_boundary_measure_as_in_the_middle() {
 fn errors_name_the_problem() {
     let p = PhaseParams::default();
     assert_eq!(measure(&[], &[], L, &p), Err(PhasesError::Empty));
-    assert_eq!(
-        measure(&[[0.0, 0.0]], &[0, 1], L, &p),
-        Err(PhasesError::LengthMismatch {
-            points: 1,
-            types: 2
-        })
-    );
-    assert!(matches!(
-        measure(&[[0.0, 0.0], [f64::NAN, 1.0]], &[0, 1], L, &p),
-        Err(PhasesError::NonFinite { index: 1, .. })
-    ));
-    assert!(matches!(
-        measure(&[[0.0, f64::INFINITY]], &[0], L, &p),
-        Err(PhasesError::NonFinite { index: 0, .. })
-    ));
+    assert_eq!(measure(&[[0.0, 0.0]], &[0, 1], L, &p), Err(PhasesError::LengthMismatch { points: 1, types: 2 }));
+    assert!(matches!(measure(&[[0.0, 0.0], [f64::NAN, 1.0]], &[0, 1], L, &p), Err(PhasesError::NonFinite { index: 1, .. })));
+    assert!(matches!(measure(&[[0.0, f64::INFINITY]], &[0], L, &p), Err(PhasesError::NonFinite { index: 0, .. })));
     // The box is half-open: x = L is outside, x = −L inside.
-    assert!(matches!(
-        measure(&[[-L, 0.0], [L, 0.0]], &[0, 1], L, &p),
-        Err(PhasesError::OutsideBox { index: 1, .. })
-    ));
-    assert_eq!(
-        measure(&[[0.0, 0.0]], &[2], L, &p),
-        Err(PhasesError::UnknownType { index: 0, value: 2 })
-    );
-    let bad = PhaseParams {
-        contact_distance: -1.0,
-        ..PhaseParams::default()
-    };
+    assert!(matches!(measure(&[[-L, 0.0], [L, 0.0]], &[0, 1], L, &p), Err(PhasesError::OutsideBox { index: 1, .. })));
+    assert_eq!(measure(&[[0.0, 0.0]], &[2], L, &p), Err(PhasesError::UnknownType { index: 0, value: 2 }));
+    let bad = PhaseParams { contact_distance: -1.0, ..PhaseParams::default() };
     let err = measure(&[[0.0, 0.0]], &[0], L, &bad).unwrap_err();
     assert!(err.to_string().contains("contact_distance = -1"), "{err}");
-    let too_wide = PhaseParams {
-        contact_distance: 2.0,
-        ..PhaseParams::default()
-    };
-    assert!(matches!(
-        measure(&[[0.0, 0.0]], &[0], 1.5, &too_wide),
-        Err(PhasesError::InvalidParameter {
-            name: "contact_distance",
-            ..
-        })
-    ));
-    assert!(matches!(
-        measure(&[[0.0, 0.0]], &[0], f64::NAN, &p),
-        Err(PhasesError::InvalidParameter {
-            name: "half_width",
-            ..
-        })
-    ));
+    let too_wide = PhaseParams { contact_distance: 2.0, ..PhaseParams::default() };
+    assert!(matches!(measure(&[[0.0, 0.0]], &[0], 1.5, &too_wide), Err(PhasesError::InvalidParameter { name: "contact_distance", .. })));
+    assert!(matches!(measure(&[[0.0, 0.0]], &[0], f64::NAN, &p), Err(PhasesError::InvalidParameter { name: "half_width", .. })));
 }
 
 #[test]
 fn params_reject_unknown_fields_and_fill_defaults() {
     let parsed: PhaseParams = serde_json::from_str(r#"{"min_cluster_size": 4}"#).unwrap();
-    assert_eq!(
-        parsed,
-        PhaseParams {
-            min_cluster_size: 4,
-            ..PhaseParams::default()
-        }
-    );
+    assert_eq!(parsed, PhaseParams { min_cluster_size: 4, ..PhaseParams::default() });
     assert!(serde_json::from_str::<PhaseParams>(r#"{"contact_radius": 1.2}"#).is_err());
 }
 
@@ -242,22 +174,13 @@ fn params_reject_unknown_fields_and_fill_defaults() {
 fn measures_do_not_depend_on_the_order_of_the_cells() {
     let mut f = Frame::default();
     let mut rng = Lcg(3);
-    hex_cluster(&mut f, [19.0, 0.0], 5.5, |_, _| {
-        if rng.next_f64() < 0.6 { BLUE } else { ORANGE }
-    });
+    hex_cluster(&mut f, [19.0, 0.0], 5.5, |_, _| if rng.next_f64() < 0.6 { BLUE } else { ORANGE });
     let f = f.translated([0.0, 0.0], L);
     let reference = serde_json::to_value(measured(&f)).unwrap();
     // Reverse and interleave the cells.
     let n = f.points.len();
-    let order: Vec<usize> = (0..n)
-        .rev()
-        .step_by(2)
-        .chain((0..n).rev().skip(1).step_by(2))
-        .collect();
-    let permuted = Frame {
-        points: order.iter().map(|&i| f.points[i]).collect(),
-        types: order.iter().map(|&i| f.types[i]).collect(),
-    };
+    let order: Vec<usize> = (0..n).rev().step_by(2).chain((0..n).rev().skip(1).step_by(2)).collect();
+    let permuted = Frame { points: order.iter().map(|&i| f.points[i]).collect(), types: order.iter().map(|&i| f.types[i]).collect() };
     let again = serde_json::to_value(measured(&permuted)).unwrap();
     for (name, value) in reference.as_object().unwrap() {
         let (a, b) = (value.as_f64().unwrap(), again[name].as_f64().unwrap());

@@ -9,30 +9,10 @@ use serde_json::Value;
 fn check(gas_tail: f64, reference: &str) {
     let text = include_str!("fixtures/phases/contact_graph.json");
     let fixture: Value = serde_json::from_str(text).unwrap();
-    let points: Vec<[f64; 2]> = fixture["points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
-        .collect();
-    let types: Vec<u8> = fixture["cell_type"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|t| t.as_u64().unwrap() as u8)
-        .collect();
-    let params = PhaseParams {
-        contact_distance: fixture["contact_distance"].as_f64().unwrap(),
-        gas_tail,
-        ..PhaseParams::default()
-    };
-    let m = measure(
-        &points,
-        &types,
-        fixture["half_width"].as_f64().unwrap(),
-        &params,
-    )
-    .unwrap();
+    let points: Vec<[f64; 2]> = fixture["points"].as_array().unwrap().iter().map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()]).collect();
+    let types: Vec<u8> = fixture["cell_type"].as_array().unwrap().iter().map(|t| t.as_u64().unwrap() as u8).collect();
+    let params = PhaseParams { contact_distance: fixture["contact_distance"].as_f64().unwrap(), gas_tail, ..PhaseParams::default() };
+    let m = measure(&points, &types, fixture["half_width"].as_f64().unwrap(), &params).unwrap();
     let ours = serde_json::to_value(&m).unwrap();
     for (name, expected) in fixture[reference].as_object().unwrap() {
         let (a, b) = (ours[name].as_f64().unwrap(), expected.as_f64().unwrap());

@@ -40,10 +40,8 @@ fn every_preset_has_the_papers_number_of_simulations() {
     ] {
         assert_eq!(simulations(&graph(preset)), expected, "{preset}");
     }
-    let shipped: BTreeSet<_> = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .collect();
+    let shipped: BTreeSet<_> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     assert_eq!(shipped.len(), 8, "a preset was added without a check here: {shipped:?}");
 }
 

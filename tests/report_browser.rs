@@ -1,9 +1,7 @@
 //! The report of a small sweep, opened in headless Chromium: it loads without errors, every image
 //! decodes, the screenshot is not blank, and the report's bytes are deterministic.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 
 /// SMALL with a second reduction, so the report also has 2-d embeddings and a confusion matrix.
 fn pipeline() -> String {
@@ -30,7 +28,15 @@ fn the_report_opens_in_chromium_and_every_figure_decodes() {
     // the steady-state pair (share steady per slice, median largest cluster over time).
     assert_eq!(checked, 2 + 1 + 2 + 4 + 1 + 4 * 9 + 1 + 2, "{report}");
     let page = std::fs::read_to_string(folder.join("index.html")).unwrap();
-    for heading in ["Phase diagrams", "Phase annotator vs the paper", "2-D embeddings", "Classification scores", "Confusion matrices", "Representative simulations", "Steady state"] {
+    for heading in [
+        "Phase diagrams",
+        "Phase annotator vs the paper",
+        "2-D embeddings",
+        "Classification scores",
+        "Confusion matrices",
+        "Representative simulations",
+        "Steady state",
+    ] {
         assert!(page.contains(heading), "no {heading:?} section");
     }
 

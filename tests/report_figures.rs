@@ -15,23 +15,14 @@ impl Image {
         (self.rgb[i], self.rgb[i + 1], self.rgb[i + 2])
     }
     fn contains(&self, colour: (u8, u8, u8)) -> bool {
-        self.rgb
-            .chunks_exact(3)
-            .any(|p| (p[0], p[1], p[2]) == colour)
+        self.rgb.chunks_exact(3).any(|p| (p[0], p[1], p[2]) == colour)
     }
     fn count(&self, colour: (u8, u8, u8)) -> usize {
-        self.rgb
-            .chunks_exact(3)
-            .filter(|p| (p[0], p[1], p[2]) == colour)
-            .count()
+        self.rgb.chunks_exact(3).filter(|p| (p[0], p[1], p[2]) == colour).count()
     }
     /// Variance of the grey level over all pixels: 0 for a blank image.
     fn variance(&self) -> f64 {
-        let grey: Vec<f64> = self
-            .rgb
-            .chunks_exact(3)
-            .map(|p| (f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2])) / 3.0)
-            .collect();
+        let grey: Vec<f64> = self.rgb.chunks_exact(3).map(|p| (f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2])) / 3.0).collect();
         let mean = grey.iter().sum::<f64>() / grey.len() as f64;
         grey.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / grey.len() as f64
     }
@@ -39,27 +30,17 @@ impl Image {
 
 fn decode(bytes: &[u8]) -> Image {
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
-    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
-        .read_info()
-        .expect("PNG header");
+    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().expect("PNG header");
     let mut rgb = vec![0; reader.output_buffer_size().expect("buffer size")];
     let info = reader.next_frame(&mut rgb).expect("PNG data");
     assert_eq!(info.color_type, png::ColorType::Rgb);
     assert_eq!(info.bit_depth, png::BitDepth::Eight);
     rgb.truncate(info.buffer_size());
-    Image {
-        width: info.width,
-        height: info.height,
-        rgb,
-    }
+    Image { width: info.width, height: info.height, rgb }
 }
 
 fn assert_not_blank(image: &Image) {
-    assert!(
-        image.variance() > 10.0,
-        "image looks blank (grey variance {})",
-        image.variance()
-    );
+    assert!(image.variance() > 10.0, "image looks blank (grey variance {})", image.variance());
 }
 
 const BLUE: (u8, u8, u8) = (0x1f, 0x77, 0xb4);
@@ -67,13 +48,7 @@ const DARK_ORANGE: (u8, u8, u8) = (0xff, 0x8c, 0x00);
 const WHITE: (u8, u8, u8) = (255, 255, 255);
 
 fn snapshot<'a>(x: &'a [f64], y: &'a [f64], cell_type: &'a [u8]) -> Snapshot<'a> {
-    Snapshot {
-        x,
-        y,
-        cell_type,
-        half_width: 10.0,
-        title: "t = 10⁶".into(),
-    }
+    Snapshot { x, y, cell_type, half_width: 10.0, title: "t = 10⁶".into() }
 }
 
 #[test]
@@ -111,41 +86,21 @@ fn third_cell_type_gets_a_third_colour() {
     let (x, y, t) = ([0.0], [0.0], [2]);
     let image = decode(&snapshot_png(&snapshot(&x, &y, &t), 100).unwrap());
     let centre = image.pixel(50, TITLE_BAND_PX + 50);
-    assert!(
-        centre != BLUE && centre != DARK_ORANGE && centre != WHITE,
-        "type 2 drawn as {centre:?}"
-    );
+    assert!(centre != BLUE && centre != DARK_ORANGE && centre != WHITE, "type 2 drawn as {centre:?}");
 }
 
 #[test]
 fn snapshot_input_errors_name_the_field() {
     let (x, y, t) = ([0.0, 1.0], [0.0], [0, 0]);
-    let message = snapshot_png(&snapshot(&x, &y, &t), 200)
-        .unwrap_err()
-        .to_string();
+    let message = snapshot_png(&snapshot(&x, &y, &t), 200).unwrap_err().to_string();
     assert!(message.contains("snapshot.y length"), "{message}");
     let (x, y, t) = ([f64::NAN], [0.0], [0]);
-    assert!(
-        snapshot_png(&snapshot(&x, &y, &t), 200)
-            .unwrap_err()
-            .to_string()
-            .contains("snapshot.x")
-    );
+    assert!(snapshot_png(&snapshot(&x, &y, &t), 200).unwrap_err().to_string().contains("snapshot.x"));
     let (x, y, t) = ([0.0], [0.0], [0]);
     let mut bad_box = snapshot(&x, &y, &t);
     bad_box.half_width = 0.0;
-    assert!(
-        snapshot_png(&bad_box, 200)
-            .unwrap_err()
-            .to_string()
-            .contains("half_width")
-    );
-    assert!(
-        snapshot_png(&snapshot(&x, &y, &t), 0)
-            .unwrap_err()
-            .to_string()
-            .contains("size_px")
-    );
+    assert!(snapshot_png(&bad_box, 200).unwrap_err().to_string().contains("half_width"));
+    assert!(snapshot_png(&snapshot(&x, &y, &t), 0).unwrap_err().to_string().contains("size_px"));
 }
 
 #[test]
@@ -153,42 +108,22 @@ fn contact_sheet_shows_snapshots_labels_and_missing_cells() {
     let (x, y, t) = ([0.0], [0.0], [0]);
     let rows: Vec<String> = vec!["0.25".into(), "0.1".into()];
     let cols: Vec<String> = vec!["0.01".into(), "0.05".into()];
-    let cell = |label: &str| {
-        Some(SheetCell {
-            snapshot: snapshot(&x, &y, &t),
-            label: Some(label.into()),
-        })
-    };
+    let cell = |label: &str| Some(SheetCell { snapshot: snapshot(&x, &y, &t), label: Some(label.into()) });
     let cells = vec![cell("iv"), None, cell("i"), cell("mixed")];
     let bytes = contact_sheet_png(&rows, &cols, &cells, "J_BO = 0.1", 120).unwrap();
     let image = decode(&bytes);
     assert_not_blank(&image);
     // Three snapshots of one blue cell each: a disc of radius 0.5 · (116 px / 20) ≈ 2.9 px has
     // fully covered pixels, so the exact blue appears; the phase tags use their phase colours.
-    assert!(
-        image.count(BLUE) >= 3 * 9,
-        "blue pixels: {}",
-        image.count(BLUE)
-    );
+    assert!(image.count(BLUE) >= 3 * 9, "blue pixels: {}", image.count(BLUE));
     assert!(image.contains(phase_colour(3)), "tag of phase iv");
     assert!(image.contains(phase_colour(0)), "tag of phase i");
-    assert!(
-        image.contains((235, 235, 235)),
-        "grey panel of the missing cell"
-    );
-    assert_eq!(
-        bytes,
-        contact_sheet_png(&rows, &cols, &cells, "J_BO = 0.1", 120).unwrap()
-    );
+    assert!(image.contains((235, 235, 235)), "grey panel of the missing cell");
+    assert_eq!(bytes, contact_sheet_png(&rows, &cols, &cells, "J_BO = 0.1", 120).unwrap());
 
     let too_few = &cells[..3];
-    let message = contact_sheet_png(&rows, &cols, too_few, "", 120)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        message.contains("cells length") && message.contains('4'),
-        "{message}"
-    );
+    let message = contact_sheet_png(&rows, &cols, too_few, "", 120).unwrap_err().to_string();
+    assert!(message.contains("cells length") && message.contains('4'), "{message}");
 }
 
 #[test]
@@ -199,9 +134,7 @@ fn strip_draws_every_frame() {
     let frames: Vec<Snapshot> = xs.iter().map(|x| snapshot(x, &y, &t)).collect();
     let image = decode(&strip_png(&frames, 100, "time lapse").unwrap());
     assert!(image.width >= 300);
-    let blue_columns: Vec<u32> = (0..image.width)
-        .filter(|&px| (0..image.height).any(|py| image.pixel(px, py) == BLUE))
-        .collect();
+    let blue_columns: Vec<u32> = (0..image.width).filter(|&px| (0..image.height).any(|py| image.pixel(px, py) == BLUE)).collect();
     // Three separate runs of blue columns, one per frame.
     let runs = blue_columns.windows(2).filter(|w| w[1] != w[0] + 1).count() + 1;
     assert_eq!(runs, 3, "blue columns {blue_columns:?}");
@@ -215,44 +148,23 @@ fn animation_has_one_frame_per_snapshot_in_order() {
     let (blue, orange) = ([0], [1]);
     let frames = [snapshot(&x, &y, &blue), snapshot(&x, &y, &orange)];
     let bytes = animation_png(&frames, 100, 250).unwrap();
-    assert_eq!(
-        bytes,
-        animation_png(&frames, 100, 250).unwrap(),
-        "deterministic"
-    );
-    let mut reader = png::Decoder::new(std::io::Cursor::new(&bytes[..]))
-        .read_info()
-        .unwrap();
+    assert_eq!(bytes, animation_png(&frames, 100, 250).unwrap(), "deterministic");
+    let mut reader = png::Decoder::new(std::io::Cursor::new(&bytes[..])).read_info().unwrap();
     let control = reader.info().animation_control.expect("an APNG acTL chunk");
     assert_eq!((control.num_frames, control.num_plays), (2, 0));
     let mut centres = vec![];
     for _ in 0..2 {
         let mut rgb = vec![0; reader.output_buffer_size().unwrap()];
         let info = reader.next_frame(&mut rgb).unwrap();
-        let frame_control = reader
-            .info()
-            .frame_control
-            .expect("an fcTL chunk per frame");
-        assert_eq!(
-            (frame_control.delay_num, frame_control.delay_den),
-            (250, 1000)
-        );
-        let image = Image {
-            width: info.width,
-            height: info.height,
-            rgb,
-        };
+        let frame_control = reader.info().frame_control.expect("an fcTL chunk per frame");
+        assert_eq!((frame_control.delay_num, frame_control.delay_den), (250, 1000));
+        let image = Image { width: info.width, height: info.height, rgb };
         assert_eq!((image.width, image.height), (100, 100 + TITLE_BAND_PX));
         centres.push(image.pixel(50, TITLE_BAND_PX + 50));
     }
     assert_eq!(centres, [BLUE, DARK_ORANGE]);
     assert!(animation_png(&[], 100, 250).is_err());
-    assert!(
-        animation_png(&frames, 100, 0)
-            .unwrap_err()
-            .to_string()
-            .contains("frame_delay_ms")
-    );
+    assert!(animation_png(&frames, 100, 0).unwrap_err().to_string().contains("frame_delay_ms"));
 }
 
 const H0_COLOUR: (u8, u8, u8) = (0x00, 0x72, 0xb2);
@@ -272,9 +184,7 @@ fn diagram_colours_dimensions_and_draws_infinite_deaths_at_the_top() {
     // the infinite pair adds a point in the top third of the image (death drawn at max_eps).
     let tint_rows = |image: &Image| -> Vec<u32> {
         let tint = |p: (u8, u8, u8)| p.2 > 150 && p.0 < 80 && p != H0_COLOUR;
-        (0..image.height)
-            .filter(|&y| (0..image.width).any(|x| tint(image.pixel(x, y))))
-            .collect()
+        (0..image.height).filter(|&y| (0..image.width).any(|x| tint(image.pixel(x, y)))).collect()
     };
     let top_third = |rows: &[u32], height: u32| rows.iter().any(|&y| y < height / 3);
     assert!(!top_third(&tint_rows(&image), image.height));
@@ -283,30 +193,10 @@ fn diagram_colours_dimensions_and_draws_infinite_deaths_at_the_top() {
 
 #[test]
 fn diagram_rejects_impossible_pairs() {
-    assert!(
-        diagram_png(&[(1, 2.0, 1.0)], 3.0, "")
-            .unwrap_err()
-            .to_string()
-            .contains("death")
-    );
-    assert!(
-        diagram_png(&[(0, 0.0, 4.0)], 3.0, "")
-            .unwrap_err()
-            .to_string()
-            .contains("max_eps = 3")
-    );
-    assert!(
-        diagram_png(&[(3, 0.0, 1.0)], 3.0, "")
-            .unwrap_err()
-            .to_string()
-            .contains("dimension")
-    );
-    assert!(
-        diagram_png(&[], 0.0, "")
-            .unwrap_err()
-            .to_string()
-            .contains("max_eps")
-    );
+    assert!(diagram_png(&[(1, 2.0, 1.0)], 3.0, "").unwrap_err().to_string().contains("death"));
+    assert!(diagram_png(&[(0, 0.0, 4.0)], 3.0, "").unwrap_err().to_string().contains("max_eps = 3"));
+    assert!(diagram_png(&[(3, 0.0, 1.0)], 3.0, "").unwrap_err().to_string().contains("dimension"));
+    assert!(diagram_png(&[], 0.0, "").unwrap_err().to_string().contains("max_eps"));
     assert!(diagram_png(&[(1, f64::NAN, 1.0)], 3.0, "").is_err());
 }
 
@@ -317,16 +207,8 @@ fn heatmap_spans_viridis_from_the_smallest_to_the_largest_value() {
     let image = decode(&heatmap_png(&values, 2, 3, "H1 image", "birth", "persistence").unwrap());
     assert_not_blank(&image);
     assert!(image.contains((0x44, 0x01, 0x54)), "darkest viridis colour");
-    assert!(
-        image.contains((0xfd, 0xe7, 0x25)),
-        "brightest viridis colour"
-    );
-    assert!(
-        heatmap_png(&values, 2, 2, "", "", "")
-            .unwrap_err()
-            .to_string()
-            .contains("values length")
-    );
+    assert!(image.contains((0xfd, 0xe7, 0x25)), "brightest viridis colour");
+    assert!(heatmap_png(&values, 2, 2, "", "", "").unwrap_err().to_string().contains("values length"));
     assert!(heatmap_png(&[f32::NAN], 1, 1, "", "", "").is_err());
     assert!(heatmap_png(&[], 0, 0, "", "", "").is_err());
 }
@@ -336,36 +218,20 @@ fn heatmap_row_zero_is_at_the_bottom() {
     // 2 × 1 image: row 0 = 1 (yellow), row 1 = 0 (purple). The lowest yellow pixel must lie
     // below the lowest purple pixel of the map.
     let image = decode(&heatmap_png(&[1.0, 0.0], 2, 1, "", "", "").unwrap());
-    let lowest = |colour| {
-        (0..image.height)
-            .rev()
-            .find(|&y| (0..image.width - 120).any(|x| image.pixel(x, y) == colour))
-            .unwrap()
-    };
+    let lowest = |colour| (0..image.height).rev().find(|&y| (0..image.width - 120).any(|x| image.pixel(x, y) == colour)).unwrap();
     assert!(lowest((0xfd, 0xe7, 0x25)) > lowest((0x44, 0x01, 0x54)));
 }
 
 #[test]
 fn curves_draw_each_series_in_its_own_colour() {
     let x = [0.0, 1.0, 2.0, 3.0];
-    let series = vec![
-        ("a".to_string(), vec![0.0, 1.0, 0.5, 0.2]),
-        ("b".to_string(), vec![1.0, 0.0, 0.3, 0.9]),
-    ];
+    let series = vec![("a".to_string(), vec![0.0, 1.0, 0.5, 0.2]), ("b".to_string(), vec![1.0, 0.0, 0.3, 0.9])];
     let image = decode(&curves_png(&x, &series, "curves", "r").unwrap());
     assert_not_blank(&image);
     assert!(image.count(phase_colour(4)) > 50, "first series in blue");
-    assert!(
-        image.count(phase_colour(5)) > 50,
-        "second series in vermillion"
-    );
+    assert!(image.count(phase_colour(5)) > 50, "second series in vermillion");
     let short = vec![("a".to_string(), vec![0.0])];
-    assert!(
-        curves_png(&x, &short, "", "")
-            .unwrap_err()
-            .to_string()
-            .contains("series length")
-    );
+    assert!(curves_png(&x, &short, "", "").unwrap_err().to_string().contains("series length"));
     assert!(curves_png(&[0.0], &series, "", "").is_err());
 }
 
@@ -383,51 +249,25 @@ fn scatter_colours_phases_by_numeral_whatever_the_point_order() {
     assert!(!image.contains(phase_colour(0)), "no phase i here, so not its colour either");
     let continuous = ColourBy::Continuous(vec![0.0, 0.5, 1.0], "J_BB".into());
     let image = decode(&scatter_png(&points, continuous, "UMAP").unwrap());
-    assert!(
-        image.contains((0xfd, 0xe7, 0x25)),
-        "largest value in viridis yellow"
-    );
+    assert!(image.contains((0xfd, 0xe7, 0x25)), "largest value in viridis yellow");
     assert!(scatter_png(&points, labels(["i", "i", "i"]).clone(), "").is_ok());
-    assert!(
-        scatter_png(&points[..2], labels(["i", "i", "i"]), "")
-            .unwrap_err()
-            .to_string()
-            .contains("colour_by length")
-    );
-    assert!(
-        scatter_png(
-            &[[f32::NAN, 0.0]],
-            ColourBy::Categorical(vec!["i".into()]),
-            ""
-        )
-        .is_err()
-    );
+    assert!(scatter_png(&points[..2], labels(["i", "i", "i"]), "").unwrap_err().to_string().contains("colour_by length"));
+    assert!(scatter_png(&[[f32::NAN, 0.0]], ColourBy::Categorical(vec!["i".into()]), "").is_err());
 }
 
 #[test]
 fn bar_chart_draws_both_series_and_skips_missing_values() {
     let groups: Vec<String> = vec!["H0 blue".into(), "H1 both".into()];
-    let series = vec![
-        ("ours".to_string(), vec![0.9, 0.7]),
-        ("paper".to_string(), vec![0.85, f64::NAN]),
-    ];
+    let series = vec![("ours".to_string(), vec![0.9, 0.7]), ("paper".to_string(), vec![0.85, f64::NAN])];
     let image = decode(&bar_chart_png(&groups, &series, "accuracy", "accuracy").unwrap());
     assert_not_blank(&image);
     let ours = image.count(H0_COLOUR);
     let paper = image.count(H1_COLOUR);
     // Bars of equal width with heights 0.9 + 0.7 (ours) against 0.85 alone (paper).
     let ratio = paper as f64 / ours as f64;
-    assert!(
-        (ratio - 0.85 / 1.6).abs() < 0.05,
-        "paper/ours pixel ratio {ratio}"
-    );
+    assert!((ratio - 0.85 / 1.6).abs() < 0.05, "paper/ours pixel ratio {ratio}");
     let infinite = vec![("ours".to_string(), vec![f64::INFINITY, 0.7])];
-    assert!(
-        bar_chart_png(&groups, &infinite, "", "")
-            .unwrap_err()
-            .to_string()
-            .contains("series values")
-    );
+    assert!(bar_chart_png(&groups, &infinite, "", "").unwrap_err().to_string().contains("series values"));
     assert!(bar_chart_png(&groups, &[("x".into(), vec![1.0])], "", "").is_err());
 }
 
@@ -440,18 +280,8 @@ fn confusion_shades_by_row_fraction() {
     assert_not_blank(&image);
     assert!(image.count((0x08, 0x30, 0x6b)) > 30 * 30, "darkest cell");
     let ragged = vec![vec![1, 2], vec![3]];
-    assert!(
-        confusion_png(&ragged, &labels, &labels, "")
-            .unwrap_err()
-            .to_string()
-            .contains("row length")
-    );
-    assert!(
-        confusion_png(&matrix, &labels[..1], &labels, "")
-            .unwrap_err()
-            .to_string()
-            .contains("row_labels")
-    );
+    assert!(confusion_png(&ragged, &labels, &labels, "").unwrap_err().to_string().contains("row length"));
+    assert!(confusion_png(&matrix, &labels[..1], &labels, "").unwrap_err().to_string().contains("row_labels"));
 }
 
 #[test]
@@ -464,24 +294,10 @@ fn every_figure_is_byte_for_byte_deterministic() {
         Box::new(|| snapshot_png(&s, 150).unwrap()),
         Box::new(|| animation_png(&[s.clone(), s.clone()], 80, 100).unwrap()),
         Box::new(|| strip_png(&[s.clone(), s.clone()], 80, "strip").unwrap()),
-        Box::new(|| {
-            diagram_png(
-                &[(0, 0.0, 1.0), (1, 0.5, 0.9), (0, 0.0, f64::INFINITY)],
-                2.0,
-                "d",
-            )
-            .unwrap()
-        }),
+        Box::new(|| diagram_png(&[(0, 0.0, 1.0), (1, 0.5, 0.9), (0, 0.0, f64::INFINITY)], 2.0, "d").unwrap()),
         Box::new(|| heatmap_png(&[0.1, 0.2, 0.3, 0.4], 2, 2, "h", "x", "y").unwrap()),
         Box::new(|| curves_png(&[0.0, 1.0], &[("a".into(), vec![0.0, 1.0])], "c", "x").unwrap()),
-        Box::new(|| {
-            scatter_png(
-                &[[0.0, 1.0], [1.0, 0.0]],
-                ColourBy::Categorical(vec!["i".into(), "ii".into()]),
-                "s",
-            )
-            .unwrap()
-        }),
+        Box::new(|| scatter_png(&[[0.0, 1.0], [1.0, 0.0]], ColourBy::Categorical(vec!["i".into(), "ii".into()]), "s").unwrap()),
         Box::new(|| bar_chart_png(&groups, &[("ours".into(), vec![0.5])], "b", "acc").unwrap()),
         Box::new(|| confusion_png(&[vec![3]], &labels, &labels, "m").unwrap()),
     ];
@@ -499,20 +315,12 @@ fn titles_are_drawn_with_the_embedded_font() {
     let (x, y, t) = ([0.0], [0.0], [0]);
     let mut untitled = snapshot(&x, &y, &t);
     untitled.title = String::new();
-    let dark_in_band = |image: &Image| {
-        (0..TITLE_BAND_PX)
-            .flat_map(|py| (0..image.width).map(move |px| (px, py)))
-            .filter(|&(px, py)| image.pixel(px, py).0 < 100)
-            .count()
-    };
+    let dark_in_band =
+        |image: &Image| (0..TITLE_BAND_PX).flat_map(|py| (0..image.width).map(move |px| (px, py))).filter(|&(px, py)| image.pixel(px, py).0 < 100).count();
     let blank = decode(&snapshot_png(&untitled, 200).unwrap());
     let titled = decode(&snapshot_png(&snapshot(&x, &y, &t), 200).unwrap());
     assert_eq!(dark_in_band(&blank), 0);
-    assert!(
-        dark_in_band(&titled) > 20,
-        "title 't = 10⁶' left {} dark pixels",
-        dark_in_band(&titled)
-    );
+    assert!(dark_in_band(&titled) > 20, "title 't = 10⁶' left {} dark pixels", dark_in_band(&titled));
 }
 
 #[test]
@@ -523,12 +331,7 @@ fn oversized_figures_are_errors_not_overflows() {
     assert!(message.contains("strip width"), "{message}");
     let groups: Vec<String> = (0..1000).map(|g| g.to_string()).collect();
     let series = vec![("ours".to_string(), vec![0.5; 1000])];
-    assert!(
-        bar_chart_png(&groups, &series, "", "")
-            .unwrap_err()
-            .to_string()
-            .contains("bar chart width")
-    );
+    assert!(bar_chart_png(&groups, &series, "", "").unwrap_err().to_string().contains("bar chart width"));
 }
 
 #[test]

@@ -3,11 +3,7 @@
 use celltopo::report::html::{Block, Figure, Page, Section, Table, render};
 
 fn figure(path: &str) -> Figure {
-    Figure {
-        path: path.into(),
-        alt: "alt <text>".into(),
-        caption: "caption & more".into(),
-    }
+    Figure { path: path.into(), alt: "alt <text>".into(), caption: "caption & more".into() }
 }
 
 fn page_with(figures: Vec<Figure>) -> Page {
@@ -55,11 +51,7 @@ fn text_is_escaped_everywhere() {
 
 #[test]
 fn every_image_and_link_is_relative_and_nothing_is_loaded_from_elsewhere() {
-    let html = render(&page_with(vec![
-        figure("figures/sheet J_BO=0.1.png"),
-        figure("diagram.png"),
-    ]))
-    .unwrap();
+    let html = render(&page_with(vec![figure("figures/sheet J_BO=0.1.png"), figure("diagram.png")])).unwrap();
     let sources = attribute_values(&html, "src");
     assert_eq!(sources, ["figures/sheet%20J_BO%3D0.1.png", "diagram.png"]);
     for value in sources.iter().chain(&attribute_values(&html, "href")) {
@@ -67,10 +59,7 @@ fn every_image_and_link_is_relative_and_nothing_is_loaded_from_elsewhere() {
         if value.starts_with('#') || *value == "data:," {
             continue;
         }
-        assert!(
-            !value.starts_with('/') && !value.contains(':') && !value.contains(".."),
-            "{value:?} is not relative"
-        );
+        assert!(!value.starts_with('/') && !value.contains(':') && !value.contains(".."), "{value:?} is not relative");
     }
     assert!(!html.contains("<script"), "the page needs no JavaScript");
     assert!(!html.contains("http"), "no external resources");
@@ -78,15 +67,8 @@ fn every_image_and_link_is_relative_and_nothing_is_loaded_from_elsewhere() {
 
 #[test]
 fn absolute_or_escaping_paths_are_rejected() {
-    for path in [
-        "/tmp/a.png",
-        "https://example.org/a.png",
-        "../a.png",
-        "file:///a.png",
-    ] {
-        let error = render(&page_with(vec![figure(path)]))
-            .unwrap_err()
-            .to_string();
+    for path in ["/tmp/a.png", "https://example.org/a.png", "../a.png", "file:///a.png"] {
+        let error = render(&page_with(vec![figure(path)])).unwrap_err().to_string();
         assert!(error.contains("figure path"), "{path}: {error}");
     }
 }
@@ -101,10 +83,7 @@ fn table_rows_must_match_the_header() {
         rows: vec![vec!["only one".into()]],
     }));
     let error = render(&page).unwrap_err().to_string();
-    assert!(
-        error.contains("table row length") && error.contains("bad"),
-        "{error}"
-    );
+    assert!(error.contains("table row length") && error.contains("bad"), "{error}");
 }
 
 #[test]
@@ -128,17 +107,9 @@ fn grouped_headers_span_their_columns() {
     };
     page.sections[0].blocks = vec![Block::Table(table.clone())];
     let html = render(&page).unwrap();
-    assert!(
-        html.contains("<tr><th colspan=\"1\"></th><th colspan=\"2\">B+O</th></tr>"),
-        "{html}"
-    );
+    assert!(html.contains("<tr><th colspan=\"1\"></th><th colspan=\"2\">B+O</th></tr>"), "{html}");
     let mut bad = table;
     bad.header_groups = vec![("B+O".into(), 2)];
     page.sections[0].blocks = vec![Block::Table(bad)];
-    assert!(
-        render(&page)
-            .unwrap_err()
-            .to_string()
-            .contains("header_groups")
-    );
+    assert!(render(&page).unwrap_err().to_string().contains("header_groups"));
 }

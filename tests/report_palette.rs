@@ -10,10 +10,7 @@ fn viridis_matches_matplotlib_within_a_few_units() {
     let mut worst = 0;
     let mut count = 0;
     for line in MATPLOTLIB_VIRIDIS.lines().filter(|l| !l.starts_with('#')) {
-        let fields: Vec<f64> = line
-            .split_whitespace()
-            .map(|f| f.parse().unwrap())
-            .collect();
+        let fields: Vec<f64> = line.split_whitespace().map(|f| f.parse().unwrap()).collect();
         let (t, expected) = (fields[0], [fields[1], fields[2], fields[3]]);
         let got = viridis(t);
         for (g, e) in [got.0, got.1, got.2].into_iter().zip(expected) {

@@ -1,9 +1,7 @@
 //! Clustering scores against scipy/sklearn fixtures (tests/fixtures/score/metrics.json,
 //! made by make_fixtures.py) and hand-computed cases.
 
-use celltopo::score::{
-    ScoreError, adjusted_rand_index, classification_scores, normalized_mutual_info, score_clustering,
-};
+use celltopo::score::{ScoreError, adjusted_rand_index, classification_scores, normalized_mutual_info, score_clustering};
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -145,14 +143,7 @@ fn ari_and_nmi_by_hand() {
 #[test]
 fn invalid_inputs_are_errors() {
     assert_eq!(score_clustering(&[], &[]), Err(ScoreError::Empty { field: "truth" }));
-    assert_eq!(
-        score_clustering(&[1, 2], &[1]),
-        Err(ScoreError::LengthMismatch { field: "clusters", expected: 2, found: 1 })
-    );
-    assert_eq!(
-        score_clustering(&[u32::MAX, 0], &[1, 2]).map(|s| s.metrics.accuracy),
-        Ok(1.0),
-        "two clusters, two classes: no unmatched label needed"
-    );
+    assert_eq!(score_clustering(&[1, 2], &[1]), Err(ScoreError::LengthMismatch { field: "clusters", expected: 2, found: 1 }));
+    assert_eq!(score_clustering(&[u32::MAX, 0], &[1, 2]).map(|s| s.metrics.accuracy), Ok(1.0), "two clusters, two classes: no unmatched label needed");
     assert_eq!(score_clustering(&[u32::MAX, u32::MAX], &[1, 2]), Err(ScoreError::LabelOverflow { max_class: u32::MAX }));
 }

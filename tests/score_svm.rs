@@ -4,10 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use celltopo::score::{
-    Gamma, ScoreError, SvmModel, SvmParams, cross_validate_svm, cross_validate_svm_on_folds, lenient_accuracy,
-    stratified_folds,
-};
+use celltopo::score::{Gamma, ScoreError, SvmModel, SvmParams, cross_validate_svm, cross_validate_svm_on_folds, lenient_accuracy, stratified_folds};
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -112,8 +109,7 @@ fn svm_without_shrinking_matches_sklearn_fold_by_fold() {
                 // below the 1e-3 stopping tolerance).
                 let sklearn_pairs = sklearn_pair_coefficients(expected, classes);
                 for (pair, (model_pair, theirs)) in model.pairs.iter().zip(&sklearn_pairs).enumerate() {
-                    let mine: BTreeMap<usize, f64> =
-                        model_pair.dual_coefficients.iter().map(|&(row, value)| (train[row], value)).collect();
+                    let mine: BTreeMap<usize, f64> = model_pair.dual_coefficients.iter().map(|&(row, value)| (train[row], value)).collect();
                     assert_eq!(mine.keys().collect::<Vec<_>>(), theirs.keys().collect::<Vec<_>>(), "{what}: SVs of pair {pair:?}");
                     for (index, value) in &mine {
                         assert!((value - theirs[index]).abs() <= 1e-9, "{what}: dual coef of {index}: {value} vs {}", theirs[index]);
@@ -168,8 +164,7 @@ fn predictions_match_sklearn_default_shrinking_svc() {
 fn cross_validation_on_sklearn_folds_gives_sklearn_scores() {
     for dataset in load().datasets {
         for run in &dataset.runs {
-            let result = cross_validate_svm_on_folds(&dataset.x, &dataset.y, &params(run.c), &dataset.folds, &dataset.adjacent)
-                .expect("valid");
+            let result = cross_validate_svm_on_folds(&dataset.x, &dataset.y, &params(run.c), &dataset.folds, &dataset.adjacent).expect("valid");
             for (fold, (mine, theirs)) in result.folds.iter().zip(&run.folds).enumerate() {
                 assert_eq!(mine.predicted, theirs.predicted, "{} C={} fold {fold}", dataset.name, run.c);
                 assert!((mine.strict_accuracy - theirs.strict_accuracy).abs() < 1e-12);
@@ -209,9 +204,11 @@ fn stratified_folds_partition_and_stratify() {
 fn seeded_cross_validation_is_deterministic_across_thread_counts() {
     let dataset = load().datasets.into_iter().find(|d| d.name == "four_overlapping_10d").expect("dataset");
     let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool").install(|| {
-            cross_validate_svm(&dataset.x, &dataset.y, &params(1.0), 5, 7, &dataset.adjacent).expect("valid")
-        })
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool")
+            .install(|| cross_validate_svm(&dataset.x, &dataset.y, &params(1.0), 5, 7, &dataset.adjacent).expect("valid"))
     };
     assert_eq!(run(1), run(3));
 }
@@ -227,10 +224,7 @@ fn lenient_accuracy_by_hand() {
 #[test]
 fn invalid_svm_inputs_are_errors() {
     let x = vec![vec![0.0], vec![1.0], vec![2.0]];
-    assert!(matches!(
-        SvmModel::fit(&x, &[1, 2, 1], &SvmParams { c: 0.0, ..SvmParams::default() }),
-        Err(ScoreError::InvalidParameter { name: "c", .. })
-    ));
+    assert!(matches!(SvmModel::fit(&x, &[1, 2, 1], &SvmParams { c: 0.0, ..SvmParams::default() }), Err(ScoreError::InvalidParameter { name: "c", .. })));
     assert!(matches!(
         SvmModel::fit(&x, &[1, 2, 1], &SvmParams { gamma: Gamma::Value(-1.0), ..SvmParams::default() }),
         Err(ScoreError::InvalidParameter { name: "gamma", .. })
@@ -240,10 +234,7 @@ fn invalid_svm_inputs_are_errors() {
     let model = SvmModel::fit(&x, &[1, 2, 1], &SvmParams::default()).expect("fits");
     assert!(matches!(model.predict(&[0.0, 1.0]), Err(ScoreError::RaggedRows { .. })));
     let overlapping = vec![vec![0], vec![0, 1]];
-    assert!(matches!(
-        cross_validate_svm_on_folds(&x, &[1, 2, 1], &SvmParams::default(), &overlapping, &[]),
-        Err(ScoreError::InvalidFold { fold: 1, .. })
-    ));
+    assert!(matches!(cross_validate_svm_on_folds(&x, &[1, 2, 1], &SvmParams::default(), &overlapping, &[]), Err(ScoreError::InvalidFold { fold: 1, .. })));
 }
 
 #[test]

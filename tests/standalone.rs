@@ -1,12 +1,10 @@
 //! The stage binaries on their own, as Snakemake, a SLURM array or a user with their own data
 //! would call them: explicit paths, flags, clear errors.
 
-mod common;
-
 use std::process::Command;
 
+use crate::common::{Scratch, stderr};
 use celltopo::table::Table;
-use common::{Scratch, stderr};
 
 fn run(binary: &str, args: &[&str], scratch: &Scratch) -> std::process::Output {
     Command::new(binary).args(args).current_dir(scratch.path()).output().expect("the stage starts")
@@ -21,7 +19,28 @@ fn ok(binary: &str, args: &[&str], scratch: &Scratch) {
 fn the_per_simulation_stages_chain_on_their_own() {
     let scratch = Scratch::new();
     let simulate = env!("CARGO_BIN_EXE_simulate");
-    ok(simulate, &["--n-cells", "30", "--half-width", "6", "--j-bb", "0.25", "--steps", "2000", "--snapshot-every", "1000", "--seed", "5", "--out", "sim.parquet", "--png", "sim.png"], &scratch);
+    ok(
+        simulate,
+        &[
+            "--n-cells",
+            "30",
+            "--half-width",
+            "6",
+            "--j-bb",
+            "0.25",
+            "--steps",
+            "2000",
+            "--snapshot-every",
+            "1000",
+            "--seed",
+            "5",
+            "--out",
+            "sim.parquet",
+            "--png",
+            "sim.png",
+        ],
+        &scratch,
+    );
     ok(env!("CARGO_BIN_EXE_diagrams"), &["--input", "sim.parquet", "--frame", "final", "--out", "d.parquet"], &scratch);
     ok(env!("CARGO_BIN_EXE_images"), &["--input", "d.parquet", "--out", "i.parquet"], &scratch);
     ok(env!("CARGO_BIN_EXE_curves"), &["--input", "d.parquet", "--kind", "betti", "--out", "c.parquet"], &scratch);
@@ -122,7 +141,7 @@ fn the_phase_annotator_runs_on_a_microscopy_csv_and_refuses_bad_thresholds() {
 #[test]
 fn diagrams_written_by_polars_and_pyarrow_in_every_codec_read_with_only_dim_birth_death() {
     let scratch = Scratch::new();
-    let codec = common::python_script("write_foreign_diagrams.py", &[scratch.path().as_os_str()]);
+    let codec = crate::common::python_script("write_foreign_diagrams.py", &[scratch.path().as_os_str()]);
     assert_eq!(codec.trim(), "ZSTD", "Polars' default codec");
     let images = env!("CARGO_BIN_EXE_images");
     ok(images, &["--input", "diagram.csv", "--out", "from_csv.parquet"], &scratch);
@@ -153,7 +172,7 @@ fn diagrams_written_by_polars_and_pyarrow_in_every_codec_read_with_only_dim_birt
 fn files_written_by_polars_go_through_embed_cluster_score_svm_as_scipy_and_sklearn_would() {
     let scratch = Scratch::new();
     let fixture_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/standalone/embedding.json");
-    common::python_script("write_foreign_embedding.py", &[fixture_path.as_os_str(), scratch.path().as_os_str()]);
+    crate::common::python_script("write_foreign_embedding.py", &[fixture_path.as_os_str(), scratch.path().as_os_str()]);
     let fixture: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&fixture_path).unwrap()).unwrap();
     let sims: Vec<String> = fixture["sims"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect();
     let expected: Vec<u64> = fixture["clusters_k3"].as_array().unwrap().iter().map(|c| c.as_u64().unwrap()).collect();
@@ -201,7 +220,11 @@ fn files_written_by_polars_go_through_embed_cluster_score_svm_as_scipy_and_sklea
     }
 
     // The SVM, leave-one-out (54 folds for the 54 labelled rows), against scikit-learn's SVC.
-    ok(env!("CARGO_BIN_EXE_svm"), &["--input", "embedding.parquet", "--labels", "labels.parquet", "--folds", "54", "--adjacent", "ii-iv", "--out", "svm.parquet"], &scratch);
+    ok(
+        env!("CARGO_BIN_EXE_svm"),
+        &["--input", "embedding.parquet", "--labels", "labels.parquet", "--folds", "54", "--adjacent", "ii-iv", "--out", "svm.parquet"],
+        &scratch,
+    );
     let svm = Table::read(&scratch.path().join("svm.parquet")).unwrap();
     let (c, strict, lenient) = (svm.f64_column("c").unwrap(), svm.f64_column("strict_accuracy").unwrap(), svm.f64_column("lenient_accuracy").unwrap());
     assert_eq!(c, [0.5, 1.0, 2.0], "the paper's C values by default");
@@ -217,4 +240,71 @@ fn files_written_by_polars_go_through_embed_cluster_score_svm_as_scipy_and_sklea
     let output = run(cluster, &["--input", "embedding.parquet", "--id", "name", "--k", "3", "--out", "bad.parquet"], &scratch);
     assert!(stderr(&output).contains("column `name` is missing"), "{}", stderr(&output));
     assert!(!scratch.path().join("bad.parquet").exists(), "no partial output");
+}
+
+/// Every file under `dir`, as relative path → bytes.
+fn folder(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let mut files = std::collections::BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(at) = stack.pop() {
+        for entry in std::fs::read_dir(&at).expect("a folder") {
+            let path = entry.expect("an entry").path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                files.insert(path.strip_prefix(dir).expect("inside").to_string_lossy().into_owned(), std::fs::read(&path).expect("readable"));
+            }
+        }
+    }
+    files
+}
+
+#[test]
+fn report_from_files_and_from_a_store_equals_the_report_of_the_run() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", crate::common::SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    let by_run = folder(&scratch.path().join("data/pipelines/pipeline/report"));
+    assert!(by_run.contains_key("index.html") && by_run.len() > 10, "{:?}", by_run.keys());
+
+    // The report task's own record says which files and parameters made it: give the same to
+    // the binary, by flags.
+    let record = std::fs::read_dir(scratch.path().join("data/objects"))
+        .unwrap()
+        .flat_map(|shard| std::fs::read_dir(shard.unwrap().path()).unwrap())
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|e| e == "json") && !path.to_string_lossy().ends_with(".run.json"))
+        .map(|path| serde_json::from_slice::<serde_json::Value>(&std::fs::read(path).unwrap()).unwrap())
+        .find(|record| record["preimage"]["stage"] == "report")
+        .expect("a report record");
+    let params = &record["preimage"]["params"];
+    let mut args: Vec<String> = Vec::new();
+    for input in record["preimage"]["inputs"].as_array().unwrap() {
+        let key = input["key"].as_str().unwrap();
+        args.push(format!("--{}", input["role"].as_str().unwrap()));
+        args.push(format!("data/objects/{}/{key}.parquet", &key[..2]));
+    }
+    let representatives: Vec<&str> = params["representatives"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    assert!(!representatives.is_empty());
+    args.extend(["--representatives".into(), representatives.join(","), "--max-eps".into(), params["max_eps"].to_string()]);
+    args.extend(["--name".into(), params["pipeline"].as_str().unwrap().into(), "--table".into(), "report.parquet".into(), "--out".into(), "from-files".into()]);
+    let report = env!("CARGO_BIN_EXE_report");
+    ok(report, &args.iter().map(String::as_str).collect::<Vec<_>>(), &scratch);
+    let from_files = folder(&scratch.path().join("from-files"));
+    assert_eq!(from_files.keys().collect::<Vec<_>>(), by_run.keys().collect::<Vec<_>>());
+    assert!(from_files == by_run, "the same inputs and parameters give another page");
+    assert!(Table::read(&scratch.path().join("report.parquet")).unwrap().num_rows() == by_run.len());
+
+    ok(report, &["--store", "data", "--pipeline", "pipeline.yaml", "--out", "from-store"], &scratch);
+    assert!(folder(&scratch.path().join("from-store")) == by_run);
+
+    // A store without the run: a clear error naming what to do, and no folder.
+    std::fs::create_dir(scratch.path().join("empty")).unwrap();
+    let refused = run(report, &["--store", "empty", "--pipeline", "pipeline.yaml", "--out", "nothing"], &scratch);
+    assert!(!refused.status.success());
+    assert!(stderr(&refused).contains("is not in the store; run `celltopo run pipeline.yaml` first"), "{}", stderr(&refused));
+    assert!(!scratch.path().join("nothing").exists());
+    // From files, the catalog is required.
+    let refused = run(report, &["--positions", "x.parquet", "--out", "nothing"], &scratch);
+    assert!(!refused.status.success() && stderr(&refused).contains("--catalog"), "{}", stderr(&refused));
 }

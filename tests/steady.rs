@@ -1,7 +1,7 @@
 //! The steady-state test: the trend against a hand calculation, the verdict on series whose
 //! answer is known by construction, and the frame summary of a hand-made frame.
 
-use celltopo::steady::{SteadyParams, steady_from, summarise, trend, verdict, FrameSummary};
+use celltopo::steady::{FrameSummary, SteadyParams, steady_from, summarise, trend, verdict};
 
 /// The paper's frames: step 0 to 5,000,000 every 50,000 (101 frames).
 fn steps() -> Vec<u64> {

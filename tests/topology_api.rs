@@ -3,19 +3,11 @@
 use celltopo::topology::{Metric, PersistencePair, RipsOptions, TopologyError, rips_persistence};
 
 fn bars(pairs: &[PersistencePair], dim: u8) -> Vec<(f64, f64)> {
-    pairs
-        .iter()
-        .filter(|p| p.dim == dim)
-        .map(|p| (p.birth, p.death))
-        .collect()
+    pairs.iter().filter(|p| p.dim == dim).map(|p| (p.birth, p.death)).collect()
 }
 
 fn opts(threshold: f64, metric: Metric) -> RipsOptions {
-    RipsOptions {
-        max_dim: 1,
-        threshold,
-        metric,
-    }
+    RipsOptions { max_dim: 1, threshold, metric }
 }
 
 const INF: f64 = f64::INFINITY;
@@ -24,10 +16,7 @@ const INF: f64 = f64::INFINITY;
 fn unit_square_has_one_loop_from_side_to_diagonal() {
     let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
     let pairs = rips_persistence(&square, &RipsOptions::default()).unwrap();
-    assert_eq!(
-        bars(&pairs, 0),
-        vec![(0.0, 1.0), (0.0, 1.0), (0.0, 1.0), (0.0, INF)]
-    );
+    assert_eq!(bars(&pairs, 0), vec![(0.0, 1.0), (0.0, 1.0), (0.0, 1.0), (0.0, INF)]);
     // The 4-cycle appears when the sides do (1) and is filled when the diagonals do (sqrt 2).
     assert_eq!(bars(&pairs, 1), vec![(1.0, 2f64.sqrt())]);
 }
@@ -45,10 +34,7 @@ fn regular_hexagon_loop_dies_at_the_short_diagonal() {
     let pairs = rips_persistence(&hexagon, &RipsOptions::default()).unwrap();
     let loops = bars(&pairs, 1);
     assert_eq!(loops.len(), 1, "{loops:?}");
-    assert!(
-        (loops[0].0 - 1.0).abs() < 1e-12 && (loops[0].1 - 3f64.sqrt()).abs() < 1e-12,
-        "{loops:?}"
-    );
+    assert!((loops[0].0 - 1.0).abs() < 1e-12 && (loops[0].1 - 3f64.sqrt()).abs() < 1e-12, "{loops:?}");
 }
 
 #[test]
@@ -78,9 +64,7 @@ fn torus_lattice_shows_the_two_essential_torus_loops() {
     // 32 edges of length 1 and the diagonals of length sqrt 2 fill the 16 squares. The squares'
     // cycles span 15 dimensions (they sum to zero) and die at sqrt 2; the two loops around the
     // torus stay alive at the threshold.
-    let lattice: Vec<[f64; 2]> = (0..16)
-        .map(|i| [-2.0 + (i % 4) as f64, -2.0 + (i / 4) as f64])
-        .collect();
+    let lattice: Vec<[f64; 2]> = (0..16).map(|i| [-2.0 + (i % 4) as f64, -2.0 + (i / 4) as f64]).collect();
     let torus = rips_persistence(&lattice, &opts(1.5, Metric::Torus { half_width: 2.0 })).unwrap();
     let mut expected = vec![(1.0, 2f64.sqrt()); 15];
     expected.extend([(1.0, INF); 2]);
@@ -95,32 +79,11 @@ fn torus_lattice_shows_the_two_essential_torus_loops() {
 fn degenerate_clouds() {
     let options = RipsOptions::default();
     assert!(rips_persistence(&[], &options).unwrap().is_empty());
-    assert_eq!(
-        rips_persistence(&[[3.0, 4.0]], &options).unwrap(),
-        vec![PersistencePair {
-            dim: 0,
-            birth: 0.0,
-            death: INF
-        }]
-    );
+    assert_eq!(rips_persistence(&[[3.0, 4.0]], &options).unwrap(), vec![PersistencePair { dim: 0, birth: 0.0, death: INF }]);
     // Three copies of one point and one point 5 away: the zero-length merges are dropped.
     let duplicates = [[1.0, 1.0], [1.0, 1.0], [4.0, 5.0], [1.0, 1.0]];
     let pairs = rips_persistence(&duplicates, &options).unwrap();
-    assert_eq!(
-        pairs,
-        vec![
-            PersistencePair {
-                dim: 0,
-                birth: 0.0,
-                death: 5.0
-            },
-            PersistencePair {
-                dim: 0,
-                birth: 0.0,
-                death: INF
-            }
-        ]
-    );
+    assert_eq!(pairs, vec![PersistencePair { dim: 0, birth: 0.0, death: 5.0 }, PersistencePair { dim: 0, birth: 0.0, death: INF }]);
     // Collinear points never enclose anything.
     let line: Vec<[f64; 2]> = (0..30).map(|i| [0.7 * i as f64, 0.0]).collect();
     let pairs = rips_persistence(&line, &options).unwrap();
@@ -131,14 +94,7 @@ fn degenerate_clouds() {
 #[test]
 fn max_dim_zero_returns_only_components() {
     let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-    let pairs = rips_persistence(
-        &square,
-        &RipsOptions {
-            max_dim: 0,
-            ..RipsOptions::default()
-        },
-    )
-    .unwrap();
+    let pairs = rips_persistence(&square, &RipsOptions { max_dim: 0, ..RipsOptions::default() }).unwrap();
     assert!(pairs.iter().all(|p| p.dim == 0));
     assert_eq!(pairs.len(), 4);
 }
@@ -147,24 +103,15 @@ fn max_dim_zero_returns_only_components() {
 fn output_is_sorted_and_repeatable() {
     let mut state = 12345u64;
     let mut unit = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     let cloud: Vec<[f64; 2]> = (0..300).map(|_| [30.0 * unit(), 30.0 * unit()]).collect();
     let first = rips_persistence(&cloud, &RipsOptions::default()).unwrap();
     let second = rips_persistence(&cloud, &RipsOptions::default()).unwrap();
     assert_eq!(first, second);
-    assert!(
-        first
-            .windows(2)
-            .all(|w| { (w[0].dim, w[0].birth, w[0].death) <= (w[1].dim, w[1].birth, w[1].death) })
-    );
-    assert!(
-        first.iter().all(|p| p.death > p.birth),
-        "zero-persistence pairs must be dropped"
-    );
+    assert!(first.windows(2).all(|w| { (w[0].dim, w[0].birth, w[0].death) <= (w[1].dim, w[1].birth, w[1].death) }));
+    assert!(first.iter().all(|p| p.death > p.birth), "zero-persistence pairs must be dropped");
     assert!(first.iter().any(|p| p.dim == 1));
 }
 
@@ -172,80 +119,32 @@ fn output_is_sorted_and_repeatable() {
 fn invalid_input_is_refused_with_the_field_named() {
     let options = RipsOptions::default();
     let error = rips_persistence(&[[0.0, 0.0], [1.0, f64::NAN]], &options).unwrap_err();
-    assert!(
-        matches!(
-            error,
-            TopologyError::NonFiniteCoordinate {
-                index: 1,
-                axis: 1,
-                ..
-            }
-        ),
-        "{error:?}"
-    );
+    assert!(matches!(error, TopologyError::NonFiniteCoordinate { index: 1, axis: 1, .. }), "{error:?}");
     assert!(error.to_string().contains("points[1][1]"), "{error}");
 
     for threshold in [-1.0, f64::NAN] {
-        let error =
-            rips_persistence(&[[0.0, 0.0]], &opts(threshold, Metric::Euclidean)).unwrap_err();
-        assert!(
-            matches!(error, TopologyError::InvalidThreshold { .. }),
-            "{error:?}"
-        );
+        let error = rips_persistence(&[[0.0, 0.0]], &opts(threshold, Metric::Euclidean)).unwrap_err();
+        assert!(matches!(error, TopologyError::InvalidThreshold { .. }), "{error:?}");
         assert!(error.to_string().contains("threshold"), "{error}");
     }
-    let error = rips_persistence(
-        &[[0.0, 0.0]],
-        &RipsOptions {
-            max_dim: 2,
-            ..options.clone()
-        },
-    )
-    .unwrap_err();
+    let error = rips_persistence(&[[0.0, 0.0]], &RipsOptions { max_dim: 2, ..options.clone() }).unwrap_err();
     assert_eq!(error, TopologyError::UnsupportedMaxDim { value: 2 });
     assert!(error.to_string().contains("max_dim = 2"), "{error}");
     for half_width in [0.0, -3.0, f64::INFINITY] {
-        let error =
-            rips_persistence(&[[0.0, 0.0]], &opts(20.0, Metric::Torus { half_width })).unwrap_err();
-        assert!(
-            matches!(error, TopologyError::InvalidHalfWidth { .. }),
-            "{error:?}"
-        );
+        let error = rips_persistence(&[[0.0, 0.0]], &opts(20.0, Metric::Torus { half_width })).unwrap_err();
+        assert!(matches!(error, TopologyError::InvalidHalfWidth { .. }), "{error:?}");
         assert!(error.to_string().contains("half_width"), "{error}");
     }
     // The full filtration is allowed.
-    assert!(
-        rips_persistence(
-            &[[0.0, 0.0], [1.0, 0.0]],
-            &opts(f64::INFINITY, Metric::Euclidean)
-        )
-        .is_ok()
-    );
+    assert!(rips_persistence(&[[0.0, 0.0], [1.0, 0.0]], &opts(f64::INFINITY, Metric::Euclidean)).is_ok());
 }
 
 #[test]
 fn options_deserialize_strictly() {
-    let parsed: RipsOptions = serde_json::from_str(
-        r#"{"max_dim": 1, "threshold": 12.5, "metric": {"torus": {"half_width": 20.0}}}"#,
-    )
-    .unwrap();
-    assert_eq!(
-        parsed,
-        RipsOptions {
-            max_dim: 1,
-            threshold: 12.5,
-            metric: Metric::Torus { half_width: 20.0 }
-        }
-    );
+    let parsed: RipsOptions = serde_json::from_str(r#"{"max_dim": 1, "threshold": 12.5, "metric": {"torus": {"half_width": 20.0}}}"#).unwrap();
+    assert_eq!(parsed, RipsOptions { max_dim: 1, threshold: 12.5, metric: Metric::Torus { half_width: 20.0 } });
     let defaults: RipsOptions = serde_json::from_str("{}").unwrap();
     assert_eq!(defaults, RipsOptions::default());
-    assert_eq!(
-        defaults,
-        RipsOptions {
-            max_dim: 1,
-            threshold: 20.0,
-            metric: Metric::Euclidean
-        }
-    );
+    assert_eq!(defaults, RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean });
     assert!(serde_json::from_str::<RipsOptions>(r#"{"treshold": 3}"#).is_err());
 }

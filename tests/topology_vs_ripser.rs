@@ -15,53 +15,25 @@ struct Case {
 fn load_cases() -> Vec<Case> {
     let text = include_str!("fixtures/topology/rips_cases.json");
     let root: Value = serde_json::from_str(text).expect("fixture file is valid JSON");
-    assert!(
-        root["ripser_version"].is_string(),
-        "fixture records the ripser version"
-    );
+    assert!(root["ripser_version"].is_string(), "fixture records the ripser version");
     root["cases"]
         .as_array()
         .expect("cases array")
         .iter()
         .map(|case| {
-            let points = case["points"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
-                .collect();
+            let points = case["points"].as_array().unwrap().iter().map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()]).collect();
             let metric = match case["half_width"].as_f64() {
                 Some(half_width) => Metric::Torus { half_width },
                 None => Metric::Euclidean,
             };
-            let options = RipsOptions {
-                max_dim: case["maxdim"].as_u64().unwrap() as usize,
-                threshold: case["threshold"].as_f64().unwrap(),
-                metric,
-            };
+            let options = RipsOptions { max_dim: case["maxdim"].as_u64().unwrap() as usize, threshold: case["threshold"].as_f64().unwrap(), metric };
             let expected = case["diagrams"]
                 .as_array()
                 .unwrap()
                 .iter()
-                .map(|dgm| {
-                    dgm.as_array()
-                        .unwrap()
-                        .iter()
-                        .map(|bar| {
-                            (
-                                bar[0].as_f64().unwrap(),
-                                bar[1].as_f64().unwrap_or(f64::INFINITY),
-                            )
-                        })
-                        .collect()
-                })
+                .map(|dgm| dgm.as_array().unwrap().iter().map(|bar| (bar[0].as_f64().unwrap(), bar[1].as_f64().unwrap_or(f64::INFINITY))).collect())
                 .collect();
-            Case {
-                name: case["name"].as_str().unwrap().to_string(),
-                points,
-                options,
-                expected,
-            }
+            Case { name: case["name"].as_str().unwrap().to_string(), points, options, expected }
         })
         .collect()
 }
@@ -77,22 +49,15 @@ fn close(ours: f64, theirs: f64) -> bool {
 /// Multiset equality up to f32 rounding: a greedy one-to-one matching that must use every bar.
 fn same_multiset(ours: &[(f64, f64)], theirs: &[(f64, f64)]) -> Result<(), String> {
     if ours.len() != theirs.len() {
-        return Err(format!(
-            "{} bars here, {} in ripser.py",
-            ours.len(),
-            theirs.len()
-        ));
+        return Err(format!("{} bars here, {} in ripser.py", ours.len(), theirs.len()));
     }
     let mut used = vec![false; ours.len()];
     for &(birth, death) in theirs {
-        let found = (0..ours.len())
-            .find(|&i| !used[i] && close(ours[i].0, birth) && close(ours[i].1, death));
+        let found = (0..ours.len()).find(|&i| !used[i] && close(ours[i].0, birth) && close(ours[i].1, death));
         match found {
             Some(i) => used[i] = true,
             None => {
-                return Err(format!(
-                    "ripser.py bar ({birth}, {death}) has no counterpart"
-                ));
+                return Err(format!("ripser.py bar ({birth}, {death}) has no counterpart"));
             }
         }
     }
@@ -100,15 +65,7 @@ fn same_multiset(ours: &[(f64, f64)], theirs: &[(f64, f64)]) -> Result<(), Strin
 }
 
 fn by_dimension(pairs: &[PersistencePair], dims: usize) -> Vec<Vec<(f64, f64)>> {
-    (0..dims)
-        .map(|dim| {
-            pairs
-                .iter()
-                .filter(|p| p.dim as usize == dim)
-                .map(|p| (p.birth, p.death))
-                .collect()
-        })
-        .collect()
+    (0..dims).map(|dim| pairs.iter().filter(|p| p.dim as usize == dim).map(|p| (p.birth, p.death)).collect()).collect()
 }
 
 #[test]
@@ -119,11 +76,7 @@ fn diagrams_match_ripser_py_on_every_fixture() {
     for case in &cases {
         let pairs = rips_persistence(&case.points, &case.options).expect("valid input");
         let ours = by_dimension(&pairs, case.expected.len());
-        assert!(
-            pairs.iter().all(|p| (p.dim as usize) < case.expected.len()),
-            "{}: extra dimension",
-            case.name
-        );
+        assert!(pairs.iter().all(|p| (p.dim as usize) < case.expected.len()), "{}: extra dimension", case.name);
         for (dim, (mine, theirs)) in ours.iter().zip(&case.expected).enumerate() {
             if let Err(why) = same_multiset(mine, theirs) {
                 failures.push(format!("{} H{dim}: {why}", case.name));
@@ -138,46 +91,26 @@ fn fixtures_exercise_both_dimensions_and_essential_classes() {
     // Guards the fixture set itself: without H1 bars and essential H1 classes the comparison
     // above would not test the reduction.
     let cases = load_cases();
-    let h1_bars: usize = cases
-        .iter()
-        .filter(|c| c.expected.len() > 1)
-        .map(|c| c.expected[1].len())
-        .sum();
-    let essential_h1 = cases
-        .iter()
-        .filter(|c| c.expected.len() > 1)
-        .flat_map(|c| &c.expected[1])
-        .filter(|bar| bar.1.is_infinite())
-        .count();
+    let h1_bars: usize = cases.iter().filter(|c| c.expected.len() > 1).map(|c| c.expected[1].len()).sum();
+    let essential_h1 = cases.iter().filter(|c| c.expected.len() > 1).flat_map(|c| &c.expected[1]).filter(|bar| bar.1.is_infinite()).count();
     assert!(h1_bars > 100, "only {h1_bars} H1 bars in the fixtures");
-    assert!(
-        essential_h1 >= 2,
-        "only {essential_h1} essential H1 bars in the fixtures"
-    );
+    assert!(essential_h1 >= 2, "only {essential_h1} essential H1 bars in the fixtures");
 }
 
 #[test]
 fn point_order_does_not_change_tie_heavy_diagrams() {
     // On lattices many edges tie; the engine breaks ties by vertex index, so relabelling the
     // points changes every tie-break. The diagram must come out bit-for-bit the same.
-    for case in load_cases()
-        .iter()
-        .filter(|c| c.name.contains("lattice") || c.name.contains("collinear"))
-    {
+    for case in load_cases().iter().filter(|c| c.name.contains("lattice") || c.name.contains("collinear")) {
         let reference = rips_persistence(&case.points, &case.options).unwrap();
         let n = case.points.len();
         for stride in [7usize, 13, 31] {
             if n < 2 || gcd(stride, n) != 1 {
                 continue;
             }
-            let permuted: Vec<[f64; 2]> =
-                (0..n).map(|i| case.points[(i * stride + 3) % n]).collect();
+            let permuted: Vec<[f64; 2]> = (0..n).map(|i| case.points[(i * stride + 3) % n]).collect();
             let pairs = rips_persistence(&permuted, &case.options).unwrap();
-            assert_eq!(
-                pairs, reference,
-                "{} relabelled with stride {stride}",
-                case.name
-            );
+            assert_eq!(pairs, reference, "{} relabelled with stride {stride}", case.name);
         }
     }
 }

@@ -45,10 +45,7 @@ pub fn cut_maxclust(linkage: &Linkage, k: usize) -> Result<Vec<u32>, ClusterErro
 fn validate_linkage(linkage: &Linkage) -> Result<Vec<[usize; 2]>, ClusterError> {
     let merges = &linkage.merges;
     if merges.is_empty() {
-        return Err(ClusterError::InvalidLinkage {
-            merge: 0,
-            reason: "no merges; a linkage needs at least 2 points".to_string(),
-        });
+        return Err(ClusterError::InvalidLinkage { merge: 0, reason: "no merges; a linkage needs at least 2 points".to_string() });
     }
     let n = linkage.n_points();
     let mut used = vec![false; 2 * n - 1];
@@ -59,10 +56,7 @@ fn validate_linkage(linkage: &Linkage) -> Result<Vec<[usize; 2]>, ClusterError> 
         let mut ids = [0usize; 2];
         for (slot, value) in ids.iter_mut().zip([a, b]) {
             if !(value >= 0.0 && value.fract() == 0.0 && value < (n + i) as f64) {
-                return Err(invalid(format!(
-                    "child id {value} must be an integer in [0, {}) (points or earlier merges)",
-                    n + i
-                )));
+                return Err(invalid(format!("child id {value} must be an integer in [0, {}) (points or earlier merges)", n + i)));
             }
             *slot = value as usize;
             if used[*slot] {
@@ -78,10 +72,7 @@ fn validate_linkage(linkage: &Linkage) -> Result<Vec<[usize; 2]>, ClusterError> 
         }
         sizes[n + i] = sizes[ids[0]] + sizes[ids[1]];
         if size != sizes[n + i] as f64 {
-            return Err(invalid(format!(
-                "size {size} differs from the {} points of its children",
-                sizes[n + i]
-            )));
+            return Err(invalid(format!("size {size} differs from the {} points of its children", sizes[n + i])));
         }
         children.push(ids);
     }
@@ -107,13 +98,7 @@ fn max_height_per_subtree(linkage: &Linkage, children: &[[usize; 2]]) -> Vec<f64
 
 /// Whether cutting at `threshold` leaves more than `max_clusters` clusters
 /// (the depth-first count of scipy, which stops as soon as the count is exceeded).
-fn exceeds_cluster_count(
-    children: &[[usize; 2]],
-    max_height: &[f64],
-    n: usize,
-    threshold: f64,
-    max_clusters: usize,
-) -> bool {
+fn exceeds_cluster_count(children: &[[usize; 2]], max_height: &[f64], n: usize, threshold: f64, max_clusters: usize) -> bool {
     let mut visited = vec![false; 2 * n - 1];
     let mut stack = vec![2 * n - 2];
     let mut count = 0usize;

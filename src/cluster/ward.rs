@@ -115,19 +115,15 @@ fn condensed_euclidean(points: &[Vec<f64>]) -> Vec<f64> {
     distances
 }
 
-
 /// Rows of the distance matrix sharing one pass over the packed points.
 const TILE: usize = 16;
-
 
 /// Lance–Williams update for Ward, in scipy's operation order (`_ward` in
 /// `_hierarchy_distance_update.pxi`) so that results are bit-identical.
 #[inline]
 fn ward_update(d_xi: f64, d_yi: f64, d_xy: f64, size_x: usize, size_y: usize, size_i: usize) -> f64 {
     let t = 1.0 / (size_x + size_y + size_i) as f64;
-    ((size_i + size_x) as f64 * t * d_xi * d_xi + (size_i + size_y) as f64 * t * d_yi * d_yi
-        - size_i as f64 * t * d_xy * d_xy)
-        .sqrt()
+    ((size_i + size_x) as f64 * t * d_xi * d_xi + (size_i + size_y) as f64 * t * d_yi * d_yi - size_i as f64 * t * d_xy * d_xy).sqrt()
 }
 
 /// One merge as found by the chain: two slot indices (a slot is the index of the
@@ -226,11 +222,7 @@ impl CondensedIndex {
 /// chain order, NaN last), then scipy's union-find relabelling of slots to cluster
 /// ids in the sorted order.
 fn sort_and_relabel(mut merges: Vec<ChainMerge>, n: usize) -> Vec<[f64; 4]> {
-    merges.sort_by(|a, b| {
-        a.height
-            .partial_cmp(&b.height)
-            .unwrap_or_else(|| a.height.is_nan().cmp(&b.height.is_nan()))
-    });
+    merges.sort_by(|a, b| a.height.partial_cmp(&b.height).unwrap_or_else(|| a.height.is_nan().cmp(&b.height.is_nan())));
     let mut union_find = LinkageUnionFind::new(n);
     merges
         .iter()

@@ -9,7 +9,7 @@
 //!
 //! Defaults (one hidden layer of 256, 50 epochs, batches of 64, learning rate 1e-3, no early
 //! stopping) were chosen by measurement on paper-sized synthetic blocks: see [`AeParams`] and
-//! bench/embed_ae_study.md.
+//! benches/peers/embed_ae_study.md.
 
 use super::linalg::matmul_par;
 use super::{EmbedError, Embedding, Matrix, invalid};
@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 /// Autoencoder options.
 ///
-/// The defaults come from a one-factor-at-a-time study (bench/embed_ae_study.md; command
+/// The defaults come from a one-factor-at-a-time study (benches/peers/embed_ae_study.md; command
 /// `RAYON_NUM_THREADS=1 cargo bench --bench embed_ae_study`) on synthetic persistence-image-like
 /// blocks of the paper's size, 1,536 rows × 20,000 (H1 image) and × 200 (H0) features, 12
 /// clusters, scored by Ward accuracy on the 20-d codes:
@@ -85,15 +85,7 @@ impl Layer {
         let bound = 1.0 / (inputs as f32).sqrt();
         let weight = Mat::from_fn(outputs, inputs, |_, _| rng.random_range(-bound..bound));
         let bias = (0..outputs).map(|_| rng.random_range(-bound..bound)).collect();
-        Self {
-            weight,
-            bias,
-            relu,
-            m_w: Mat::zeros(outputs, inputs),
-            v_w: Mat::zeros(outputs, inputs),
-            m_b: vec![0.0; outputs],
-            v_b: vec![0.0; outputs],
-        }
+        Self { weight, bias, relu, m_w: Mat::zeros(outputs, inputs), v_w: Mat::zeros(outputs, inputs), m_b: vec![0.0; outputs], v_b: vec![0.0; outputs] }
     }
 
     fn forward(&self, input: &Mat<f32>) -> Mat<f32> {
@@ -290,9 +282,7 @@ pub fn autoencoder_with_snapshots(
     widths.push(x.cols);
     let last = widths.len() - 2;
     let latent_layer = params.hidden.len();
-    let layers = (0..=last)
-        .map(|l| Layer::new(widths[l], widths[l + 1], l != latent_layer && l != last, &mut rng))
-        .collect();
+    let layers = (0..=last).map(|l| Layer::new(widths[l], widths[l + 1], l != latent_layer && l != last, &mut rng)).collect();
     let mut net = Network { layers, latent_layer, steps: 0 };
 
     let mut order: Vec<usize> = (0..n).collect();

@@ -4,9 +4,9 @@
 //! over column chunks, which bounds the extra memory to one chunk.
 
 use super::{EmbedError, Matrix};
+use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::matmul::matmul;
-use faer::diag::Diag;
 use faer::{Accum, Mat, MatRef, Par};
 
 /// Parallelism of the decompositions (eigen, SVD): sequential, because their blocked algorithms
@@ -94,15 +94,8 @@ pub(crate) fn sym_eigen(a: MatRef<'_, f64>, context: &'static str) -> Result<(Ve
     let mut vectors = Mat::<f64>::zeros(n, n);
     let mut values = Diag::<f64>::zeros(n);
     let scratch = evd::self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::Yes, PAR, Default::default());
-    evd::self_adjoint_evd(
-        a,
-        values.as_mut(),
-        Some(vectors.as_mut()),
-        PAR,
-        MemStack::new(&mut MemBuffer::new(scratch)),
-        Default::default(),
-    )
-    .map_err(|e| EmbedError::Decomposition { context, message: format!("{e:?}") })?;
+    evd::self_adjoint_evd(a, values.as_mut(), Some(vectors.as_mut()), PAR, MemStack::new(&mut MemBuffer::new(scratch)), Default::default())
+        .map_err(|e| EmbedError::Decomposition { context, message: format!("{e:?}") })?;
     let values = (0..n).map(|i| values[i]).collect();
     Ok((values, vectors))
 }
@@ -112,24 +105,9 @@ pub(crate) fn singular_values(a: MatRef<'_, f64>, context: &'static str) -> Resu
     use faer::linalg::svd::{self, ComputeSvdVectors};
     let size = a.nrows().min(a.ncols());
     let mut values = Diag::<f64>::zeros(size);
-    let scratch = svd::svd_scratch::<f64>(
-        a.nrows(),
-        a.ncols(),
-        ComputeSvdVectors::No,
-        ComputeSvdVectors::No,
-        PAR,
-        Default::default(),
-    );
-    svd::svd(
-        a,
-        values.as_mut(),
-        None,
-        None,
-        PAR,
-        MemStack::new(&mut MemBuffer::new(scratch)),
-        Default::default(),
-    )
-    .map_err(|e| EmbedError::Decomposition { context, message: format!("{e:?}") })?;
+    let scratch = svd::svd_scratch::<f64>(a.nrows(), a.ncols(), ComputeSvdVectors::No, ComputeSvdVectors::No, PAR, Default::default());
+    svd::svd(a, values.as_mut(), None, None, PAR, MemStack::new(&mut MemBuffer::new(scratch)), Default::default())
+        .map_err(|e| EmbedError::Decomposition { context, message: format!("{e:?}") })?;
     Ok((0..size).map(|i| values[i]).collect())
 }
 
@@ -222,15 +200,7 @@ pub(crate) fn thin_svd(a: MatRef<'_, f64>, context: &'static str) -> Result<Thin
     let mut v = Mat::<f64>::zeros(n, size);
     let mut values = Diag::<f64>::zeros(size);
     let scratch = svd::svd_scratch::<f64>(m, n, ComputeSvdVectors::Thin, ComputeSvdVectors::Thin, PAR, Default::default());
-    svd::svd(
-        a,
-        values.as_mut(),
-        Some(u.as_mut()),
-        Some(v.as_mut()),
-        PAR,
-        MemStack::new(&mut MemBuffer::new(scratch)),
-        Default::default(),
-    )
-    .map_err(|e| EmbedError::Decomposition { context, message: format!("{e:?}") })?;
+    svd::svd(a, values.as_mut(), Some(u.as_mut()), Some(v.as_mut()), PAR, MemStack::new(&mut MemBuffer::new(scratch)), Default::default())
+        .map_err(|e| EmbedError::Decomposition { context, message: format!("{e:?}") })?;
     Ok((u, (0..size).map(|i| values[i]).collect(), v))
 }

@@ -76,6 +76,19 @@ pub enum Method {
     Autoencoder(AeParams),
 }
 
+impl Method {
+    /// The method's tag, as results tables and keys name it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::None => "none",
+            Method::Pca(_) => "pca",
+            Method::Umap(_) => "umap",
+            Method::Phate(_) => "phate",
+            Method::Autoencoder(_) => "autoencoder",
+        }
+    }
+}
+
 /// Per-value preprocessing applied before the reduction, in the order listed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -179,12 +192,7 @@ pub fn embed(x: &Matrix, method: &Method, dims: usize, seed: u64) -> Result<Embe
         return Err(invalid("dims", dims, "≥ 1"));
     }
     match method {
-        Method::None => Ok(Embedding {
-            rows: x.rows,
-            dims: x.cols,
-            data: x.data.clone(),
-            info: serde_json::json!({}),
-        }),
+        Method::None => Ok(Embedding { rows: x.rows, dims: x.cols, data: x.data.clone(), info: serde_json::json!({}) }),
         Method::Pca(p) => Ok(pca(x, dims, p, seed)?.into_embedding()),
         Method::Umap(p) => umap(x, dims, p, seed),
         Method::Phate(p) => phate(x, dims, p),
@@ -195,21 +203,12 @@ pub fn embed(x: &Matrix, method: &Method, dims: usize, seed: u64) -> Result<Embe
 /// Reduces each block alone to `dims_per_block` dimensions and concatenates the results column-wise,
 /// in block order. Block `b` uses seed `seed + b` so that identical blocks still get independent
 /// random streams. `info` is an array with one entry per block.
-pub fn embed_blocks(
-    blocks: &[Matrix],
-    method: &Method,
-    dims_per_block: usize,
-    seed: u64,
-) -> Result<Embedding, EmbedError> {
+pub fn embed_blocks(blocks: &[Matrix], method: &Method, dims_per_block: usize, seed: u64) -> Result<Embedding, EmbedError> {
     let first = blocks.first().ok_or(EmbedError::NoBlocks)?;
     if let Some((block, b)) = blocks.iter().enumerate().find(|(_, b)| b.rows != first.rows) {
         return Err(EmbedError::BlockRows { block, rows: b.rows, expected: first.rows });
     }
-    let parts = blocks
-        .iter()
-        .enumerate()
-        .map(|(b, x)| embed(x, method, dims_per_block, seed.wrapping_add(b as u64)))
-        .collect::<Result<Vec<_>, _>>()?;
+    let parts = blocks.iter().enumerate().map(|(b, x)| embed(x, method, dims_per_block, seed.wrapping_add(b as u64))).collect::<Result<Vec<_>, _>>()?;
     let dims: usize = parts.iter().map(|e| e.dims).sum();
     let mut data = Vec::with_capacity(first.rows * dims);
     for i in 0..first.rows {

@@ -61,11 +61,7 @@ impl PcaSolver {
             PcaSolver::Auto => {
                 let tall_and_narrow = cols <= 1000 && rows >= 10 * cols;
                 let small = rows.max(cols) <= 500;
-                if !tall_and_narrow && !small && (dims as f64) < 0.8 * rows.min(cols) as f64 {
-                    PcaSolver::Randomized
-                } else {
-                    PcaSolver::Full
-                }
+                if !tall_and_narrow && !small && (dims as f64) < 0.8 * rows.min(cols) as f64 { PcaSolver::Randomized } else { PcaSolver::Full }
             }
             chosen => chosen,
         }
@@ -161,10 +157,7 @@ pub fn pca(x: &Matrix, dims: usize, params: &PcaParams, seed: u64) -> Result<Pca
     let denom = (n.max(2) - 1) as f64;
     let explained_variance: Vec<f64> = singular_values.iter().map(|s| s * s / denom).collect();
     let total_variance = total_ss / denom;
-    let explained_variance_ratio: Vec<f64> = explained_variance
-        .iter()
-        .map(|v| if total_variance > 0.0 { v / total_variance } else { 0.0 })
-        .collect();
+    let explained_variance_ratio: Vec<f64> = explained_variance.iter().map(|v| if total_variance > 0.0 { v / total_variance } else { 0.0 }).collect();
     if params.whiten {
         for k in 0..dims {
             let sd = explained_variance[k].sqrt();
@@ -173,18 +166,7 @@ pub fn pca(x: &Matrix, dims: usize, params: &PcaParams, seed: u64) -> Result<Pca
             }
         }
     }
-    Ok(PcaFit {
-        rows: n,
-        dims,
-        scores,
-        components,
-        explained_variance,
-        explained_variance_ratio,
-        singular_values,
-        mean,
-        solver,
-        n_iter,
-    })
+    Ok(PcaFit { rows: n, dims, scores, components, explained_variance, explained_variance_ratio, singular_values, mean, solver, n_iter })
 }
 
 /// The top of an SVD of `Xc`, before the sign convention is applied.
@@ -278,14 +260,7 @@ fn xt_times(x: &Matrix, mean: &[f64], u: &Mat<f64>) -> Mat<f64> {
 
 /// Randomised: range finder with power iterations, then Rayleigh–Ritz on the subspace found
 /// (see the module documentation for the precision of each step).
-fn randomized(
-    x: &Matrix,
-    mean: &[f64],
-    dims: usize,
-    n_oversamples: usize,
-    n_iter: usize,
-    seed: u64,
-) -> Result<Truncated, EmbedError> {
+fn randomized(x: &Matrix, mean: &[f64], dims: usize, n_oversamples: usize, n_iter: usize, seed: u64) -> Result<Truncated, EmbedError> {
     let (n, p) = (x.rows, x.cols);
     let width = (dims + n_oversamples).min(n.min(p));
     let data = MatRef::from_row_major_slice(&x.data, n, p);
@@ -343,8 +318,7 @@ fn to_f32(a: &Mat<f64>) -> Mat<f32> {
 fn centred_times(data: MatRef<'_, f32>, mean: &[f32], b: &Mat<f32>) -> Mat<f64> {
     let mut xb = Mat::<f32>::zeros(data.nrows(), b.ncols());
     matmul(xb.as_mut(), Accum::Replace, data, b.as_ref(), 1.0, super::linalg::matmul_par());
-    let offsets: Vec<f64> =
-        (0..b.ncols()).map(|c| b.col_as_slice(c).iter().zip(mean).map(|(&v, &m)| v as f64 * m as f64).sum()).collect();
+    let offsets: Vec<f64> = (0..b.ncols()).map(|c| b.col_as_slice(c).iter().zip(mean).map(|(&v, &m)| v as f64 * m as f64).sum()).collect();
     Mat::from_fn(data.nrows(), b.ncols(), |i, c| xb[(i, c)] as f64 - offsets[c])
 }
 

@@ -192,8 +192,8 @@ fn find_knee_point(y: &[f64]) -> usize {
     for breakpoint in 1..len - 1 {
         let (mf, bf) = forward[breakpoint - 1];
         let (mb, bb) = backward[breakpoint - 1];
-        let error: f64 = (0..=breakpoint).map(|i| (mf * x[i] + bf - y[i]).abs()).sum::<f64>()
-            + (breakpoint..len).map(|i| (mb * x[i] + bb - y[i]).abs()).sum::<f64>();
+        let error: f64 =
+            (0..=breakpoint).map(|i| (mf * x[i] + bf - y[i]).abs()).sum::<f64>() + (breakpoint..len).map(|i| (mb * x[i] + bb - y[i]).abs()).sum::<f64>();
         // numpy's argmin keeps the first minimum; NaN errors never win here.
         if error < best.0 {
             best = (error, breakpoint);

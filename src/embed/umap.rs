@@ -37,15 +37,7 @@ pub struct UmapParams {
 
 impl Default for UmapParams {
     fn default() -> Self {
-        Self {
-            n_neighbors: 15,
-            min_dist: 0.1,
-            spread: 1.0,
-            n_epochs: None,
-            learning_rate: 1.0,
-            negative_sample_rate: 5,
-            repulsion_strength: 1.0,
-        }
+        Self { n_neighbors: 15, min_dist: 0.1, spread: 1.0, n_epochs: None, learning_rate: 1.0, negative_sample_rate: 5, repulsion_strength: 1.0 }
     }
 }
 
@@ -118,9 +110,7 @@ fn check_params(p: &UmapParams, n: usize, dims: usize) -> Result<(), EmbedError>
 pub fn find_ab_params(spread: f64, min_dist: f64) -> Result<(f64, f64), EmbedError> {
     let xs: Vec<f64> = (0..300).map(|i| 3.0 * spread * i as f64 / 299.0).collect();
     let ys: Vec<f64> = xs.iter().map(|&x| if x < min_dist { 1.0 } else { (-(x - min_dist) / spread).exp() }).collect();
-    let sse = |a: f64, b: f64| -> f64 {
-        xs.iter().zip(&ys).map(|(&x, &y)| (1.0 / (1.0 + a * x.powf(2.0 * b)) - y).powi(2)).sum()
-    };
+    let sse = |a: f64, b: f64| -> f64 { xs.iter().zip(&ys).map(|(&x, &y)| (1.0 / (1.0 + a * x.powf(2.0 * b)) - y).powi(2)).sum() };
     let (mut a, mut b) = (1.0f64, 1.0f64);
     let mut lambda = 1e-3;
     let mut current = sse(a, b);
@@ -229,7 +219,11 @@ fn fuzzy_simplicial_set(n: usize, k: usize, idx: &[usize], dist: &[f64]) -> Vec<
         let (i, j) = (both[s].0, both[s].1);
         let (mut fwd, mut rev) = (0.0, 0.0);
         while s < both.len() && both[s].0 == i && both[s].1 == j {
-            if both[s].3 { fwd = both[s].2 } else { rev = both[s].2 }
+            if both[s].3 {
+                fwd = both[s].2
+            } else {
+                rev = both[s].2
+            }
             s += 1;
         }
         let weight = fwd + rev - fwd * rev;
@@ -291,13 +285,7 @@ fn laplacian_eigenmap(w: &Mat<f64>, dims: usize) -> Result<Mat<f64>, EmbedError>
 /// umap-learn's spectral layout, including its `multi_component_layout` for disconnected graphs:
 /// component positions from a meta-layout, each component's own eigenmap scaled into half the
 /// distance to the nearest other component. Returns the layout and the number of components.
-fn spectral_init(
-    n: usize,
-    dims: usize,
-    edges: &[Edge],
-    x: &Matrix,
-    rng: &mut ChaCha8Rng,
-) -> Result<(Vec<f64>, usize), EmbedError> {
+fn spectral_init(n: usize, dims: usize, edges: &[Edge], x: &Matrix, rng: &mut ChaCha8Rng) -> Result<(Vec<f64>, usize), EmbedError> {
     let (label, n_comp) = components(n, edges);
     let dense_weights = |members: &[usize]| {
         let mut pos = vec![usize::MAX; n];
@@ -338,9 +326,7 @@ fn spectral_init(
             }
         } else {
             let layout = laplacian_eigenmap(&dense_weights(&members), dims)?;
-            let max_abs = (0..members.len())
-                .flat_map(|i| (0..dims).map(move |k| (i, k)))
-                .fold(0.0f64, |m, (i, k)| m.max(layout[(i, k)].abs()));
+            let max_abs = (0..members.len()).flat_map(|i| (0..dims).map(move |k| (i, k))).fold(0.0f64, |m, (i, k)| m.max(layout[(i, k)].abs()));
             let expansion = if max_abs > 0.0 { data_range / max_abs } else { 0.0 };
             for (p, &v) in members.iter().enumerate() {
                 for k in 0..dims {
@@ -401,9 +387,7 @@ fn noisy_rescale(mut coords: Vec<f64>, n: usize, dims: usize, rng: &mut ChaCha8R
         *v = *v * expansion + 1e-4 * standard_normal(rng);
     }
     for k in 0..dims {
-        let (lo, hi) = (0..n).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), i| {
-            (lo.min(coords[i * dims + k]), hi.max(coords[i * dims + k]))
-        });
+        let (lo, hi) = (0..n).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), i| (lo.min(coords[i * dims + k]), hi.max(coords[i * dims + k])));
         let range = hi - lo;
         for i in 0..n {
             coords[i * dims + k] = if range > 0.0 { 10.0 * (coords[i * dims + k] - lo) / range } else { 0.0 };
@@ -423,17 +407,7 @@ fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
 /// `max_w / w` epochs, pulls its ends together, and pushes its head away from
 /// `negative_sample_rate` random vertices; gradients are clipped to ±4 and the step decays linearly.
 #[allow(clippy::too_many_arguments)]
-fn optimise_layout(
-    emb: &mut [f64],
-    n: usize,
-    dims: usize,
-    edges: &[Edge],
-    n_epochs: usize,
-    a: f64,
-    b: f64,
-    params: &UmapParams,
-    rng: &mut ChaCha8Rng,
-) {
+fn optimise_layout(emb: &mut [f64], n: usize, dims: usize, edges: &[Edge], n_epochs: usize, a: f64, b: f64, params: &UmapParams, rng: &mut ChaCha8Rng) {
     let max_w = edges.iter().map(|e| e.weight).fold(0.0f64, f64::max);
     let epochs_per_sample: Vec<f64> = edges.iter().map(|e| max_w / e.weight).collect();
     let neg_rate = params.negative_sample_rate as f64;

@@ -1,7 +1,7 @@
-//! Handing a pipeline to the engines people already run on clusters: a Snakemake workflow
+//! Handing a pipeline to the workflow managers people already run on clusters: a Snakemake workflow
 //! (`export snakemake`) and plain SLURM array scripts over `celltopo run --shard`
 //! (`export slurm`). Both compute into the same content-addressed store as `celltopo run`, with
-//! the same keys, so there is one cache whichever engine filled it, and each engine can resume
+//! the same keys, so there is one cache whichever workflow manager filled it, and each can resume
 //! the other's partial store.
 
 pub mod resources;

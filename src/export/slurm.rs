@@ -80,7 +80,11 @@ pub fn export(spec: &SlurmExport) -> Result<Vec<PathBuf>, ExportError> {
     // character could break out of it.
     let logs_text = logs.display().to_string();
     if logs_text.chars().any(|c| c.is_control() || c == '"') {
-        return Err(ExportError::Invalid { field: "out", value: format!("{logs_text:?}"), allowed: "a path without control characters or double quotes (it goes into #SBATCH lines)" });
+        return Err(ExportError::Invalid {
+            field: "out",
+            value: format!("{logs_text:?}"),
+            allowed: "a path without control characters or double quotes (it goes into #SBATCH lines)",
+        });
     }
     let header = |name: &str, minutes: u64, mem_mb: u64| {
         let mut lines = vec![
@@ -100,10 +104,7 @@ pub fn export(spec: &SlurmExport) -> Result<Vec<PathBuf>, ExportError> {
     let throttle = spec.throttle.map(|t| format!("%{t}")).unwrap_or_default();
     shards.push(format!("#SBATCH --array=0-{}{throttle}", spec.shards - 1));
     shards.push(format!("#SBATCH --output=\"{logs_text}/shard-%A_%a.out\""));
-    shards.push(format!(
-        "# {points} simulations in {} shards: the per-simulation tasks of simulation p run in shard p mod {}.",
-        spec.shards, spec.shards
-    ));
+    shards.push(format!("# {points} simulations in {} shards: the per-simulation tasks of simulation p run in shard p mod {}.", spec.shards, spec.shards));
     shards.push("set -euo pipefail".into());
     shards.push(format!("exec {run} --shard \"${{SLURM_ARRAY_TASK_ID}}/{}\"", spec.shards));
 

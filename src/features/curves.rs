@@ -64,13 +64,7 @@ pub struct CurveParams {
 
 impl Default for CurveParams {
     fn default() -> Self {
-        Self {
-            max_eps: 20.0,
-            step: 0.1,
-            sigma: 0.05,
-            kind: CurveKind::GaussianPersistence,
-            normalise: true,
-        }
+        Self { max_eps: 20.0, step: 0.1, sigma: 0.05, kind: CurveKind::GaussianPersistence, normalise: true }
     }
 }
 
@@ -123,11 +117,7 @@ pub fn curve(pairs: &[(f64, f64)], p: &CurveParams) -> Result<Vec<f32>, FeatureE
             total
         }
     };
-    let scale = if p.normalise && normaliser > 0.0 {
-        1.0 / normaliser
-    } else {
-        1.0
-    };
+    let scale = if p.normalise && normaliser > 0.0 { 1.0 / normaliser } else { 1.0 };
     Ok(values.into_iter().map(|v| (v * scale) as f32).collect())
 }
 
@@ -145,16 +135,8 @@ fn add_gaussian_bar(ts: &[f64], birth: f64, death: f64, sigma: f64, values: &mut
         if z_birth < -WINDOW_STD_DEVS || z_death > WINDOW_STD_DEVS {
             continue;
         }
-        let born = if z_birth > WINDOW_STD_DEVS {
-            1.0
-        } else {
-            norm_cdf(z_birth)
-        };
-        let alive = if z_death < -WINDOW_STD_DEVS {
-            1.0
-        } else {
-            norm_sf(z_death)
-        };
+        let born = if z_birth > WINDOW_STD_DEVS { 1.0 } else { norm_cdf(z_birth) };
+        let alive = if z_death < -WINDOW_STD_DEVS { 1.0 } else { norm_sf(z_death) };
         *v += life * born * alive;
     }
 }
@@ -176,13 +158,7 @@ mod tests {
         // Bars [0, 0.25], [0.1, 0.3], [0.2, inf] on t = 0, 0.1, 0.2, 3·0.1 (max_eps 0.4).
         // Betti (closed b <= t <= d): t=0: bar 1; t=0.1: bars 1, 2; t=0.2: all three.
         let pairs = [(0.0, 0.25), (0.1, 0.3), (0.2, f64::INFINITY)];
-        let raw = |kind| CurveParams {
-            max_eps: 0.4,
-            step: 0.1,
-            kind,
-            normalise: false,
-            ..CurveParams::default()
-        };
+        let raw = |kind| CurveParams { max_eps: 0.4, step: 0.1, kind, normalise: false, ..CurveParams::default() };
         let betti = curve(&pairs, &raw(CurveKind::Betti)).unwrap();
         // 3 * 0.1 rounds above 0.3, so bar 2 (death 0.3) is dead at t_3: only bar 3 remains.
         assert_eq!(betti, vec![1.0, 2.0, 3.0, 1.0]);
@@ -192,23 +168,9 @@ mod tests {
         for (a, b) in life.iter().zip(expected) {
             assert!((a - b).abs() < 1e-6, "{life:?}");
         }
-        let normalised = curve(
-            &pairs,
-            &CurveParams {
-                normalise: true,
-                ..raw(CurveKind::Life)
-            },
-        )
-        .unwrap();
+        let normalised = curve(&pairs, &CurveParams { normalise: true, ..raw(CurveKind::Life) }).unwrap();
         assert!((normalised[1] - 1.0).abs() < 1e-6);
-        let betti_norm = curve(
-            &pairs,
-            &CurveParams {
-                normalise: true,
-                ..raw(CurveKind::Betti)
-            },
-        )
-        .unwrap();
+        let betti_norm = curve(&pairs, &CurveParams { normalise: true, ..raw(CurveKind::Betti) }).unwrap();
         assert!((betti_norm[2] - 1.0).abs() < 1e-6);
     }
 }

@@ -136,11 +136,7 @@ impl Grid {
         require_positive("pixel_size", p.pixel_size)?;
         require_positive("kernel_variance", p.kernel_variance)?;
         if !(p.weight_power.is_finite() && p.weight_power >= 0.0) {
-            return Err(FeatureError::InvalidParameter {
-                field: "weight_power",
-                value: p.weight_power.to_string(),
-                allowed: "a finite number >= 0".into(),
-            });
+            return Err(FeatureError::InvalidParameter { field: "weight_power", value: p.weight_power.to_string(), allowed: "a finite number >= 0".into() });
         }
         let n_birth = whole_steps("pixel_size", p.max_eps, p.pixel_size)?;
         let n_pers_h1 = whole_steps("pixel_size", p.max_eps / 2.0, p.pixel_size)?;
@@ -149,10 +145,7 @@ impl Grid {
             return Err(FeatureError::InvalidParameter {
                 field: "pixel_size",
                 value: p.pixel_size.to_string(),
-                allowed: format!(
-                    "a pixel size giving at most {MAX_PIXELS} pixels for max_eps {}",
-                    p.max_eps
-                ),
+                allowed: format!("a pixel size giving at most {MAX_PIXELS} pixels for max_eps {}", p.max_eps),
             });
         }
         Ok(Self {
@@ -172,56 +165,38 @@ impl Grid {
 /// [`h0_image`] / [`h1_image`] have the product of these as length.
 pub fn image_shape(dim: u8, p: &ImageParams) -> Result<Vec<usize>, FeatureError> {
     let grid = Grid::new(p)?;
-    Ok(if dim == 0 {
-        vec![grid.n_pers_h0]
-    } else {
-        vec![grid.n_birth, grid.n_pers_h1]
-    })
+    Ok(if dim == 0 { vec![grid.n_pers_h0] } else { vec![grid.n_birth, grid.n_pers_h1] })
 }
 
 /// The image of a diagram of homology dimension `dim`: [`h0_image`] for 0, [`h1_image`] otherwise
 /// (its length is the product of [`image_shape`]).
 pub fn image(dim: u8, pairs: &[(f64, f64)], p: &ImageParams) -> Result<Vec<f32>, FeatureError> {
-    if dim == 0 {
-        h0_image(pairs, p)
-    } else {
-        h1_image(pairs, p)
-    }
+    if dim == 0 { h0_image(pairs, p) } else { h1_image(pairs, p) }
 }
 
 /// Validates the pairs and yields (birth, persistence) of those that enter the image.
-fn points(
-    pairs: &[(f64, f64)],
-    p: &ImageParams,
-) -> impl Iterator<Item = Result<(f64, f64), FeatureError>> {
+fn points(pairs: &[(f64, f64)], p: &ImageParams) -> impl Iterator<Item = Result<(f64, f64), FeatureError>> {
     let max_eps = p.max_eps;
     let infinite = p.infinite_deaths;
-    pairs
-        .iter()
-        .enumerate()
-        .filter_map(move |(index, &(birth, death))| {
-            if let Err(e) = check_pair(index, birth, death) {
-                return Some(Err(e));
+    pairs.iter().enumerate().filter_map(move |(index, &(birth, death))| {
+        if let Err(e) = check_pair(index, birth, death) {
+            return Some(Err(e));
+        }
+        let death = if death.is_finite() {
+            death
+        } else {
+            match infinite {
+                InfiniteDeaths::Drop => return None,
+                InfiniteDeaths::Clip => max_eps.max(birth),
             }
-            let death = if death.is_finite() {
-                death
-            } else {
-                match infinite {
-                    InfiniteDeaths::Drop => return None,
-                    InfiniteDeaths::Clip => max_eps.max(birth),
-                }
-            };
-            Some(Ok((birth, death - birth)))
-        })
+        };
+        Some(Ok((birth, death - birth)))
+    })
 }
 
 /// p^n, with 0^0 = 1 as in numpy (`pers ** n`).
 fn weight(persistence: f64, power: f64) -> f64 {
-    if power == 1.0 {
-        persistence
-    } else {
-        persistence.powf(power)
-    }
+    if power == 1.0 { persistence } else { persistence.powf(power) }
 }
 
 fn finish(image: Vec<f64>, normalise_max: bool) -> Vec<f32> {
@@ -251,22 +226,8 @@ pub fn h1_image(pairs: &[(f64, f64)], p: &ImageParams) -> Result<Vec<f32>, Featu
         if w == 0.0 {
             continue;
         }
-        let first_birth = windowed_cell_masses(
-            birth,
-            grid.std,
-            0.0,
-            grid.birth_width,
-            grid.n_birth,
-            &mut birth_mass,
-        );
-        let first_pers = windowed_cell_masses(
-            persistence,
-            grid.std,
-            0.0,
-            grid.pers_width_h1,
-            n_pers,
-            &mut pers_mass,
-        );
+        let first_birth = windowed_cell_masses(birth, grid.std, 0.0, grid.birth_width, grid.n_birth, &mut birth_mass);
+        let first_pers = windowed_cell_masses(persistence, grid.std, 0.0, grid.pers_width_h1, n_pers, &mut pers_mass);
         for (i, &mb) in birth_mass.iter().enumerate() {
             let row_start = (first_birth + i) * n_pers + first_pers;
             let row = &mut image[row_start..row_start + pers_mass.len()];
@@ -289,9 +250,7 @@ pub fn h0_image(pairs: &[(f64, f64)], p: &ImageParams) -> Result<Vec<f32>, Featu
     // The authors' birth axis is [0, 1] in `1 / pixel_size` pixels.
     let authors_birth_pixels = match p.h0_variant {
         H0Variant::PersistenceMass => None,
-        H0Variant::AuthorsBirthAveraged => {
-            Some(whole_steps("pixel_size", 1.0, p.pixel_size)? as f64)
-        }
+        H0Variant::AuthorsBirthAveraged => Some(whole_steps("pixel_size", 1.0, p.pixel_size)? as f64),
     };
     let mut image = vec![0.0_f64; grid.n_pers_h0];
     let mut pers_mass = Vec::new();
@@ -307,18 +266,8 @@ pub fn h0_image(pairs: &[(f64, f64)], p: &ImageParams) -> Result<Vec<f32>, Featu
         if w == 0.0 {
             continue;
         }
-        let first = windowed_cell_masses(
-            persistence,
-            grid.std,
-            0.0,
-            grid.pers_width_h0,
-            grid.n_pers_h0,
-            &mut pers_mass,
-        );
-        for (pixel, &m) in image[first..first + pers_mass.len()]
-            .iter_mut()
-            .zip(&pers_mass)
-        {
+        let first = windowed_cell_masses(persistence, grid.std, 0.0, grid.pers_width_h0, grid.n_pers_h0, &mut pers_mass);
+        for (pixel, &m) in image[first..first + pers_mass.len()].iter_mut().zip(&pers_mass) {
             *pixel += w * m;
         }
     }
@@ -344,11 +293,7 @@ mod tests {
         // Point (1.05, 0.45) on a 2 × 1 grid of 0.1 pixels, variance 0.01 (std 0.1): pixel
         // (10, 4) is centred on the point and holds (Φ(0.5) − Φ(−0.5))² = 0.3829249225480262²
         // (tables: Φ(0.5) = 0.6914624612740131), times the weight 0.45.
-        let p = ImageParams {
-            max_eps: 2.0,
-            kernel_variance: 0.01,
-            ..ImageParams::default()
-        };
+        let p = ImageParams { max_eps: 2.0, kernel_variance: 0.01, ..ImageParams::default() };
         let img = h1_image(&[(1.05, 1.5)], &p).unwrap();
         let expected = 0.45 * 0.382_924_922_548_026_2_f64.powi(2);
         assert!((img[10 * 10 + 4] as f64 - expected).abs() < 1e-7 * expected);

@@ -21,29 +21,16 @@ pub mod orderparams;
 pub enum FeatureError {
     /// A parameter is outside its allowed range.
     #[error("invalid parameter `{field}` = {value}: allowed {allowed}")]
-    InvalidParameter {
-        field: &'static str,
-        value: String,
-        allowed: String,
-    },
+    InvalidParameter { field: &'static str, value: String, allowed: String },
     /// A (birth, death) pair cannot be placed in a diagram.
     #[error("invalid persistence pair #{index} (birth {birth}, death {death}): {reason}")]
-    InvalidPair {
-        index: usize,
-        birth: f64,
-        death: f64,
-        reason: &'static str,
-    },
+    InvalidPair { index: usize, birth: f64, death: f64, reason: &'static str },
     /// A cell position is not a finite point.
     #[error("invalid cell position #{index} ({x}, {y}): coordinates must be finite")]
     InvalidPosition { index: usize, x: f64, y: f64 },
     /// The per-cell input slices have different lengths.
     #[error("input lengths differ: x has {x}, y has {y}, cell_type has {cell_type} entries")]
-    LengthMismatch {
-        x: usize,
-        y: usize,
-        cell_type: usize,
-    },
+    LengthMismatch { x: usize, y: usize, cell_type: usize },
 }
 
 /// Checks `value` is finite and > 0.
@@ -51,22 +38,14 @@ pub(crate) fn require_positive(field: &'static str, value: f64) -> Result<(), Fe
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(FeatureError::InvalidParameter {
-            field,
-            value: value.to_string(),
-            allowed: "a finite number > 0".into(),
-        })
+        Err(FeatureError::InvalidParameter { field, value: value.to_string(), allowed: "a finite number > 0".into() })
     }
 }
 
 /// Number of `step`-wide cells in `[0, extent]`, which must be a whole number of steps (to
 /// 1e-9 relative, so that decimal inputs such as 20 / 0.1 pass): a grid that does not tile its
 /// range would silently shift every pixel. `field` names the parameter reported on failure.
-pub(crate) fn whole_steps(
-    field: &'static str,
-    extent: f64,
-    step: f64,
-) -> Result<usize, FeatureError> {
+pub(crate) fn whole_steps(field: &'static str, extent: f64, step: f64) -> Result<usize, FeatureError> {
     let ratio = extent / step;
     let count = ratio.round();
     if (1.0..=1e7).contains(&count) && (ratio - count).abs() <= 1e-9 * count {
@@ -75,9 +54,7 @@ pub(crate) fn whole_steps(
         Err(FeatureError::InvalidParameter {
             field,
             value: step.to_string(),
-            allowed: format!(
-                "a step that divides {extent} into a whole number (1 to 1e7) of cells"
-            ),
+            allowed: format!("a step that divides {extent} into a whole number (1 to 1e7) of cells"),
         })
     }
 }
@@ -94,10 +71,5 @@ pub(crate) fn check_pair(index: usize, birth: f64, death: f64) -> Result<(), Fea
     } else {
         return Ok(());
     };
-    Err(FeatureError::InvalidPair {
-        index,
-        birth,
-        death,
-        reason,
-    })
+    Err(FeatureError::InvalidPair { index, birth, death, reason })
 }

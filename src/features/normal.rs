@@ -28,14 +28,7 @@ pub const WINDOW_STD_DEVS: f64 = 9.0;
 /// N(`mean`, `std`²) in cells `first..first + mass.len()` and returns `first`; cells outside
 /// that range lie wholly beyond [`WINDOW_STD_DEVS`] of the mean. Each cell is computed from the
 /// tail nearer to it (Φ below the mean, 1 − Φ above), so no mass is lost to cancellation.
-pub(crate) fn windowed_cell_masses(
-    mean: f64,
-    std: f64,
-    origin: f64,
-    width: f64,
-    n_cells: usize,
-    mass: &mut Vec<f64>,
-) -> usize {
+pub(crate) fn windowed_cell_masses(mean: f64, std: f64, origin: f64, width: f64, n_cells: usize, mass: &mut Vec<f64>) -> usize {
     mass.clear();
     let reach = WINDOW_STD_DEVS * std;
     let lo = ((mean - reach - origin) / width).floor();
@@ -51,11 +44,7 @@ pub(crate) fn windowed_cell_masses(
     // mean, each without subtracting nearly equal numbers.
     let tail = |edge: usize| {
         let z = (origin + edge as f64 * width - mean) / std;
-        if z <= 0.0 {
-            (norm_cdf(z), false)
-        } else {
-            (norm_sf(z), true)
-        }
+        if z <= 0.0 { (norm_cdf(z), false) } else { (norm_sf(z), true) }
     };
     let mut previous = tail(first_edge);
     for edge in first_edge + 1..=last_edge {

@@ -91,13 +91,7 @@ pub struct OrderParams {
 
 impl Default for OrderParams {
     fn default() -> Self {
-        Self {
-            r_max: 20.0,
-            n_r: 100,
-            n_theta: 100,
-            periodic: None,
-            angular_bins: AngularBins::Centred,
-        }
+        Self { r_max: 20.0, n_r: 100, n_theta: 100, periodic: None, angular_bins: AngularBins::Centred }
     }
 }
 
@@ -105,11 +99,7 @@ fn check_params(p: &OrderParams) -> Result<(), FeatureError> {
     require_positive("r_max", p.r_max)?;
     for (field, value) in [("n_r", p.n_r), ("n_theta", p.n_theta)] {
         if !(2..=1_000_000).contains(&value) {
-            return Err(FeatureError::InvalidParameter {
-                field,
-                value: value.to_string(),
-                allowed: "an integer from 2 to 1e6".into(),
-            });
+            return Err(FeatureError::InvalidParameter { field, value: value.to_string(), allowed: "an integer from 2 to 1e6".into() });
         }
     }
     if let Some(half_width) = p.periodic {
@@ -120,22 +110,10 @@ fn check_params(p: &OrderParams) -> Result<(), FeatureError> {
 
 fn check_cells(x: &[f64], y: &[f64], cell_type: &[u8]) -> Result<(), FeatureError> {
     if x.len() != y.len() || x.len() != cell_type.len() {
-        return Err(FeatureError::LengthMismatch {
-            x: x.len(),
-            y: y.len(),
-            cell_type: cell_type.len(),
-        });
+        return Err(FeatureError::LengthMismatch { x: x.len(), y: y.len(), cell_type: cell_type.len() });
     }
-    match x
-        .iter()
-        .zip(y)
-        .position(|(a, b)| !(a.is_finite() && b.is_finite()))
-    {
-        Some(index) => Err(FeatureError::InvalidPosition {
-            index,
-            x: x[index],
-            y: y[index],
-        }),
+    match x.iter().zip(y).position(|(a, b)| !(a.is_finite() && b.is_finite())) {
+        Some(index) => Err(FeatureError::InvalidPosition { index, x: x[index], y: y[index] }),
         None => Ok(()),
     }
 }
@@ -154,9 +132,7 @@ pub fn angular_grid(p: &OrderParams) -> Result<Vec<f64>, FeatureError> {
     check_params(p)?;
     let tau = std::f64::consts::TAU;
     Ok(match p.angular_bins {
-        AngularBins::Centred => (0..p.n_theta)
-            .map(|k| tau * k as f64 / p.n_theta as f64)
-            .collect(),
+        AngularBins::Centred => (0..p.n_theta).map(|k| tau * k as f64 / p.n_theta as f64).collect(),
         AngularBins::AuthorsLinspace => {
             let step = tau / (p.n_theta - 1) as f64;
             let mut grid: Vec<f64> = (0..p.n_theta).map(|k| k as f64 * step).collect();
@@ -204,11 +180,7 @@ impl Kinds {
         for &d in &dense {
             count[d] += 1;
         }
-        Self {
-            dense,
-            index_of,
-            count,
-        }
+        Self { dense, index_of, count }
     }
 
     fn n_kinds(&self) -> usize {
@@ -221,26 +193,14 @@ const MAX_HISTOGRAM: usize = 100_000_000;
 
 /// The radial block of `subset`: `n_r` homotypic values then `n_r` heterotypic values
 /// (2 × 100 = the paper's 200 per subset), on [`radial_grid`].
-pub fn radial(
-    x: &[f64],
-    y: &[f64],
-    cell_type: &[u8],
-    subset: Subset,
-    p: &OrderParams,
-) -> Result<Vec<f32>, FeatureError> {
+pub fn radial(x: &[f64], y: &[f64], cell_type: &[u8], subset: Subset, p: &OrderParams) -> Result<Vec<f32>, FeatureError> {
     let mut blocks = radial_blocks(x, y, cell_type, &[subset], p)?;
     Ok(blocks.swap_remove(0))
 }
 
 /// [`radial`] for several subsets at once, from a single pass over the pairs (the pass
 /// histograms every pair of types, from which each subset's curves are sums).
-pub fn radial_blocks(
-    x: &[f64],
-    y: &[f64],
-    cell_type: &[u8],
-    subsets: &[Subset],
-    p: &OrderParams,
-) -> Result<Vec<Vec<f32>>, FeatureError> {
+pub fn radial_blocks(x: &[f64], y: &[f64], cell_type: &[u8], subsets: &[Subset], p: &OrderParams) -> Result<Vec<Vec<f32>>, FeatureError> {
     check_cells(x, y, cell_type)?;
     let r_grid = radial_grid(p)?;
     let n_r = r_grid.len();
@@ -251,9 +211,7 @@ pub fn radial_blocks(
         return Err(FeatureError::InvalidParameter {
             field: "n_r",
             value: n_r.to_string(),
-            allowed: format!(
-                "(n_r + 1) × (number of cell types)² ≤ {MAX_HISTOGRAM}; there are {n_kinds} types"
-            ),
+            allowed: format!("(n_r + 1) × (number of cell types)² ≤ {MAX_HISTOGRAM}; there are {n_kinds} types"),
         });
     }
     // first_index[(a * n_kinds + b) * (n_r + 1) + k]: ordered pairs (i, j) with dense types
@@ -307,14 +265,7 @@ pub fn radial_blocks(
 }
 
 /// Histogram of ordered pairs by (type of i, type of j, first r index with d <= r).
-fn pair_distance_histogram(
-    x: &[f64],
-    y: &[f64],
-    dense_type: &[usize],
-    n_kinds: usize,
-    r_grid: &[f64],
-    p: &OrderParams,
-) -> Vec<u64> {
+fn pair_distance_histogram(x: &[f64], y: &[f64], dense_type: &[usize], n_kinds: usize, r_grid: &[f64], p: &OrderParams) -> Vec<u64> {
     let n = x.len();
     let inv_step = 1.0 / r_grid[1];
     let period = p.periodic.map(|half_width| 2.0 * half_width);
@@ -404,36 +355,20 @@ fn cumulative_fraction(first_index_counts: &[u64], normaliser: f64) -> Vec<f32> 
         .iter()
         .map(|&c| {
             running += c;
-            if normaliser > 0.0 {
-                (running as f64 / normaliser) as f32
-            } else {
-                0.0
-            }
+            if normaliser > 0.0 { (running as f64 / normaliser) as f32 } else { 0.0 }
         })
         .collect()
 }
 
 /// The angular distribution of `subset`: `n_theta` values (the paper's 100), one per bin of
 /// [`angular_grid`].
-pub fn angular(
-    x: &[f64],
-    y: &[f64],
-    cell_type: &[u8],
-    subset: Subset,
-    p: &OrderParams,
-) -> Result<Vec<f32>, FeatureError> {
+pub fn angular(x: &[f64], y: &[f64], cell_type: &[u8], subset: Subset, p: &OrderParams) -> Result<Vec<f32>, FeatureError> {
     let mut blocks = angular_blocks(x, y, cell_type, &[subset], p)?;
     Ok(blocks.swap_remove(0))
 }
 
 /// [`angular`] for several subsets at once, from a single pass over the pairs.
-pub fn angular_blocks(
-    x: &[f64],
-    y: &[f64],
-    cell_type: &[u8],
-    subsets: &[Subset],
-    p: &OrderParams,
-) -> Result<Vec<Vec<f32>>, FeatureError> {
+pub fn angular_blocks(x: &[f64], y: &[f64], cell_type: &[u8], subsets: &[Subset], p: &OrderParams) -> Result<Vec<Vec<f32>>, FeatureError> {
     check_cells(x, y, cell_type)?;
     let bins = AngleBins::new(p)?;
     let kinds = Kinds::new(cell_type);
@@ -442,10 +377,7 @@ pub fn angular_blocks(
         return Err(FeatureError::InvalidParameter {
             field: "n_theta",
             value: n_theta.to_string(),
-            allowed: format!(
-                "n_theta × (number of cell types) ≤ {MAX_HISTOGRAM}; there are {} types",
-                kinds.n_kinds()
-            ),
+            allowed: format!("n_theta × (number of cell types) ≤ {MAX_HISTOGRAM}; there are {} types", kinds.n_kinds()),
         });
     }
     let period = p.periodic.map(|half_width| 2.0 * half_width);
@@ -458,11 +390,7 @@ pub fn angular_blocks(
     let mut approx_row = vec![0.0_f64; n];
     for i in 0..n {
         let (xi, yi) = (x[i], y[i]);
-        for ((angle, &xj), &yj) in approx_row[i + 1..]
-            .iter_mut()
-            .zip(&x[i + 1..])
-            .zip(&y[i + 1..])
-        {
+        for ((angle, &xj), &yj) in approx_row[i + 1..].iter_mut().zip(&x[i + 1..]).zip(&y[i + 1..]) {
             *angle = approx_atan2(displacement(yj - yi, period), displacement(xj - xi, period));
         }
         for j in i + 1..n {
@@ -473,23 +401,14 @@ pub fn angular_blocks(
             // forward one ± π. Coincident cells (approximation NaN) always go to atan2, whose
             // signed-zero conventions decide.
             let approx = approx_row[j];
-            let opposite = if approx > 0.0 {
-                approx - PI
-            } else {
-                approx + PI
-            };
+            let opposite = if approx > 0.0 { approx - PI } else { approx + PI };
             let (forward, reverse) = match (bins.clear_index(approx), bins.clear_index(opposite)) {
                 (Some(forward), Some(reverse)) => (forward, reverse),
                 (forward, reverse) => {
                     // Each direction's displacement computed as the definitions do: x_i − x_j
                     // is −(x_j − x_i) exactly, except that both are +0 for equal coordinates.
-                    let exact = |dy: f64, dx: f64| {
-                        bins.index(displacement(dy, period).atan2(displacement(dx, period)))
-                    };
-                    (
-                        forward.unwrap_or_else(|| exact(y[j] - yi, x[j] - xi)),
-                        reverse.unwrap_or_else(|| exact(yi - y[j], xi - x[j])),
-                    )
+                    let exact = |dy: f64, dx: f64| bins.index(displacement(dy, period).atan2(displacement(dx, period)));
+                    (forward.unwrap_or_else(|| exact(y[j] - yi, x[j] - xi)), reverse.unwrap_or_else(|| exact(yi - y[j], xi - x[j])))
                 }
             };
             by_target[t[j] * n_theta + forward] += 1;
@@ -498,11 +417,7 @@ pub fn angular_blocks(
     }
     let norm = (n * n) as f64;
     let fraction = |c: u64| {
-        if norm > 0.0 {
-            (c as f64 / norm) as f32
-        } else {
-            0.0
-        }
+        if norm > 0.0 { (c as f64 / norm) as f32 } else { 0.0 }
     };
     Ok(subsets
         .iter()
@@ -511,9 +426,7 @@ pub fn angular_blocks(
                 Subset::All => (0..kinds.n_kinds()).collect(),
                 Subset::Type(k) => kinds.index_of[usize::from(k)].into_iter().collect(),
             };
-            (0..n_theta)
-                .map(|bin| fraction(included.iter().map(|&b| by_target[b * n_theta + bin]).sum()))
-                .collect()
+            (0..n_theta).map(|bin| fraction(included.iter().map(|&b| by_target[b * n_theta + bin]).sum())).collect()
         })
         .collect())
 }
@@ -533,19 +446,9 @@ fn approx_atan2(dy: f64, dx: f64) -> f64 {
     let (ax, ay) = (dx.abs(), dy.abs());
     let ratio = ax.min(ay) / ax.max(ay);
     let r2 = ratio * ratio;
-    let atan_ratio = ratio
-        * (0.999_866
-            + r2 * (-0.330_299_5 + r2 * (0.180_141 + r2 * (-0.085_133 + r2 * 0.020_835_1))));
-    let first_quadrant = if ay > ax {
-        FRAC_PI_2 - atan_ratio
-    } else {
-        atan_ratio
-    };
-    let half_plane = if dx < 0.0 {
-        PI - first_quadrant
-    } else {
-        first_quadrant
-    };
+    let atan_ratio = ratio * (0.999_866 + r2 * (-0.330_299_5 + r2 * (0.180_141 + r2 * (-0.085_133 + r2 * 0.020_835_1))));
+    let first_quadrant = if ay > ax { FRAC_PI_2 - atan_ratio } else { atan_ratio };
+    let half_plane = if dx < 0.0 { PI - first_quadrant } else { first_quadrant };
     if dy < 0.0 { -half_plane } else { half_plane }
 }
 
@@ -578,23 +481,12 @@ impl AngleBins {
         if wraps {
             lower.push(tau - width / 2.0);
         }
-        Ok(Self {
-            lower,
-            n_bins: p.n_theta,
-            inv_width: 1.0 / width,
-            offset: width / 2.0,
-            margin_fraction: ANGLE_MARGIN / width,
-            wraps,
-        })
+        Ok(Self { lower, n_bins: p.n_theta, inv_width: 1.0 / width, offset: width / 2.0, margin_fraction: ANGLE_MARGIN / width, wraps })
     }
 
     /// Bin of an atan2 angle in (−π, π], mapped to [0, 2π) as the definitions do.
     fn index(&self, atan2: f64) -> usize {
-        let angle = if atan2 < 0.0 {
-            atan2 + std::f64::consts::TAU
-        } else {
-            atan2
-        };
+        let angle = if atan2 < 0.0 { atan2 + std::f64::consts::TAU } else { atan2 };
         // Arithmetic guess, then correct against the stored edges: bin k holds
         // lower[k] <= angle < lower[k + 1].
         let last = self.lower.len() - 1;
@@ -616,11 +508,7 @@ impl AngleBins {
     /// margin dwarfs, and this keeps the hot path to a few flops.
     fn clear_index(&self, angle_pm_pi: f64) -> Option<usize> {
         let tau = std::f64::consts::TAU;
-        let angle = if angle_pm_pi < 0.0 {
-            angle_pm_pi + tau
-        } else {
-            angle_pm_pi
-        };
+        let angle = if angle_pm_pi < 0.0 { angle_pm_pi + tau } else { angle_pm_pi };
         if !(ANGLE_MARGIN..=tau - ANGLE_MARGIN).contains(&angle) {
             return None;
         }
@@ -652,10 +540,7 @@ mod tests {
 
     #[test]
     fn angles_land_in_the_bin_around_them() {
-        let p = OrderParams {
-            n_theta: 4,
-            ..OrderParams::default()
-        };
+        let p = OrderParams { n_theta: 4, ..OrderParams::default() };
         let bins = AngleBins::new(&p).unwrap();
         // Centres 0, π/2, π, 3π/2 with half-width π/4.
         assert_eq!(bins.index(0.1), 0);
@@ -663,11 +548,7 @@ mod tests {
         assert_eq!(bins.index(1.0), 1);
         assert_eq!(bins.index(3.0), 2);
         assert_eq!(bins.index(-1.0), 3); // 2π − 1 ≈ 5.28, around 3π/2 ≈ 4.71
-        let authors = AngleBins::new(&OrderParams {
-            angular_bins: AngularBins::AuthorsLinspace,
-            ..p.clone()
-        })
-        .unwrap();
+        let authors = AngleBins::new(&OrderParams { angular_bins: AngularBins::AuthorsLinspace, ..p.clone() }).unwrap();
         // Centres 0, 2π/3, 4π/3, 2π with half-width π/3: −0.1 → 2π − 0.1 is in the last bin.
         assert_eq!(authors.index(-0.1), 3);
         assert_eq!(authors.index(0.1), 0);
@@ -684,20 +565,14 @@ mod tests {
         // slope is below 1e-3, so between samples it cannot grow by more than 1e-8).
         for k in 0..=200_000 {
             let t = k as f64 / 200_000.0;
-            assert!(
-                (approx_atan2(t, 1.0) - libm::atan(t)).abs() <= 2e-5,
-                "t = {t}"
-            );
+            assert!((approx_atan2(t, 1.0) - libm::atan(t)).abs() <= 2e-5, "t = {t}");
         }
         // All octants and signs, against f64::atan2 (angles compared round the circle).
         for k in 0..100_000 {
             let phi = -PI + std::f64::consts::TAU * (k as f64 + 0.5) / 100_000.0;
             let (dy, dx) = (3.7 * phi.sin(), 3.7 * phi.cos());
             let diff = (approx_atan2(dy, dx) - dy.atan2(dx)).rem_euclid(std::f64::consts::TAU);
-            assert!(
-                diff.min(std::f64::consts::TAU - diff) <= 2e-5,
-                "phi = {phi}"
-            );
+            assert!(diff.min(std::f64::consts::TAU - diff) <= 2e-5, "phi = {phi}");
         }
     }
 }

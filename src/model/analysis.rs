@@ -17,10 +17,7 @@ pub fn contact_pairs(frame: &Frame, half_width: f64, radius: f64) -> Vec<(usize,
     let radius_sq = radius * radius;
     for i in 0..frame.x.len() {
         grid.for_each_near(frame.x[i], frame.y[i], |j| {
-            if j > i
-                && periodic.distance_squared(frame.x[i], frame.y[i], frame.x[j], frame.y[j])
-                    < radius_sq
-            {
+            if j > i && periodic.distance_squared(frame.x[i], frame.y[i], frame.x[j], frame.y[j]) < radius_sq {
                 pairs.push((i, j));
             }
         });
@@ -45,18 +42,11 @@ pub struct ContactSummary {
 /// Contacts, coordination and heterotypic fraction of a frame.
 pub fn contact_summary(frame: &Frame, half_width: f64, radius: f64) -> ContactSummary {
     let pairs = contact_pairs(frame, half_width, radius);
-    let heterotypic = pairs
-        .iter()
-        .filter(|&&(i, j)| frame.cell_type[i] != frame.cell_type[j])
-        .count();
+    let heterotypic = pairs.iter().filter(|&&(i, j)| frame.cell_type[i] != frame.cell_type[j]).count();
     let n = frame.x.len();
     ContactSummary {
         contacts: pairs.len(),
-        mean_coordination: if n == 0 {
-            0.0
-        } else {
-            2.0 * pairs.len() as f64 / n as f64
-        },
+        mean_coordination: if n == 0 { 0.0 } else { 2.0 * pairs.len() as f64 / n as f64 },
         heterotypic_fraction: heterotypic as f64 / pairs.len() as f64,
         random_mixing_fraction: random_mixing_heterotypic_fraction(&frame.cell_type),
     }
@@ -76,12 +66,7 @@ pub fn random_mixing_heterotypic_fraction(cell_type: &[u8]) -> f64 {
 
 /// Sizes of the connected components of the contact graph (cells closer than `radius`),
 /// largest first; with `only_type = Some(t)` only cells of type t and their mutual contacts count.
-pub fn cluster_sizes(
-    frame: &Frame,
-    half_width: f64,
-    radius: f64,
-    only_type: Option<u8>,
-) -> Vec<usize> {
+pub fn cluster_sizes(frame: &Frame, half_width: f64, radius: f64, only_type: Option<u8>) -> Vec<usize> {
     let n = frame.x.len();
     let keep = |i: usize| only_type.is_none_or(|t| frame.cell_type[i] == t);
     let mut parent: Vec<usize> = (0..n).collect();
@@ -112,26 +97,14 @@ mod tests {
     use super::*;
 
     fn frame(points: &[(f64, f64, u8)]) -> Frame {
-        Frame {
-            step: 0,
-            x: points.iter().map(|p| p.0).collect(),
-            y: points.iter().map(|p| p.1).collect(),
-            cell_type: points.iter().map(|p| p.2).collect(),
-        }
+        Frame { step: 0, x: points.iter().map(|p| p.0).collect(), y: points.iter().map(|p| p.1).collect(), cell_type: points.iter().map(|p| p.2).collect() }
     }
 
     #[test]
     fn contacts_and_clusters_by_hand() {
         // A chain of three across the x edge (9.6, -9.6, -8.6 are 0.8 and 1.0 apart through the wrap),
         // a type-1 pair elsewhere, and a loner.
-        let f = frame(&[
-            (9.6, 0.0, 0),
-            (-9.6, 0.0, 1),
-            (-8.6, 0.0, 0),
-            (0.0, 5.0, 1),
-            (0.0, 6.2, 1),
-            (3.0, -3.0, 0),
-        ]);
+        let f = frame(&[(9.6, 0.0, 0), (-9.6, 0.0, 1), (-8.6, 0.0, 0), (0.0, 5.0, 1), (0.0, 6.2, 1), (3.0, -3.0, 0)]);
         assert_eq!(contact_pairs(&f, 10.0, 1.5), vec![(0, 1), (1, 2), (3, 4)]);
         let s = contact_summary(&f, 10.0, 1.5);
         assert_eq!(s.contacts, 3);

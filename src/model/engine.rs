@@ -78,13 +78,7 @@ impl Engine {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let periodic = PeriodicBox::new(params.half_width);
         let n = params.n_cells;
-        let (x, y) = place_cells(
-            &mut rng,
-            &periodic,
-            n,
-            params.min_separation,
-            params.edge_margin,
-        )?;
+        let (x, y) = place_cells(&mut rng, &periodic, n, params.min_separation, params.edge_margin)?;
         let cell_type = assign_types(&mut rng, &params.fractions, n);
         let (mut polarity_x, mut polarity_y) = (Vec::with_capacity(n), Vec::with_capacity(n));
         for _ in 0..n {
@@ -93,17 +87,11 @@ impl Engine {
             polarity_y.push(py);
         }
         // A timer starting at t0 reaches the interval after `interval − t0` steps.
-        let next_repolarisation: Vec<u64> = (0..n)
-            .map(|_| {
-                params.repolarisation_interval - rng.random_range(0..=params.initial_timer_max)
-            })
-            .collect();
+        let next_repolarisation: Vec<u64> = (0..n).map(|_| params.repolarisation_interval - rng.random_range(0..=params.initial_timer_max)).collect();
         let next_division: Vec<u64> = match &params.proliferation {
             Some(p) => {
                 let max_phase = (p.initial_phase_max * p.cycle_steps as f64).floor() as u64;
-                (0..n)
-                    .map(|_| p.cycle_steps - rng.random_range(0..=max_phase.min(p.cycle_steps)))
-                    .collect()
+                (0..n).map(|_| p.cycle_steps - rng.random_range(0..=max_phase.min(p.cycle_steps))).collect()
             }
             None => vec![u64::MAX; n],
         };
@@ -112,11 +100,7 @@ impl Engine {
         // The skin must keep r_max + skin below L (unique minimum image); validation ensures r_max < L.
         let skin = SKIN.min(0.5 * (params.half_width - params.r_max));
         let list_radius = params.r_max + skin;
-        let earliest_repolarisation = next_repolarisation
-            .iter()
-            .copied()
-            .min()
-            .unwrap_or(u64::MAX);
+        let earliest_repolarisation = next_repolarisation.iter().copied().min().unwrap_or(u64::MAX);
         let earliest_division = next_division.iter().copied().min().unwrap_or(u64::MAX);
         Ok(Engine {
             table: ForceTable::new(ForceLaw::new(params), params.r_max),
@@ -166,11 +150,7 @@ impl Engine {
         #[cfg(not(target_arch = "x86_64"))]
         let available = kind == KernelKind::Scalar;
         if !available {
-            return Err(ModelError::invalid(
-                "kernel",
-                format!("{kind:?}"),
-                "a kernel this CPU supports (Scalar, or Avx2 on x86-64 with AVX2)",
-            ));
+            return Err(ModelError::invalid("kernel", format!("{kind:?}"), "a kernel this CPU supports (Scalar, or Avx2 on x86-64 with AVX2)"));
         }
         self.kernel = kind;
         Ok(())
@@ -226,16 +206,8 @@ impl Engine {
     }
 
     fn check_finite(&self) -> Result<(), ModelError> {
-        match self
-            .x
-            .iter()
-            .zip(&self.y)
-            .position(|(a, b)| !(a.is_finite() && b.is_finite()))
-        {
-            Some(cell) => Err(ModelError::NonFinite {
-                step: self.step,
-                cell,
-            }),
+        match self.x.iter().zip(&self.y).position(|(a, b)| !(a.is_finite() && b.is_finite())) {
+            Some(cell) => Err(ModelError::NonFinite { step: self.step, cell }),
             None => Ok(()),
         }
     }
@@ -265,16 +237,7 @@ impl Engine {
         }
         self.built_x.clone_from(&self.x);
         self.built_y.clone_from(&self.y);
-        self.list.rebuild(
-            &mut self.grid,
-            &self.periodic,
-            self.list_radius,
-            &self.x,
-            &self.y,
-            &self.cell_type,
-            &self.adhesion,
-            self.n_types,
-        );
+        self.list.rebuild(&mut self.grid, &self.periodic, self.list_radius, &self.x, &self.y, &self.cell_type, &self.adhesion, self.n_types);
         self.pair_force.resize(self.list.len(), [0.0; 2]);
         self.list_stale = false;
         self.rebuilds += 1;
@@ -286,14 +249,7 @@ impl Engine {
         let n = self.x.len();
         self.force[..n].fill([0.0; 2]);
         self.pair_evaluations += self.list.len() as u64;
-        kernel::pair_forces(
-            self.kernel,
-            &self.list,
-            &self.x,
-            &self.y,
-            &self.table,
-            &mut self.pair_force,
-        );
+        kernel::pair_forces(self.kernel, &self.list, &self.x, &self.y, &self.table, &mut self.pair_force);
         kernel::accumulate(&self.list, &self.pair_force, &mut self.force);
     }
 
@@ -302,15 +258,8 @@ impl Engine {
         let k = self.mobility_step;
         let limit = self.rebuild_displacement_sq;
         let mut stale = false;
-        let cells = self
-            .x
-            .iter_mut()
-            .zip(self.y.iter_mut())
-            .zip(self.polarity_x.iter().zip(&self.polarity_y));
-        let kinetics = self
-            .force
-            .iter()
-            .zip(self.built_x.iter().zip(&self.built_y));
+        let cells = self.x.iter_mut().zip(self.y.iter_mut()).zip(self.polarity_x.iter().zip(&self.polarity_y));
+        let kinetics = self.force.iter().zip(self.built_x.iter().zip(&self.built_y));
         for (((x, y), (px, py)), (&[fx, fy], (bx, by))) in cells.zip(kinetics) {
             *x += k * (px + fx);
             *y += k * (py + fy);
@@ -346,8 +295,7 @@ impl Engine {
         };
         let step = self.step;
         self.due_cells.clear();
-        self.due_cells
-            .extend((0..self.x.len()).filter(|&i| self.next_division[i] <= step));
+        self.due_cells.extend((0..self.x.len()).filter(|&i| self.next_division[i] <= step));
         self.dividing.clear();
         for idx in 0..self.due_cells.len() {
             let i = self.due_cells[idx];
@@ -357,12 +305,7 @@ impl Engine {
             }
         }
         if self.x.len() + self.dividing.len() > p.max_cells {
-            return Err(ModelError::TooManyCells {
-                max_cells: p.max_cells,
-                step,
-                n_cells: self.x.len(),
-                dividing: self.dividing.len(),
-            });
+            return Err(ModelError::TooManyCells { max_cells: p.max_cells, step, n_cells: self.x.len(), dividing: self.dividing.len() });
         }
         for idx in 0..self.dividing.len() {
             let mother = self.dividing[idx];
@@ -397,11 +340,7 @@ impl Engine {
     /// both cells restart their repolarisation and division timers.
     fn add_daughter(&mut self, mother: usize, p: &Proliferation) {
         let d = p.daughter_offset;
-        let (ox, oy) = if d > 0.0 {
-            (self.rng.random_range(-d..=d), self.rng.random_range(-d..=d))
-        } else {
-            (0.0, 0.0)
-        };
+        let (ox, oy) = if d > 0.0 { (self.rng.random_range(-d..=d), self.rng.random_range(-d..=d)) } else { (0.0, 0.0) };
         let step = self.step;
         self.x.push(self.x[mother] + ox);
         self.y.push(self.y[mother] + oy);
@@ -431,12 +370,7 @@ mod tests {
     use super::*;
 
     /// An engine whose cells sit at the given positions, types all 0, with J(0,0) = `adhesion`.
-    fn engine_at(
-        points: &[(f64, f64)],
-        adhesion: f64,
-        propulsion: f64,
-        proliferation: Option<Proliferation>,
-    ) -> Engine {
+    fn engine_at(points: &[(f64, f64)], adhesion: f64, propulsion: f64, proliferation: Option<Proliferation>) -> Engine {
         let params = ModelParams {
             n_cells: points.len(),
             half_width: 5.0,
@@ -468,32 +402,18 @@ mod tests {
         let cases = [
             ((4.7, 0.0), (4.7 + r - 10.0, 0.0)),
             ((0.0, 4.9), (0.0, 4.9 + r - 10.0)),
-            (
-                (4.6, 4.6),
-                (4.6 + r / 2f64.sqrt() - 10.0, 4.6 + r / 2f64.sqrt() - 10.0),
-            ),
+            ((4.6, 4.6), (4.6 + r / 2f64.sqrt() - 10.0, 4.6 + r / 2f64.sqrt() - 10.0)),
         ];
         for (a, b) in cases {
             let mut engine = engine_at(&[a, b], 0.2, 0.0, None);
             engine.advance(1).unwrap();
             let step = 0.02 * paper_force(r, 0.2); // Δt/η · F, along the unit vector towards the partner
             let (ux, uy) = ((b.0 + 10.0 - a.0) / r, (b.1 + 10.0 - a.1) / r);
-            let (ux, uy) = (
-                if ux.abs() > 1.5 { ux - 10.0 / r } else { ux },
-                if uy.abs() > 1.5 { uy - 10.0 / r } else { uy },
-            );
+            let (ux, uy) = (if ux.abs() > 1.5 { ux - 10.0 / r } else { ux }, if uy.abs() > 1.5 { uy - 10.0 / r } else { uy });
             for (cell, sign, start) in [(0, 1.0, a), (1, -1.0, b)] {
                 let moved = (engine.x[cell] - start.0, engine.y[cell] - start.1);
-                assert!(
-                    (moved.0 - sign * step * ux).abs() < 1e-12,
-                    "{a:?}/{b:?} cell {cell} x moved {}",
-                    moved.0
-                );
-                assert!(
-                    (moved.1 - sign * step * uy).abs() < 1e-12,
-                    "{a:?}/{b:?} cell {cell} y moved {}",
-                    moved.1
-                );
+                assert!((moved.0 - sign * step * ux).abs() < 1e-12, "{a:?}/{b:?} cell {cell} x moved {}", moved.0);
+                assert!((moved.1 - sign * step * uy).abs() < 1e-12, "{a:?}/{b:?} cell {cell} y moved {}", moved.1);
             }
         }
     }
@@ -526,63 +446,34 @@ mod tests {
             }
             last = now;
         }
-        let expected: Vec<u64> = (0..)
-            .map(|k| first_due + 2_500 * k)
-            .take_while(|&s| s <= 8_000)
-            .collect();
+        let expected: Vec<u64> = (0..).map(|k| first_due + 2_500 * k).take_while(|&s| s <= 8_000).collect();
         assert_eq!(changes, expected);
     }
 
     #[test]
     fn division_places_a_daughter_by_the_rules() {
-        let rules = Proliferation {
-            cycle_steps: 1_000,
-            ..Proliferation::default()
-        };
+        let rules = Proliferation { cycle_steps: 1_000, ..Proliferation::default() };
         // A lone cell at the origin; its cycle ends after the next step.
         let mut engine = engine_at(&[(0.0, 0.0), (3.0, 3.0)], 0.0, 0.005, Some(rules));
         engine.next_division[0] = 1;
         engine.earliest_division = 1;
         let mother_polarity = (engine.polarity_x[0], engine.polarity_y[0]);
         engine.advance(1).unwrap();
-        assert_eq!(
-            engine.n_cells(),
-            3,
-            "the mother divides, the other cell is not due"
-        );
+        assert_eq!(engine.n_cells(), 3, "the mother divides, the other cell is not due");
         let (dx, dy) = (engine.x[2] - engine.x[0], engine.y[2] - engine.y[0]);
-        assert!(
-            dx.abs() <= 0.2 && dy.abs() <= 0.2 && (dx, dy) != (0.0, 0.0),
-            "offset ({dx}, {dy})"
-        );
+        assert!(dx.abs() <= 0.2 && dy.abs() <= 0.2 && (dx, dy) != (0.0, 0.0), "offset ({dx}, {dy})");
         assert_eq!(engine.cell_type[2], engine.cell_type[0]);
-        assert_eq!(
-            (engine.polarity_x[2], engine.polarity_y[2]),
-            (-mother_polarity.0, -mother_polarity.1)
-        );
-        assert_eq!(
-            (engine.polarity_x[0], engine.polarity_y[0]),
-            mother_polarity,
-            "the mother keeps its polarity"
-        );
+        assert_eq!((engine.polarity_x[2], engine.polarity_y[2]), (-mother_polarity.0, -mother_polarity.1));
+        assert_eq!((engine.polarity_x[0], engine.polarity_y[0]), mother_polarity, "the mother keeps its polarity");
         // Both timers of both cells restart at step 1.
-        assert_eq!(
-            (engine.next_division[0], engine.next_division[2]),
-            (1_001, 1_001)
-        );
-        assert_eq!(
-            (engine.next_repolarisation[0], engine.next_repolarisation[2]),
-            (2_501, 2_501)
-        );
+        assert_eq!((engine.next_division[0], engine.next_division[2]), (1_001, 1_001));
+        assert_eq!((engine.next_repolarisation[0], engine.next_repolarisation[2]), (2_501, 2_501));
     }
 
     #[test]
     fn contact_inhibition_at_four_neighbours() {
         for (neighbours, divides) in [(3, true), (4, false)] {
-            let rules = Proliferation {
-                cycle_steps: 1_000,
-                ..Proliferation::default()
-            };
+            let rules = Proliferation { cycle_steps: 1_000, ..Proliferation::default() };
             // Neighbours at distance 1.4 (< 1.5) around the centre cell, plus one at 1.6 (not a neighbour).
             let mut points = vec![(0.0, 0.0), (0.0, -1.6)];
             let angles = [0.0, 1.5, 3.0, 4.5];
@@ -593,35 +484,17 @@ mod tests {
             engine.next_division[0] = 1;
             engine.earliest_division = 1;
             engine.advance(1).unwrap();
-            assert_eq!(
-                engine.n_cells() == points.len() + 1,
-                divides,
-                "{neighbours} neighbours"
-            );
-            assert_eq!(
-                engine.next_division[0], 1_001,
-                "the cycle restarts either way"
-            );
+            assert_eq!(engine.n_cells() == points.len() + 1, divides, "{neighbours} neighbours");
+            assert_eq!(engine.next_division[0], 1_001, "the cycle restarts either way");
         }
     }
 
     #[test]
     fn population_cap_is_an_error() {
-        let rules = Proliferation {
-            cycle_steps: 1_000,
-            max_cells: 2,
-            ..Proliferation::default()
-        };
+        let rules = Proliferation { cycle_steps: 1_000, max_cells: 2, ..Proliferation::default() };
         let mut engine = engine_at(&[(0.0, 0.0), (3.0, 3.0)], 0.0, 0.0, Some(rules));
         engine.next_division[0] = 1;
         engine.earliest_division = 1;
-        assert!(matches!(
-            engine.advance(1),
-            Err(ModelError::TooManyCells {
-                max_cells: 2,
-                step: 1,
-                ..
-            })
-        ));
+        assert!(matches!(engine.advance(1), Err(ModelError::TooManyCells { max_cells: 2, step: 1, .. })));
     }
 }

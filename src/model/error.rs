@@ -53,9 +53,7 @@ pub enum ModelError {
     },
 
     /// A position became NaN or infinite (only possible with extreme `dt`, `eta` or adhesion values).
-    #[error(
-        "cell {cell} has a non-finite position at step {step}; reduce dt/eta or the adhesion strengths"
-    )]
+    #[error("cell {cell} has a non-finite position at step {step}; reduce dt/eta or the adhesion strengths")]
     NonFinite {
         /// Step at which it was detected.
         step: u64,
@@ -66,15 +64,7 @@ pub enum ModelError {
 
 impl ModelError {
     /// Shorthand for [`ModelError::Invalid`].
-    pub(crate) fn invalid(
-        field: impl Into<String>,
-        value: impl std::fmt::Display,
-        allowed: impl Into<String>,
-    ) -> Self {
-        ModelError::Invalid {
-            field: field.into(),
-            value: value.to_string(),
-            allowed: allowed.into(),
-        }
+    pub(crate) fn invalid(field: impl Into<String>, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
+        ModelError::Invalid { field: field.into(), value: value.to_string(), allowed: allowed.into() }
     }
 }

@@ -27,11 +27,7 @@ pub struct ForceLaw {
 impl ForceLaw {
     /// The law of the given parameters.
     pub fn new(params: &ModelParams) -> Self {
-        ForceLaw {
-            attraction_length: params.attraction_length,
-            repulsion_length: params.repulsion_length,
-            repulsion_ratio: params.repulsion_ratio,
-        }
+        ForceLaw { attraction_length: params.attraction_length, repulsion_length: params.repulsion_length, repulsion_ratio: params.repulsion_ratio }
     }
 
     /// `f(r)` for J = 1: positive pulls the cells together.
@@ -94,24 +90,11 @@ impl ForceTable {
         for k in 0..TABLE_INTERVALS {
             let (s0, s1) = (knot(k), knot(k + 1));
             let (g0, g1) = (law.over_distance(s0), law.over_distance(s1));
-            let (d0, d1) = (
-                h * law.over_distance_slope(s0),
-                h * law.over_distance_slope(s1),
-            );
-            coefficients.push(Piece([
-                g0,
-                d0,
-                3.0 * (g1 - g0) - 2.0 * d0 - d1,
-                2.0 * (g0 - g1) + d0 + d1,
-            ]));
+            let (d0, d1) = (h * law.over_distance_slope(s0), h * law.over_distance_slope(s1));
+            coefficients.push(Piece([g0, d0, 3.0 * (g1 - g0) - 2.0 * d0 - d1, 2.0 * (g0 - g1) + d0 + d1]));
         }
         coefficients.push(Piece([0.0; 4]));
-        ForceTable {
-            law,
-            s_lo,
-            inv_h: 1.0 / h,
-            coefficients,
-        }
+        ForceTable { law, s_lo, inv_h: 1.0 / h, coefficients }
     }
 
     /// `g(s)` for the squared distance `s`: tabulated for `r_max/4 ≤ r < r_max`, exact below,
@@ -137,11 +120,7 @@ impl ForceTable {
     /// (s_lo, 1/h, pointer to the coefficients: 4 per interval, TABLE_INTERVALS + 1 intervals,
     /// the last all zero) for the SIMD kernel, which must reproduce [`Self::over_distance`].
     pub(crate) fn raw_parts(&self) -> (f64, f64, *const f64) {
-        (
-            self.s_lo,
-            self.inv_h,
-            self.coefficients.as_ptr() as *const f64,
-        )
+        (self.s_lo, self.inv_h, self.coefficients.as_ptr() as *const f64)
     }
 
     /// The exact law the table approximates.
@@ -174,14 +153,8 @@ mod tests {
         let root = 7.0_f64.ln() / (2.0 - 1.0 / 14.0);
         let law = paper_law();
         assert!(law.magnitude(root).abs() < 1e-15);
-        assert!(
-            law.magnitude(root - 0.01) < 0.0,
-            "repulsive inside the zero"
-        );
-        assert!(
-            law.magnitude(root + 0.01) > 0.0,
-            "attractive outside the zero"
-        );
+        assert!(law.magnitude(root - 0.01) < 0.0, "repulsive inside the zero");
+        assert!(law.magnitude(root + 0.01) > 0.0, "attractive outside the zero");
         assert!((root - 1.009).abs() < 1e-3);
     }
 
@@ -219,9 +192,7 @@ mod tests {
                 assert!(relative <= 1e-6, "r = {r}: relative error {relative}");
             }
         }
-        eprintln!(
-            "worst table error: {worst:e} of the term scale, {worst_relative:e} of |g| (|r - 1.009| > 0.01)"
-        );
+        eprintln!("worst table error: {worst:e} of the term scale, {worst_relative:e} of |g| (|r - 1.009| > 0.01)");
         assert!(worst <= 1e-6, "worst scaled error {worst}");
     }
 
@@ -232,9 +203,6 @@ mod tests {
         assert_eq!(table.over_distance(2.2501), 0.0);
         assert_eq!(table.over_distance(1e9), 0.0);
         assert_eq!(table.over_distance(0.0), 0.0);
-        assert!(
-            table.over_distance(2.2499) > 0.0,
-            "attractive just inside the cutoff"
-        );
+        assert!(table.over_distance(2.2499) > 0.0, "attractive just inside the cutoff");
     }
 }

@@ -19,9 +19,7 @@ pub fn type_counts(fractions: &[f64], n_cells: usize) -> Vec<usize> {
     let assigned: usize = counts.iter().sum();
     let mut order: Vec<usize> = (0..fractions.len()).collect();
     // Stable sort: equal remainders keep the lower type first.
-    order.sort_by(|&a, &b| {
-        (quotas[b] - quotas[b].floor()).total_cmp(&(quotas[a] - quotas[a].floor()))
-    });
+    order.sort_by(|&a, &b| (quotas[b] - quotas[b].floor()).total_cmp(&(quotas[a] - quotas[a].floor())));
     // A sum of floors can only fall short of N (by less than K), never exceed it; the fractions sum
     // to 1 within 1e-9, and the saturating_sub guards against a floor that rounded up.
     for &t in order.iter().cycle().take(n_cells.saturating_sub(assigned)) {
@@ -62,23 +60,14 @@ pub fn place_cells(
         let mut attempts = 0;
         loop {
             if attempts == PLACEMENT_ATTEMPTS_PER_CELL {
-                return Err(ModelError::Placement {
-                    n_cells,
-                    half_width: periodic.half_width(),
-                    edge_margin,
-                    min_separation,
-                    placed,
-                    attempts,
-                });
+                return Err(ModelError::Placement { n_cells, half_width: periodic.half_width(), edge_margin, min_separation, placed, attempts });
             }
             attempts += 1;
             let cx = rng.random_range(low..high);
             let cy = rng.random_range(low..high);
             let mut free = true;
             if sep_sq > 0.0 {
-                grid.for_each_near(cx, cy, |j| {
-                    free &= periodic.distance_squared(cx, cy, x[j], y[j]) >= sep_sq
-                });
+                grid.for_each_near(cx, cy, |j| free &= periodic.distance_squared(cx, cy, x[j], y[j]) >= sep_sq);
             }
             if free {
                 grid.insert(placed, cx, cy);
@@ -100,10 +89,7 @@ mod tests {
     fn type_counts_by_largest_remainder() {
         assert_eq!(type_counts(&[0.6, 0.4], 200), vec![120, 80]);
         // 1/3 each of 100: 33.33 each, the one leftover cell goes to type 0 (tie → lower index).
-        assert_eq!(
-            type_counts(&[1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0], 100),
-            vec![34, 33, 33]
-        );
+        assert_eq!(type_counts(&[1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0], 100), vec![34, 33, 33]);
         // 0.5/0.3/0.2 of 7: quotas 3.5, 2.1, 1.4 → floors 3, 2, 1, leftover to type 0.
         assert_eq!(type_counts(&[0.5, 0.3, 0.2], 7), vec![4, 2, 1]);
         assert_eq!(type_counts(&[0.9, 0.1], 1), vec![1, 0]);
@@ -130,9 +116,6 @@ mod tests {
         // A 4×4 box holds at most 16 cells 1.0 apart (square lattice); 40 cannot fit.
         let err = place_cells(&mut rng, &periodic, 40, 1.0, 0.0).unwrap_err();
         let text = err.to_string();
-        assert!(
-            text.contains("40 cells") && text.contains("[-2, 2)"),
-            "{text}"
-        );
+        assert!(text.contains("40 cells") && text.contains("[-2, 2)"), "{text}");
     }
 }

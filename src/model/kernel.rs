@@ -38,31 +38,13 @@ impl KernelKind {
 
 /// Pass 1: `pair_force[p] = J_p · g(s_p) · (dx_p, dy_p)` for every pair p of `list`.
 /// Panics if the list refers to cells beyond `x.len()` (an internal invariant, checked once).
-pub(crate) fn pair_forces(
-    kind: KernelKind,
-    list: &VerletList,
-    x: &[f64],
-    y: &[f64],
-    table: &ForceTable,
-    pair_force: &mut [[f64; 2]],
-) {
+pub(crate) fn pair_forces(kind: KernelKind, list: &VerletList, x: &[f64], y: &[f64], table: &ForceTable, pair_force: &mut [[f64; 2]]) {
     let n_pairs = list.len();
     assert!(x.len() == y.len() && pair_force.len() >= n_pairs);
-    let columns = [
-        list.second.len(),
-        list.strength.len(),
-        list.shift_x.len(),
-        list.shift_y.len(),
-    ];
-    assert!(
-        columns.iter().all(|&c| c == n_pairs),
-        "pair list columns differ in length"
-    );
+    let columns = [list.second.len(), list.strength.len(), list.shift_x.len(), list.shift_y.len()];
+    assert!(columns.iter().all(|&c| c == n_pairs), "pair list columns differ in length");
     // Every pair has first < second ≤ max_index (VerletList::rebuild), so this bounds both indices.
-    assert!(
-        list.is_empty() || (list.max_index as usize) < x.len(),
-        "pair list refers to a missing cell"
-    );
+    assert!(list.is_empty() || (list.max_index as usize) < x.len(), "pair list refers to a missing cell");
     let done = match kind {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: Avx2 is only selected after run-time detection of AVX2; the index bounds the
@@ -77,13 +59,7 @@ pub(crate) fn pair_forces(
 
 /// The force vector of pair p, portable version (the reference for the AVX2 path).
 #[inline(always)]
-fn one_pair_force(
-    list: &VerletList,
-    p: usize,
-    x: &[f64],
-    y: &[f64],
-    table: &ForceTable,
-) -> [f64; 2] {
+fn one_pair_force(list: &VerletList, p: usize, x: &[f64], y: &[f64], table: &ForceTable) -> [f64; 2] {
     let (i, j) = (list.first[p] as usize, list.second[p] as usize);
     let dx = x[j] - x[i] + list.shift_x[p];
     let dy = y[j] - y[i] + list.shift_y[p];
@@ -96,10 +72,7 @@ fn one_pair_force(
 /// so that each update is one two-lane add.
 /// Panics if the list refers to cells beyond `force.len()` (an internal invariant, checked once).
 pub(crate) fn accumulate(list: &VerletList, pair_force: &[[f64; 2]], force: &mut [[f64; 2]]) {
-    assert!(
-        list.is_empty() || (list.max_index as usize) < force.len(),
-        "pair list refers to a missing cell"
-    );
+    assert!(list.is_empty() || (list.max_index as usize) < force.len(), "pair list refers to a missing cell");
     for ((&i, &j), g) in list.first.iter().zip(&list.second).zip(pair_force) {
         // SAFETY: i < j ≤ list.max_index < force.len() (asserted above). The bounds checks would
         // double the cost of this loop.
@@ -125,13 +98,7 @@ mod avx2 {
     /// The CPU must support AVX2, every index in `list` must be < `x.len()` = `y.len()`, and
     /// `pair_force` must hold at least `list.len()` values.
     #[target_feature(enable = "avx2")]
-    pub unsafe fn pair_forces(
-        list: &VerletList,
-        x: &[f64],
-        y: &[f64],
-        table: &ForceTable,
-        pair_force: &mut [[f64; 2]],
-    ) -> usize {
+    pub unsafe fn pair_forces(list: &VerletList, x: &[f64], y: &[f64], table: &ForceTable, pair_force: &mut [[f64; 2]]) -> usize {
         let groups = list.len() / 4;
         let (s_lo, inv_h, coefficients) = table.raw_parts();
         let s_lo = _mm256_set1_pd(s_lo);
@@ -139,11 +106,7 @@ mod avx2 {
         let top = _mm256_set1_pd(TABLE_INTERVALS as f64);
         let zero = _mm256_setzero_pd();
         let (xs, ys) = (x.as_ptr(), y.as_ptr());
-        let (first, second, strength) = (
-            list.first.as_ptr(),
-            list.second.as_ptr(),
-            list.strength.as_ptr(),
-        );
+        let (first, second, strength) = (list.first.as_ptr(), list.second.as_ptr(), list.strength.as_ptr());
         let (shift_x, shift_y) = (list.shift_x.as_ptr(), list.shift_y.as_ptr());
         let out = pair_force.as_mut_ptr() as *mut f64;
         for group in 0..groups {
@@ -153,18 +116,8 @@ mod avx2 {
             // below), whose four coefficients exist, 32-byte aligned (`Piece` is align(32)).
             unsafe {
                 // Plain loads and inserts: measured faster here than vgatherdpd.
-                let i = [
-                    *first.add(p) as usize,
-                    *first.add(p + 1) as usize,
-                    *first.add(p + 2) as usize,
-                    *first.add(p + 3) as usize,
-                ];
-                let j = [
-                    *second.add(p) as usize,
-                    *second.add(p + 1) as usize,
-                    *second.add(p + 2) as usize,
-                    *second.add(p + 3) as usize,
-                ];
+                let i = [*first.add(p) as usize, *first.add(p + 1) as usize, *first.add(p + 2) as usize, *first.add(p + 3) as usize];
+                let j = [*second.add(p) as usize, *second.add(p + 1) as usize, *second.add(p + 2) as usize, *second.add(p + 3) as usize];
                 let xi = _mm256_set_pd(*xs.add(i[3]), *xs.add(i[2]), *xs.add(i[1]), *xs.add(i[0]));
                 let yi = _mm256_set_pd(*ys.add(i[3]), *ys.add(i[2]), *ys.add(i[1]), *ys.add(i[0]));
                 let xj = _mm256_set_pd(*xs.add(j[3]), *xs.add(j[2]), *xs.add(j[1]), *xs.add(j[0]));
@@ -190,25 +143,13 @@ mod avx2 {
                 let c1 = _mm256_permute2f128_pd::<0x20>(t1, t3);
                 let c2 = _mm256_permute2f128_pd::<0x31>(t0, t2);
                 let c3 = _mm256_permute2f128_pd::<0x31>(t1, t3);
-                let poly = _mm256_add_pd(
-                    c0,
-                    _mm256_mul_pd(
-                        u,
-                        _mm256_add_pd(
-                            c1,
-                            _mm256_mul_pd(u, _mm256_add_pd(c2, _mm256_mul_pd(u, c3))),
-                        ),
-                    ),
-                );
+                let poly = _mm256_add_pd(c0, _mm256_mul_pd(u, _mm256_add_pd(c1, _mm256_mul_pd(u, _mm256_add_pd(c2, _mm256_mul_pd(u, c3))))));
                 let c = _mm256_mul_pd(_mm256_loadu_pd(strength.add(p)), poly);
                 let (gx, gy) = (_mm256_mul_pd(c, dx), _mm256_mul_pd(c, dy));
                 // Interleave to [gx0 gy0 gx1 gy1], [gx2 gy2 gx3 gy3].
                 let (low, high) = (_mm256_unpacklo_pd(gx, gy), _mm256_unpackhi_pd(gx, gy));
                 _mm256_storeu_pd(out.add(2 * p), _mm256_permute2f128_pd::<0x20>(low, high));
-                _mm256_storeu_pd(
-                    out.add(2 * p + 4),
-                    _mm256_permute2f128_pd::<0x31>(low, high),
-                );
+                _mm256_storeu_pd(out.add(2 * p + 4), _mm256_permute2f128_pd::<0x31>(low, high));
                 let below_table = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(t, zero));
                 if below_table != 0 {
                     // Overlapping cells (r < r_max/4, e.g. fresh daughters): the exact formula, as in
@@ -267,15 +208,10 @@ mod tests {
             let [gx, gy] = forces[p];
             let (dx, dy) = (x[2 * p + 1] + list.shift_x[p], y[2 * p + 1]);
             let r = dx.hypot(dy);
-            let magnitude = if r < 1.5 {
-                list.strength[p] * ((-r / 14.0).exp() / 14.0 - 0.5 * (-2.0 * r).exp())
-            } else {
-                0.0
-            };
+            let magnitude = if r < 1.5 { list.strength[p] * ((-r / 14.0).exp() / 14.0 - 0.5 * (-2.0 * r).exp()) } else { 0.0 };
             let (ex, ey) = (magnitude * dx / r, magnitude * dy / r);
             assert!(
-                (gx - ex).abs() <= 1e-7 * magnitude.abs().max(1e-6)
-                    && (gy - ey).abs() <= 1e-7 * magnitude.abs().max(1e-6),
+                (gx - ex).abs() <= 1e-7 * magnitude.abs().max(1e-6) && (gy - ey).abs() <= 1e-7 * magnitude.abs().max(1e-6),
                 "pair {p} r {r}: ({gx}, {gy}) vs ({ex}, {ey})"
             );
         }
@@ -295,11 +231,7 @@ mod tests {
         pair_forces(KernelKind::Scalar, &list, &x, &y, &table, &mut scalar);
         pair_forces(KernelKind::Avx2, &list, &x, &y, &table, &mut simd);
         for p in 0..n {
-            assert_eq!(
-                scalar[p].map(f64::to_bits),
-                simd[p].map(f64::to_bits),
-                "pair {p}"
-            );
+            assert_eq!(scalar[p].map(f64::to_bits), simd[p].map(f64::to_bits), "pair {p}");
         }
     }
 

@@ -61,11 +61,7 @@ pub struct Frame {
 /// `seed`, and steps to `params.steps`, recording frames at step 0, at every multiple of
 /// `snapshot_every` and at the last step (only the last when `snapshot_every` is 0).
 /// `progress(steps_done)` is called every [`PROGRESS_EVERY`] steps and at the end.
-pub fn simulate(
-    params: &ModelParams,
-    seed: u64,
-    progress: &mut dyn FnMut(u64),
-) -> Result<Trajectory, ModelError> {
+pub fn simulate(params: &ModelParams, seed: u64, progress: &mut dyn FnMut(u64)) -> Result<Trajectory, ModelError> {
     params.validate()?;
     let mut engine = Engine::new(params, seed)?;
     let mut frames = Vec::new();
@@ -73,16 +69,10 @@ pub fn simulate(
         frames.push(engine.frame()?);
     }
     // The next multiple of `every` after `done` (u64::MAX when `every` is 0: never).
-    let next_multiple = |done: u64, every: u64| {
-        done.checked_div(every)
-            .map_or(u64::MAX, |q| (q + 1).saturating_mul(every))
-    };
+    let next_multiple = |done: u64, every: u64| done.checked_div(every).map_or(u64::MAX, |q| (q + 1).saturating_mul(every));
     while engine.step_count() < params.steps {
         let done = engine.step_count();
-        let stop = params
-            .steps
-            .min(next_multiple(done, PROGRESS_EVERY))
-            .min(next_multiple(done, params.snapshot_every));
+        let stop = params.steps.min(next_multiple(done, PROGRESS_EVERY)).min(next_multiple(done, params.snapshot_every));
         engine.advance(stop - done)?;
         if stop.is_multiple_of(PROGRESS_EVERY) || stop == params.steps {
             progress(stop);

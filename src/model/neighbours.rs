@@ -27,14 +27,8 @@ impl CellGrid {
     pub fn new(periodic: &PeriodicBox, min_cell_size: f64, expected_points: usize) -> Self {
         let width = periodic.width();
         let most = ((4 * expected_points.max(16)) as f64).sqrt().ceil() as usize;
-        let per_side = if min_cell_size > 0.0 {
-            ((width / min_cell_size).floor() as usize).clamp(1, most)
-        } else {
-            1
-        };
-        let stencils = (0..per_side * per_side)
-            .map(|c| Self::stencil_of(per_side, c % per_side, c / per_side))
-            .collect();
+        let per_side = if min_cell_size > 0.0 { ((width / min_cell_size).floor() as usize).clamp(1, most) } else { 1 };
+        let stencils = (0..per_side * per_side).map(|c| Self::stencil_of(per_side, c % per_side, c / per_side)).collect();
         CellGrid {
             stencils,
             per_side,
@@ -184,10 +178,7 @@ impl VerletList {
             // Sorted partners make the order (and so the force rounding) independent of the
             // grid's internal linked-list order.
             row.sort_unstable_by_key(|e| e.0);
-            self.row_major.extend(
-                row.iter()
-                    .map(|&(j, strength, sx, sy)| (i as u32, j, strength, sx, sy)),
-            );
+            self.row_major.extend(row.iter().map(|&(j, strength, sx, sy)| (i as u32, j, strength, sx, sy)));
         }
         self.row_start.push(self.row_major.len() as u32);
         self.first.clear();
@@ -195,12 +186,7 @@ impl VerletList {
         self.strength.clear();
         self.shift_x.clear();
         self.shift_y.clear();
-        let longest = self
-            .row_start
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .max()
-            .unwrap_or(0);
+        let longest = self.row_start.windows(2).map(|w| w[1] - w[0]).max().unwrap_or(0);
         for rank in 0..longest {
             for i in 0..n {
                 let p = self.row_start[i] + rank;
@@ -223,12 +209,7 @@ mod tests {
     use super::*;
 
     /// Brute-force reference: all pairs with minimum-image distance < radius.
-    fn brute_pairs(
-        periodic: &PeriodicBox,
-        radius: f64,
-        x: &[f64],
-        y: &[f64],
-    ) -> Vec<(usize, usize)> {
+    fn brute_pairs(periodic: &PeriodicBox, radius: f64, x: &[f64], y: &[f64]) -> Vec<(usize, usize)> {
         let mut pairs = Vec::new();
         for i in 0..x.len() {
             for j in i + 1..x.len() {
@@ -265,22 +246,12 @@ mod tests {
             for p in 0..list.len() {
                 let (i, j) = (list.first[p] as usize, list.second[p] as usize);
                 let (dx, dy) = (x[j] - x[i] + list.shift_x[p], y[j] - y[i] + list.shift_y[p]);
-                let m = (
-                    periodic.minimum_image(x[j] - x[i]),
-                    periodic.minimum_image(y[j] - y[i]),
-                );
-                assert!(
-                    (dx - m.0).abs() < 1e-12 && (dy - m.1).abs() < 1e-12,
-                    "shift gives the minimum image"
-                );
+                let m = (periodic.minimum_image(x[j] - x[i]), periodic.minimum_image(y[j] - y[i]));
+                assert!((dx - m.0).abs() < 1e-12 && (dy - m.1).abs() < 1e-12, "shift gives the minimum image");
                 got.push((i, j));
             }
             got.sort();
-            assert_eq!(
-                got,
-                brute_pairs(&periodic, radius, &x, &y),
-                "n = {n}, L = {half_width}"
-            );
+            assert_eq!(got, brute_pairs(&periodic, radius, &x, &y), "n = {n}, L = {half_width}");
         }
     }
 
@@ -292,23 +263,7 @@ mod tests {
         // Types 0, 1, 0; J(0,1) = 0 so only the (0, 2) pair remains.
         let mut grid = CellGrid::new(&periodic, 1.5, 3);
         let mut list = VerletList::default();
-        list.rebuild(
-            &mut grid,
-            &periodic,
-            1.5,
-            &x,
-            &y,
-            &[0, 1, 0],
-            &[0.3, 0.0, 0.0, 0.2],
-            2,
-        );
-        assert_eq!(
-            (
-                list.first.clone(),
-                list.second.clone(),
-                list.strength.clone()
-            ),
-            (vec![0], vec![2], vec![0.3])
-        );
+        list.rebuild(&mut grid, &periodic, 1.5, &x, &y, &[0, 1, 0], &[0.3, 0.0, 0.0, 0.2], 2);
+        assert_eq!((list.first.clone(), list.second.clone(), list.strength.clone()), (vec![0], vec![2], vec![0.3]));
     }
 }

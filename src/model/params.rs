@@ -81,14 +81,7 @@ pub struct Proliferation {
 
 impl Default for Proliferation {
     fn default() -> Self {
-        Proliferation {
-            cycle_steps: 80_000,
-            initial_phase_max: 0.8,
-            max_neighbours: 4,
-            neighbour_radius: 1.5,
-            daughter_offset: 0.2,
-            max_cells: 20_000,
-        }
+        Proliferation { cycle_steps: 80_000, initial_phase_max: 0.8, max_neighbours: 4, neighbour_radius: 1.5, daughter_offset: 0.2, max_cells: 20_000 }
     }
 }
 
@@ -129,11 +122,7 @@ impl ModelParams {
     /// The box of the authors' reference code: L = 10 and initial positions kept 1.6 away
     /// from the edges; everything else as [`ModelParams::default`].
     pub fn reference_code() -> Self {
-        ModelParams {
-            half_width: 10.0,
-            edge_margin: 1.6,
-            ..ModelParams::default()
-        }
+        ModelParams { half_width: 10.0, edge_margin: 1.6, ..ModelParams::default() }
     }
 
     /// Number of cell types K.
@@ -144,65 +133,34 @@ impl ModelParams {
     /// Checks every field; called by [`super::simulate`] before any work. The error names the
     /// field, the value and the allowed range.
     pub fn validate(&self) -> Result<(), ModelError> {
-        let cap = self
-            .proliferation
-            .as_ref()
-            .map_or(MAX_CELLS_LIMIT, |p| p.max_cells.min(MAX_CELLS_LIMIT));
+        let cap = self.proliferation.as_ref().map_or(MAX_CELLS_LIMIT, |p| p.max_cells.min(MAX_CELLS_LIMIT));
         if self.n_cells == 0 || self.n_cells > cap {
-            return Err(ModelError::invalid(
-                "n_cells",
-                self.n_cells,
-                format!("1 ..= {cap} (proliferation.max_cells or {MAX_CELLS_LIMIT})"),
-            ));
+            return Err(ModelError::invalid("n_cells", self.n_cells, format!("1 ..= {cap} (proliferation.max_cells or {MAX_CELLS_LIMIT})")));
         }
         positive("half_width", self.half_width)?;
         let k = self.fractions.len();
         if k == 0 || k > MAX_TYPES {
-            return Err(ModelError::invalid(
-                "fractions",
-                format!("{} entries", k),
-                format!("1 ..= {MAX_TYPES} entries"),
-            ));
+            return Err(ModelError::invalid("fractions", format!("{} entries", k), format!("1 ..= {MAX_TYPES} entries")));
         }
         for (t, &f) in self.fractions.iter().enumerate() {
             if !f.is_finite() || f < 0.0 {
-                return Err(ModelError::invalid(
-                    format!("fractions[{t}]"),
-                    f,
-                    "finite and >= 0",
-                ));
+                return Err(ModelError::invalid(format!("fractions[{t}]"), f, "finite and >= 0"));
             }
         }
         let sum: f64 = self.fractions.iter().sum();
         if (sum - 1.0).abs() > 1e-9 {
-            return Err(ModelError::invalid(
-                "fractions",
-                format!("{:?} (sum {sum})", self.fractions),
-                "entries summing to 1 within 1e-9",
-            ));
+            return Err(ModelError::invalid("fractions", format!("{:?} (sum {sum})", self.fractions), "entries summing to 1 within 1e-9"));
         }
         if self.adhesion.len() != k {
-            return Err(ModelError::invalid(
-                "adhesion",
-                format!("{} rows", self.adhesion.len()),
-                format!("{k} rows (one per cell type)"),
-            ));
+            return Err(ModelError::invalid("adhesion", format!("{} rows", self.adhesion.len()), format!("{k} rows (one per cell type)")));
         }
         for (a, row) in self.adhesion.iter().enumerate() {
             if row.len() != k {
-                return Err(ModelError::invalid(
-                    format!("adhesion[{a}]"),
-                    format!("{} entries", row.len()),
-                    format!("{k} entries (one per cell type)"),
-                ));
+                return Err(ModelError::invalid(format!("adhesion[{a}]"), format!("{} entries", row.len()), format!("{k} entries (one per cell type)")));
             }
             for (b, &j) in row.iter().enumerate() {
                 if !j.is_finite() || j < 0.0 {
-                    return Err(ModelError::invalid(
-                        format!("adhesion[{a}][{b}]"),
-                        j,
-                        "finite and >= 0",
-                    ));
+                    return Err(ModelError::invalid(format!("adhesion[{a}][{b}]"), j, "finite and >= 0"));
                 }
             }
         }
@@ -212,10 +170,7 @@ impl ModelParams {
                     return Err(ModelError::invalid(
                         format!("adhesion[{a}][{b}]"),
                         self.adhesion[a][b],
-                        format!(
-                            "equal to adhesion[{b}][{a}] = {} (the matrix must be symmetric)",
-                            self.adhesion[b][a]
-                        ),
+                        format!("equal to adhesion[{b}][{a}] = {} (the matrix must be symmetric)", self.adhesion[b][a]),
                     ));
                 }
             }
@@ -224,14 +179,7 @@ impl ModelParams {
         positive("eta", self.eta)?;
         positive("r_max", self.r_max)?;
         if self.r_max >= self.half_width {
-            return Err(ModelError::invalid(
-                "r_max",
-                self.r_max,
-                format!(
-                    "< half_width = {} (so that the minimum image is unique)",
-                    self.half_width
-                ),
-            ));
+            return Err(ModelError::invalid("r_max", self.r_max, format!("< half_width = {} (so that the minimum image is unique)", self.half_width)));
         }
         positive("attraction_length", self.attraction_length)?;
         positive("repulsion_length", self.repulsion_length)?;
@@ -244,27 +192,16 @@ impl ModelParams {
             return Err(ModelError::invalid(
                 "initial_timer_max",
                 self.initial_timer_max,
-                format!(
-                    "< repolarisation_interval = {}",
-                    self.repolarisation_interval
-                ),
+                format!("< repolarisation_interval = {}", self.repolarisation_interval),
             ));
         }
         non_negative("min_separation", self.min_separation)?;
         non_negative("edge_margin", self.edge_margin)?;
         if self.edge_margin >= self.half_width {
-            return Err(ModelError::invalid(
-                "edge_margin",
-                self.edge_margin,
-                format!("< half_width = {}", self.half_width),
-            ));
+            return Err(ModelError::invalid("edge_margin", self.edge_margin, format!("< half_width = {}", self.half_width)));
         }
         if self.min_separation >= 2.0 * self.half_width {
-            return Err(ModelError::invalid(
-                "min_separation",
-                self.min_separation,
-                format!("< box width 2·half_width = {}", 2.0 * self.half_width),
-            ));
+            return Err(ModelError::invalid("min_separation", self.min_separation, format!("< box width 2·half_width = {}", 2.0 * self.half_width)));
         }
         // No placement can pack discs of diameter min_separation beyond the hexagonal packing
         // coverage π/(2√3) of the area: refuse such a request before any work. (Between random
@@ -290,34 +227,18 @@ impl ModelParams {
                 return Err(ModelError::invalid("proliferation.cycle_steps", 0, ">= 1"));
             }
             if !p.initial_phase_max.is_finite() || !(0.0..=1.0).contains(&p.initial_phase_max) {
-                return Err(ModelError::invalid(
-                    "proliferation.initial_phase_max",
-                    p.initial_phase_max,
-                    "0 ..= 1",
-                ));
+                return Err(ModelError::invalid("proliferation.initial_phase_max", p.initial_phase_max, "0 ..= 1"));
             }
             positive("proliferation.neighbour_radius", p.neighbour_radius)?;
             if p.neighbour_radius >= self.half_width {
-                return Err(ModelError::invalid(
-                    "proliferation.neighbour_radius",
-                    p.neighbour_radius,
-                    format!("< half_width = {}", self.half_width),
-                ));
+                return Err(ModelError::invalid("proliferation.neighbour_radius", p.neighbour_radius, format!("< half_width = {}", self.half_width)));
             }
             non_negative("proliferation.daughter_offset", p.daughter_offset)?;
             if p.daughter_offset >= self.half_width {
-                return Err(ModelError::invalid(
-                    "proliferation.daughter_offset",
-                    p.daughter_offset,
-                    format!("< half_width = {}", self.half_width),
-                ));
+                return Err(ModelError::invalid("proliferation.daughter_offset", p.daughter_offset, format!("< half_width = {}", self.half_width)));
             }
             if p.max_cells < self.n_cells || p.max_cells > MAX_CELLS_LIMIT {
-                return Err(ModelError::invalid(
-                    "proliferation.max_cells",
-                    p.max_cells,
-                    format!("n_cells = {} ..= {MAX_CELLS_LIMIT}", self.n_cells),
-                ));
+                return Err(ModelError::invalid("proliferation.max_cells", p.max_cells, format!("n_cells = {} ..= {MAX_CELLS_LIMIT}", self.n_cells)));
             }
         }
         Ok(())
@@ -325,17 +246,9 @@ impl ModelParams {
 }
 
 fn positive(field: &str, v: f64) -> Result<(), ModelError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(ModelError::invalid(field, v, "finite and > 0"))
-    }
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(ModelError::invalid(field, v, "finite and > 0")) }
 }
 
 fn non_negative(field: &str, v: f64) -> Result<(), ModelError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(ModelError::invalid(field, v, "finite and >= 0"))
-    }
+    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(ModelError::invalid(field, v, "finite and >= 0")) }
 }

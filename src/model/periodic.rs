@@ -12,11 +12,7 @@ impl PeriodicBox {
     /// The box [-half_width, half_width)²; `half_width` must be finite and > 0.
     pub fn new(half_width: f64) -> Self {
         let width = 2.0 * half_width;
-        PeriodicBox {
-            half_width,
-            width,
-            inv_width: 1.0 / width,
-        }
+        PeriodicBox { half_width, width, inv_width: 1.0 / width }
     }
 
     /// L.
@@ -71,21 +67,9 @@ mod tests {
     #[test]
     fn wrap_maps_into_half_open_box() {
         let b = PeriodicBox::new(20.0);
-        for &(x, expected) in &[
-            (0.0, 0.0),
-            (19.5, 19.5),
-            (20.0, -20.0),
-            (20.5, -19.5),
-            (-20.0, -20.0),
-            (-20.5, 19.5),
-            (60.25, 20.25 - 40.0),
-            (-100.0, -20.0),
-        ] {
+        for &(x, expected) in &[(0.0, 0.0), (19.5, 19.5), (20.0, -20.0), (20.5, -19.5), (-20.0, -20.0), (-20.5, 19.5), (60.25, 20.25 - 40.0), (-100.0, -20.0)] {
             let w = b.wrap(x);
-            assert!(
-                (w - expected).abs() < 1e-12,
-                "wrap({x}) = {w}, expected {expected}"
-            );
+            assert!((w - expected).abs() < 1e-12, "wrap({x}) = {w}, expected {expected}");
             assert!((-20.0..20.0).contains(&w));
         }
         // A value just below -L must not come back as +L.
@@ -108,18 +92,10 @@ mod tests {
                 let dy = b.minimum_image(by - ay);
                 let expected_dx = if sx != 0.0 { sx * 0.4 } else { 0.4 };
                 let expected_dy = if sy != 0.0 { sy * 0.4 } else { 0.0 };
-                assert!(
-                    (dx - expected_dx).abs() < 1e-12,
-                    "edge ({sx},{sy}): dx = {dx}"
-                );
-                assert!(
-                    (dy - expected_dy).abs() < 1e-12,
-                    "edge ({sx},{sy}): dy = {dy}"
-                );
+                assert!((dx - expected_dx).abs() < 1e-12, "edge ({sx},{sy}): dx = {dx}");
+                assert!((dy - expected_dy).abs() < 1e-12, "edge ({sx},{sy}): dy = {dy}");
                 let d2 = b.distance_squared(ax, ay, bx, by);
-                assert!(
-                    (d2 - (expected_dx * expected_dx + expected_dy * expected_dy)).abs() < 1e-12
-                );
+                assert!((d2 - (expected_dx * expected_dx + expected_dy * expected_dy)).abs() < 1e-12);
             }
         }
     }
@@ -131,10 +107,7 @@ mod tests {
             let d = -45.0 + 0.2251 * i as f64;
             let m = b.minimum_image(d);
             assert!(m.abs() <= 10.0 + 1e-12, "{d} -> {m}");
-            assert!(
-                ((d - m) / 20.0 - ((d - m) / 20.0).round()).abs() < 1e-12,
-                "shift is a multiple of 2L"
-            );
+            assert!(((d - m) / 20.0 - ((d - m) / 20.0).round()).abs() < 1e-12, "shift is a multiple of 2L");
             assert!((b.minimum_image(-d) + m).abs() < 1e-12 || (m.abs() - 10.0).abs() < 1e-9);
         }
     }

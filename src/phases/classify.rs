@@ -135,14 +135,7 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
         m.orange_clustered,
         if orange_clustered { ">" } else { "<=" },
     );
-    let done = |phase, detail: String| Classification {
-        phase,
-        reason: if detail.is_empty() {
-            clustering.clone()
-        } else {
-            format!("{clustering}; {detail}")
-        },
-    };
+    let done = |phase, detail: String| Classification { phase, reason: if detail.is_empty() { clustering.clone() } else { format!("{clustering}; {detail}") } };
     match (blue_clustered, orange_clustered) {
         (false, false) => return done(Phase::I, String::new()),
         (true, false) => return done(Phase::Ii, String::new()),
@@ -150,13 +143,7 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
         (true, true) => {}
     }
     if m.mixed_fraction <= p.separate_max_mixed_fraction {
-        return done(
-            Phase::Iv,
-            format!(
-                "in mixed clusters {:.2} <= {}",
-                m.mixed_fraction, p.separate_max_mixed_fraction
-            ),
-        );
+        return done(Phase::Iv, format!("in mixed clusters {:.2} <= {}", m.mixed_fraction, p.separate_max_mixed_fraction));
     }
     if m.interpenetration >= p.overlap_min_fraction {
         return done(
@@ -169,19 +156,13 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
     }
     let mixed = format!("in mixed clusters {:.2}", m.mixed_fraction);
     let core_shell = m.radial_segregation >= p.core_shell_min_radial;
-    let radial = format!(
-        "radial {:.2} {} {}",
-        m.radial_segregation,
-        if core_shell { ">=" } else { "<" },
-        p.core_shell_min_radial
-    );
+    let radial = format!("radial {:.2} {} {}", m.radial_segregation, if core_shell { ">=" } else { "<" }, p.core_shell_min_radial);
     // The segregation index decides only between iv and v (compact domains, below): a type with
     // J = 0 stacks its cells on one site, and a stack of k cells adds k(k − 1)/2 homotypic
     // contacts, so between the other patterns h/h₀ says more about overlap than about the
     // pattern (seen on the J_BO = 0.05 calibration slice); only its high end is unambiguous.
     let pattern = format!("{mixed}; {radial}; segregation {:.2}", m.mixed_segregation);
-    let spots =
-        |radius: f64, matrix: f64| radius <= p.spot_max_radius && matrix >= p.matrix_min_fraction;
+    let spots = |radius: f64, matrix: f64| radius <= p.spot_max_radius && matrix >= p.matrix_min_fraction;
     if spots(m.orange_domain_radius, m.blue_matrix) {
         let spots = format!(
             "orange domain radius {:.2} <= {}, blue matrix {:.2} >= {}",
@@ -190,28 +171,12 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
         if m.orange_domain_radius <= p.single_spot_max_radius {
             return done(
                 Phase::Xi,
-                format!(
-                    "{pattern}; {spots}; single-site spots: orange domain radius {:.2} <= {}",
-                    m.orange_domain_radius, p.single_spot_max_radius
-                ),
+                format!("{pattern}; {spots}; single-site spots: orange domain radius {:.2} <= {}", m.orange_domain_radius, p.single_spot_max_radius),
             );
         }
-        let multi = format!(
-            "multi-cell spots: orange domain radius {:.2} > {}",
-            m.orange_domain_radius, p.single_spot_max_radius
-        );
-        let (phase, relation) = if m.blue_coordination >= p.tight_min_coordination {
-            (Phase::X, ">=")
-        } else {
-            (Phase::Vii, "<")
-        };
-        return done(
-            phase,
-            format!(
-                "{pattern}; {spots}; {multi}; blue coordination {:.2} {relation} {}",
-                m.blue_coordination, p.tight_min_coordination
-            ),
-        );
+        let multi = format!("multi-cell spots: orange domain radius {:.2} > {}", m.orange_domain_radius, p.single_spot_max_radius);
+        let (phase, relation) = if m.blue_coordination >= p.tight_min_coordination { (Phase::X, ">=") } else { (Phase::Vii, "<") };
+        return done(phase, format!("{pattern}; {spots}; {multi}; blue coordination {:.2} {relation} {}", m.blue_coordination, p.tight_min_coordination));
     }
     if spots(m.blue_domain_radius, m.orange_matrix) {
         return done(
@@ -225,35 +190,18 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
     if core_shell {
         return done(Phase::Ix, format!("{pattern}; no spots"));
     }
-    let elongated = m.blue_elongation >= p.stripe_min_elongation
-        && m.orange_elongation >= p.stripe_min_elongation;
-    let shape = format!(
-        "no spots; elongation blue {:.2}, orange {:.2} vs {}",
-        m.blue_elongation, m.orange_elongation, p.stripe_min_elongation
-    );
+    let elongated = m.blue_elongation >= p.stripe_min_elongation && m.orange_elongation >= p.stripe_min_elongation;
+    let shape = format!("no spots; elongation blue {:.2}, orange {:.2} vs {}", m.blue_elongation, m.orange_elongation, p.stripe_min_elongation);
     if !elongated {
         // Sorted, compact domains that touch are separate clusters (iv), not an intermixed
         // cluster (v). Only here: core/shell (ix), stripes (vi) and fingers (xii) are sorted
         // too, and have a high segregation index for the same reason.
         if m.mixed_segregation >= p.separate_min_segregation {
-            return done(
-                Phase::Iv,
-                format!(
-                    "{pattern} >= {} (sorted clusters touching); {shape}",
-                    p.separate_min_segregation
-                ),
-            );
+            return done(Phase::Iv, format!("{pattern} >= {} (sorted clusters touching); {shape}", p.separate_min_segregation));
         }
         return done(Phase::V, format!("{pattern}; {shape}"));
     }
-    let interface = format!(
-        "interface blue {:.2}, orange {:.2} vs {}",
-        m.blue_interface, m.orange_interface, p.stripe_min_interface_fraction
-    );
-    let thin = m.blue_interface >= p.stripe_min_interface_fraction
-        && m.orange_interface >= p.stripe_min_interface_fraction;
-    done(
-        if thin { Phase::Vi } else { Phase::Xii },
-        format!("{pattern}; {shape}; {interface}"),
-    )
+    let interface = format!("interface blue {:.2}, orange {:.2} vs {}", m.blue_interface, m.orange_interface, p.stripe_min_interface_fraction);
+    let thin = m.blue_interface >= p.stripe_min_interface_fraction && m.orange_interface >= p.stripe_min_interface_fraction;
+    done(if thin { Phase::Vi } else { Phase::Xii }, format!("{pattern}; {shape}; {interface}"))
 }

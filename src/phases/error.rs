@@ -9,9 +9,7 @@ pub enum PhasesError {
     #[error("points is empty: a frame needs at least 1 cell")]
     Empty,
     /// `points` and `cell_type` must describe the same cells.
-    #[error(
-        "cell_type has {types} entries but points has {points}: they must have the same length"
-    )]
+    #[error("cell_type has {types} entries but points has {points}: they must have the same length")]
     LengthMismatch {
         /// `points.len()`.
         points: usize,

@@ -45,11 +45,7 @@ impl ContactGraph {
     /// Builds the graph with a cell list: O(N) for a bounded density. With fewer than 3 grid
     /// cells per side (a box not much wider than the contact distance) the 3×3 stencil would
     /// visit a grid cell twice, so every pair is tested instead.
-    pub(crate) fn build(
-        points: &[[f64; 2]],
-        periodic: &PeriodicBox,
-        contact_distance: f64,
-    ) -> Self {
+    pub(crate) fn build(points: &[[f64; 2]], periodic: &PeriodicBox, contact_distance: f64) -> Self {
         let n = points.len();
         let cutoff_sq = contact_distance * contact_distance;
         let mut pairs: Vec<(usize, usize, f64)> = Vec::new();
@@ -71,12 +67,8 @@ impl ContactGraph {
         } else {
             let width = side / per_side as f64;
             // `min` guards x = L − ε rounding up to per_side.
-            let grid_index =
-                |v: f64| (((v + periodic.half_width) / width) as usize).min(per_side - 1);
-            let cell_of: Vec<(usize, usize)> = points
-                .iter()
-                .map(|p| (grid_index(p[0]), grid_index(p[1])))
-                .collect();
+            let grid_index = |v: f64| (((v + periodic.half_width) / width) as usize).min(per_side - 1);
+            let cell_of: Vec<(usize, usize)> = points.iter().map(|p| (grid_index(p[0]), grid_index(p[1]))).collect();
             // Counting sort of the cells into grid buckets: deterministic, no hashing.
             let bucket = |(gx, gy): (usize, usize)| gy * per_side + gx;
             let mut bucket_start = vec![0usize; per_side * per_side + 1];
@@ -128,22 +120,14 @@ impl ContactGraph {
         // grid's bucket order.
         for i in 0..n {
             let range = start[i]..start[i + 1];
-            let mut row: Vec<(usize, f64)> = neighbours[range.clone()]
-                .iter()
-                .copied()
-                .zip(distances[range.clone()].iter().copied())
-                .collect();
+            let mut row: Vec<(usize, f64)> = neighbours[range.clone()].iter().copied().zip(distances[range.clone()].iter().copied()).collect();
             row.sort_unstable_by_key(|&(j, _)| j);
             for (k, (j, r)) in row.into_iter().enumerate() {
                 neighbours[start[i] + k] = j;
                 distances[start[i] + k] = r;
             }
         }
-        ContactGraph {
-            start,
-            neighbours,
-            distances,
-        }
+        ContactGraph { start, neighbours, distances }
     }
 
     /// The graph with only the contacts `keep(i, j)` accepts (called once per contact, i < j).
@@ -166,10 +150,7 @@ impl ContactGraph {
     /// The contacts of cell i (ascending) with their distances.
     pub(crate) fn of(&self, i: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         let range = self.start[i]..self.start[i + 1];
-        self.neighbours[range.clone()]
-            .iter()
-            .copied()
-            .zip(self.distances[range].iter().copied())
+        self.neighbours[range.clone()].iter().copied().zip(self.distances[range].iter().copied())
     }
 
     /// Number of contacts of cell i.
@@ -187,11 +168,7 @@ pub(crate) struct Components {
 }
 
 impl Components {
-    pub(crate) fn find(
-        graph: &ContactGraph,
-        n: usize,
-        keep_edge: impl Fn(usize, usize) -> bool,
-    ) -> Self {
+    pub(crate) fn find(graph: &ContactGraph, n: usize, keep_edge: impl Fn(usize, usize) -> bool) -> Self {
         let mut label = vec![usize::MAX; n];
         let mut size_of_root = vec![0usize; n];
         let mut stack = Vec::new();
@@ -213,10 +190,7 @@ impl Components {
             }
         }
         let size_of_cell = label.iter().map(|&l| size_of_root[l]).collect();
-        Components {
-            label,
-            size_of_cell,
-        }
+        Components { label, size_of_cell }
     }
 }
 
@@ -229,9 +203,7 @@ pub(crate) struct Unwrapper {
 
 impl Unwrapper {
     pub(crate) fn new(n: usize) -> Self {
-        Unwrapper {
-            placed: vec![None; n],
-        }
+        Unwrapper { placed: vec![None; n] }
     }
 
     /// The component of `root` (edges passing `keep_edge`): starting from `root`, each cell is
@@ -269,9 +241,7 @@ impl Unwrapper {
                         members.push(j);
                     }
                     Some(pj) => {
-                        if (pj[0] - expected[0]).abs() > tolerance
-                            || (pj[1] - expected[1]).abs() > tolerance
-                        {
+                        if (pj[0] - expected[0]).abs() > tolerance || (pj[1] - expected[1]).abs() > tolerance {
                             wraps = true;
                             break 'layout;
                         }
@@ -280,10 +250,7 @@ impl Unwrapper {
             }
         }
         members.sort_unstable();
-        let laid_out: Vec<(usize, [f64; 2])> = members
-            .iter()
-            .filter_map(|&i| self.placed[i].map(|p| (i, p)))
-            .collect();
+        let laid_out: Vec<(usize, [f64; 2])> = members.iter().filter_map(|&i| self.placed[i].map(|p| (i, p))).collect();
         for &i in &members {
             self.placed[i] = None;
         }

@@ -155,38 +155,22 @@ fn mean(sum: f64, count: usize) -> f64 {
     if count == 0 { 0.0 } else { sum / count as f64 }
 }
 
-fn validate_input(
-    points: &[[f64; 2]],
-    cell_type: &[u8],
-    half_width: f64,
-) -> Result<(), PhasesError> {
+fn validate_input(points: &[[f64; 2]], cell_type: &[u8], half_width: f64) -> Result<(), PhasesError> {
     if !(half_width.is_finite() && half_width > 0.0) {
-        return Err(PhasesError::InvalidParameter {
-            name: "half_width",
-            value: half_width,
-            allowed: "finite and > 0",
-        });
+        return Err(PhasesError::InvalidParameter { name: "half_width", value: half_width, allowed: "finite and > 0" });
     }
     if points.is_empty() {
         return Err(PhasesError::Empty);
     }
     if points.len() != cell_type.len() {
-        return Err(PhasesError::LengthMismatch {
-            points: points.len(),
-            types: cell_type.len(),
-        });
+        return Err(PhasesError::LengthMismatch { points: points.len(), types: cell_type.len() });
     }
     for (index, (&[x, y], &t)) in points.iter().zip(cell_type).enumerate() {
         if !(x.is_finite() && y.is_finite()) {
             return Err(PhasesError::NonFinite { index, x, y });
         }
         if !(-half_width..half_width).contains(&x) || !(-half_width..half_width).contains(&y) {
-            return Err(PhasesError::OutsideBox {
-                index,
-                x,
-                y,
-                half_width,
-            });
+            return Err(PhasesError::OutsideBox { index, x, y, half_width });
         }
         if t > ORANGE {
             return Err(PhasesError::UnknownType { index, value: t });
@@ -198,21 +182,12 @@ fn validate_input(
 /// Measures one frame. `points` are cell centres in the periodic box `[-L, L)²` with
 /// L = `half_width`; `cell_type[i]` is 0 (blue) or 1 (orange). O(N) for a bounded density
 /// (cell list), plus O(N log N) sorting.
-pub fn measure(
-    points: &[[f64; 2]],
-    cell_type: &[u8],
-    half_width: f64,
-    params: &PhaseParams,
-) -> Result<Measures, PhasesError> {
+pub fn measure(points: &[[f64; 2]], cell_type: &[u8], half_width: f64, params: &PhaseParams) -> Result<Measures, PhasesError> {
     params.validate()?;
     validate_input(points, cell_type, half_width)?;
     if params.contact_distance >= half_width {
         // Beyond L a pair could touch through two different images.
-        return Err(PhasesError::InvalidParameter {
-            name: "contact_distance",
-            value: params.contact_distance,
-            allowed: "< half_width",
-        });
+        return Err(PhasesError::InvalidParameter { name: "contact_distance", value: params.contact_distance, allowed: "< half_width" });
     }
     let n = points.len();
     let periodic = PeriodicBox::new(half_width);
@@ -242,17 +217,11 @@ pub fn measure(
     let cells_of = |t: u8| (0..n).filter(move |&i| cell_type[i] == t);
     let count_where = |t: u8, f: &dyn Fn(usize) -> bool| cells_of(t).filter(|&i| f(i)).count();
 
-    let self_clustered = |t: u8| {
-        ratio(
-            count_where(t, &|i| domains.size_of_cell[i] >= params.min_cluster_size),
-            n_of(t),
-        )
-    };
+    let self_clustered = |t: u8| ratio(count_where(t, &|i| domains.size_of_cell[i] >= params.min_cluster_size), n_of(t));
     let clustered_count = |t: u8| count_where(t, &is_cluster);
     let mixed_count = |t: u8| count_where(t, &is_mixed);
 
-    let roots =
-        |f: &dyn Fn(usize) -> bool| (0..n).filter(|&i| clusters.label[i] == i && f(i)).count();
+    let roots = |f: &dyn Fn(usize) -> bool| (0..n).filter(|&i| clusters.label[i] == i && f(i)).count();
 
     // Contacts (each pair once: j > i).
     let mut contacts = 0usize;
@@ -273,19 +242,10 @@ pub fn measure(
     }
     let random_fraction = |b: usize, o: usize| {
         let total = (b + o) as f64;
-        if b + o < 2 {
-            0.0
-        } else {
-            1.0 - (b as f64 * (b as f64 - 1.0) + o as f64 * (o as f64 - 1.0))
-                / (total * (total - 1.0))
-        }
+        if b + o < 2 { 0.0 } else { 1.0 - (b as f64 * (b as f64 - 1.0) + o as f64 * (o as f64 - 1.0)) / (total * (total - 1.0)) }
     };
     let segregation_index = |h: usize, pairs: usize, expected: f64| {
-        if pairs == 0 || expected <= 0.0 {
-            0.0
-        } else {
-            1.0 - ratio(h, pairs) / expected
-        }
+        if pairs == 0 || expected <= 0.0 { 0.0 } else { 1.0 - ratio(h, pairs) / expected }
     };
     let random_heterotypic_fraction = random_fraction(n_blue, n_orange);
     let (mixed_blue, mixed_orange) = (mixed_count(BLUE), mixed_count(ORANGE));
@@ -300,9 +260,7 @@ pub fn measure(
             continue;
         };
         let size = members.len() as f64;
-        let centroid = members.iter().fold([0.0, 0.0], |acc, (_, p)| {
-            [acc[0] + p[0] / size, acc[1] + p[1] / size]
-        });
+        let centroid = members.iter().fold([0.0, 0.0], |acc, (_, p)| [acc[0] + p[0] / size, acc[1] + p[1] / size]);
         let mut sum = [0.0f64; 2];
         let mut count = [0usize; 2];
         for &(i, p) in &members {
@@ -325,23 +283,11 @@ pub fn measure(
         let total = members.len();
         let weighted_size: usize = members.iter().map(|&i| domains.size_of_cell[i]).sum();
         let domain_count = members.iter().filter(|&&i| domains.label[i] == i).count();
-        let single = members
-            .iter()
-            .filter(|&&i| domains.size_of_cell[i] == 1)
-            .count();
-        let interface = members
-            .iter()
-            .filter(|&&i| graph.of(i).any(|(j, _)| cell_type[j] != t))
-            .count();
+        let single = members.iter().filter(|&&i| domains.size_of_cell[i] == 1).count();
+        let interface = members.iter().filter(|&&i| graph.of(i).any(|(j, _)| cell_type[j] != t)).count();
         let coordination: usize = members.iter().map(|&i| graph.degree(i)).sum();
-        let same_coordination = members
-            .iter()
-            .map(|&i| graph.of(i).filter(|&(j, _)| cell_type[j] == t).count())
-            .sum();
-        let nearest: f64 = members
-            .iter()
-            .map(|&i| graph.of(i).map(|(_, r)| r).fold(f64::INFINITY, f64::min))
-            .sum();
+        let same_coordination = members.iter().map(|&i| graph.of(i).filter(|&(j, _)| cell_type[j] == t).count()).sum();
+        let nearest: f64 = members.iter().map(|&i| graph.of(i).map(|(_, r)| r).fold(f64::INFINITY, f64::min)).sum();
         // Per domain: its gyration radius (a single cell: 0; a domain that wraps the box has no
         // extent in the plane and counts as the box half-width, i.e. as extended) and, from 3
         // cells on, its elongation.
@@ -418,11 +364,7 @@ pub fn measure(
         heterotypic_fraction: ratio(heterotypic, contacts),
         random_heterotypic_fraction,
         segregation: segregation_index(heterotypic, contacts, random_heterotypic_fraction),
-        mixed_segregation: segregation_index(
-            mixed_heterotypic,
-            mixed_contacts,
-            random_fraction(mixed_blue, mixed_orange),
-        ),
+        mixed_segregation: segregation_index(mixed_heterotypic, mixed_contacts, random_fraction(mixed_blue, mixed_orange)),
         radial_segregation: mean(radial_weighted, radial_weight),
         interpenetration: ratio(overlapping, compared),
         radial_clusters,
@@ -466,22 +408,15 @@ struct DomainStats {
 /// `√(λ₁ + λ₂)`: root-mean-square distance of the cells from their centroid.
 pub(crate) fn gyration_radius(cells: &[(usize, [f64; 2])]) -> f64 {
     let n = cells.len() as f64;
-    let mean = cells.iter().fold([0.0, 0.0], |acc, (_, p)| {
-        [acc[0] + p[0] / n, acc[1] + p[1] / n]
-    });
-    let spread: f64 = cells
-        .iter()
-        .map(|(_, p)| (p[0] - mean[0]).powi(2) + (p[1] - mean[1]).powi(2))
-        .sum();
+    let mean = cells.iter().fold([0.0, 0.0], |acc, (_, p)| [acc[0] + p[0] / n, acc[1] + p[1] / n]);
+    let spread: f64 = cells.iter().map(|(_, p)| (p[0] - mean[0]).powi(2) + (p[1] - mean[1]).powi(2)).sum();
     (spread / n).sqrt()
 }
 
 /// `1 − λ₂/λ₁` of the gyration tensor of unwrapped positions (0 when all coincide).
 pub(crate) fn elongation(cells: &[(usize, [f64; 2])]) -> f64 {
     let n = cells.len() as f64;
-    let mean = cells.iter().fold([0.0, 0.0], |acc, (_, p)| {
-        [acc[0] + p[0] / n, acc[1] + p[1] / n]
-    });
+    let mean = cells.iter().fold([0.0, 0.0], |acc, (_, p)| [acc[0] + p[0] / n, acc[1] + p[1] / n]);
     let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
     for (_, p) in cells {
         let (dx, dy) = (p[0] - mean[0], p[1] - mean[1]);
@@ -493,9 +428,5 @@ pub(crate) fn elongation(cells: &[(usize, [f64; 2])]) -> f64 {
     let half_trace = 0.5 * (sxx + syy);
     let spread = (0.25 * (sxx - syy).powi(2) + sxy * sxy).sqrt();
     let (largest, smallest) = (half_trace + spread, (half_trace - spread).max(0.0));
-    if largest <= 0.0 {
-        0.0
-    } else {
-        1.0 - smallest / largest
-    }
+    if largest <= 0.0 { 0.0 } else { 1.0 - smallest / largest }
 }

@@ -134,13 +134,7 @@ impl Default for PhaseParams {
 impl PhaseParams {
     /// Checks every field's range (called by `measure`; `classify` assumes valid params).
     pub fn validate(&self) -> Result<(), PhasesError> {
-        let invalid = |name, value: f64, allowed| {
-            Err(PhasesError::InvalidParameter {
-                name,
-                value,
-                allowed,
-            })
-        };
+        let invalid = |name, value: f64, allowed| Err(PhasesError::InvalidParameter { name, value, allowed });
         if !(self.contact_distance.is_finite() && self.contact_distance > 0.0) {
             return invalid("contact_distance", self.contact_distance, "finite and > 0");
         }
@@ -153,17 +147,11 @@ impl PhaseParams {
         for (name, value) in [
             ("gas_tail", self.gas_tail),
             ("clustered_min_fraction", self.clustered_min_fraction),
-            (
-                "separate_max_mixed_fraction",
-                self.separate_max_mixed_fraction,
-            ),
+            ("separate_max_mixed_fraction", self.separate_max_mixed_fraction),
             ("overlap_min_fraction", self.overlap_min_fraction),
             ("separate_min_segregation", self.separate_min_segregation),
             ("matrix_min_fraction", self.matrix_min_fraction),
-            (
-                "stripe_min_interface_fraction",
-                self.stripe_min_interface_fraction,
-            ),
+            ("stripe_min_interface_fraction", self.stripe_min_interface_fraction),
             ("stripe_min_elongation", self.stripe_min_elongation),
         ] {
             if !(0.0..=1.0).contains(&value) {
@@ -171,26 +159,15 @@ impl PhaseParams {
             }
         }
         if !(0.0..=1.0).contains(&self.core_shell_min_radial) {
-            return invalid(
-                "core_shell_min_radial",
-                self.core_shell_min_radial,
-                "[0, 1]",
-            );
+            return invalid("core_shell_min_radial", self.core_shell_min_radial, "[0, 1]");
         }
-        for (name, value) in [
-            ("spot_max_radius", self.spot_max_radius),
-            ("single_spot_max_radius", self.single_spot_max_radius),
-        ] {
+        for (name, value) in [("spot_max_radius", self.spot_max_radius), ("single_spot_max_radius", self.single_spot_max_radius)] {
             if !(value.is_finite() && value >= 0.0) {
                 return invalid(name, value, "finite and >= 0");
             }
         }
         if !(self.tight_min_coordination.is_finite() && self.tight_min_coordination >= 0.0) {
-            return invalid(
-                "tight_min_coordination",
-                self.tight_min_coordination,
-                "finite and >= 0",
-            );
+            return invalid("tight_min_coordination", self.tight_min_coordination, "finite and >= 0");
         }
         Ok(())
     }

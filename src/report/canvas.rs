@@ -35,27 +35,14 @@ pub(crate) fn draw_legend<'a, 'b: 'a, X: Ranged, Y: Ranged>(
     chart: &mut ChartContext<'a, BitMapBackend<'b>, Cartesian2d<X, Y>>,
     position: SeriesLabelPosition,
 ) -> Result<(), ReportError> {
-    chart
-        .configure_series_labels()
-        .position(position)
-        .background_style(WHITE.mix(0.9))
-        .border_style(RGBColor(150, 150, 150))
-        .label_font(font(14.0))
-        .draw()?;
+    chart.configure_series_labels().position(position).background_style(WHITE.mix(0.9)).border_style(RGBColor(150, 150, 150)).label_font(font(14.0)).draw()?;
     Ok(())
 }
 
 fn register_embedded_font() -> Result<(), ReportError> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let ok = *REGISTERED
-        .get_or_init(|| register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES).is_ok());
-    if ok {
-        Ok(())
-    } else {
-        Err(ReportError::Drawing(
-            "the embedded font could not be parsed".into(),
-        ))
-    }
+    let ok = *REGISTERED.get_or_init(|| register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES).is_ok());
+    if ok { Ok(()) } else { Err(ReportError::Drawing("the embedded font could not be parsed".into())) }
 }
 
 /// The drawing area type every figure draws on.
@@ -81,29 +68,17 @@ impl Canvas {
     pub(crate) fn new(width: u32, height: u32) -> Result<Self, ReportError> {
         for (field, side) in [("figure width (px)", width), ("figure height (px)", height)] {
             if side == 0 || side > MAX_SIDE_PX {
-                return Err(ReportError::invalid(
-                    field,
-                    side,
-                    format!("1..={MAX_SIDE_PX}"),
-                ));
+                return Err(ReportError::invalid(field, side, format!("1..={MAX_SIDE_PX}")));
             }
         }
         register_embedded_font()?;
         let bytes = width as usize * height as usize * 3;
-        Ok(Canvas {
-            width,
-            height,
-            rgb: vec![255; bytes],
-        })
+        Ok(Canvas { width, height, rgb: vec![255; bytes] })
     }
 
     /// Runs `draw` on a plotters drawing area covering the whole canvas.
-    pub(crate) fn draw(
-        &mut self,
-        draw: impl FnOnce(&Area<'_>) -> Result<(), ReportError>,
-    ) -> Result<(), ReportError> {
-        let area = BitMapBackend::with_buffer(&mut self.rgb, (self.width, self.height))
-            .into_drawing_area();
+    pub(crate) fn draw(&mut self, draw: impl FnOnce(&Area<'_>) -> Result<(), ReportError>) -> Result<(), ReportError> {
+        let area = BitMapBackend::with_buffer(&mut self.rgb, (self.width, self.height)).into_drawing_area();
         draw(&area)?;
         area.present()?;
         Ok(())
@@ -115,23 +90,12 @@ impl Canvas {
     /// sub-area, and discs that cross the periodic box's edge must be cut at the box. Edges are
     /// anti-aliased with 4 × 4 supersampling (integer sample grid, so the result is exact and
     /// deterministic).
-    pub(crate) fn fill_disc(
-        &mut self,
-        clip: PixelRect,
-        cx: f64,
-        cy: f64,
-        radius: f64,
-        colour: Rgb,
-    ) {
+    pub(crate) fn fill_disc(&mut self, clip: PixelRect, cx: f64, cy: f64, radius: f64, colour: Rgb) {
         const SAMPLES: i32 = 4;
         let x0 = ((cx - radius).floor() as i32).max(clip.x0).max(0);
-        let x1 = ((cx + radius).ceil() as i32 + 1)
-            .min(clip.x1)
-            .min(self.width as i32);
+        let x1 = ((cx + radius).ceil() as i32 + 1).min(clip.x1).min(self.width as i32);
         let y0 = ((cy - radius).floor() as i32).max(clip.y0).max(0);
-        let y1 = ((cy + radius).ceil() as i32 + 1)
-            .min(clip.y1)
-            .min(self.height as i32);
+        let y1 = ((cy + radius).ceil() as i32 + 1).min(clip.y1).min(self.height as i32);
         let radius_squared = radius * radius;
         for py in y0..y1 {
             for px in x0..x1 {
@@ -157,9 +121,7 @@ impl Canvas {
         let offset = (y as usize * self.width as usize + x as usize) * 3;
         let pixel = &mut self.rgb[offset..offset + 3];
         for (channel, target) in pixel.iter_mut().zip([colour.0, colour.1, colour.2]) {
-            let mixed =
-                (i32::from(*channel) * (total - covered) + i32::from(target) * covered + total / 2)
-                    / total;
+            let mixed = (i32::from(*channel) * (total - covered) + i32::from(target) * covered + total / 2) / total;
             *channel = mixed as u8;
         }
     }
@@ -174,12 +136,7 @@ impl Canvas {
 /// Encodes `frames` (all `width` × `height`) as one PNG; with `frame_delay_ms`, as an animated
 /// PNG (APNG) that loops forever and shows each frame that long. Decoders without APNG support
 /// show the first frame.
-pub(crate) fn encode(
-    width: u32,
-    height: u32,
-    frames: &[Canvas],
-    frame_delay_ms: Option<u16>,
-) -> Result<Vec<u8>, ReportError> {
+pub(crate) fn encode(width: u32, height: u32, frames: &[Canvas], frame_delay_ms: Option<u16>) -> Result<Vec<u8>, ReportError> {
     let encoding = |e: png::EncodingError| ReportError::Encoding(e.to_string());
     let mut bytes = Vec::new();
     let mut encoder = png::Encoder::new(&mut bytes, width, height);
@@ -188,9 +145,7 @@ pub(crate) fn encode(
     encoder.set_compression(png::Compression::Balanced);
     encoder.set_filter(png::Filter::Adaptive);
     if let Some(delay_ms) = frame_delay_ms {
-        encoder
-            .set_animated(frames.len() as u32, 0)
-            .map_err(encoding)?;
+        encoder.set_animated(frames.len() as u32, 0).map_err(encoding)?;
         encoder.set_frame_delay(delay_ms, 1000).map_err(encoding)?;
     }
     let mut writer = encoder.write_header().map_err(encoding)?;
@@ -204,37 +159,18 @@ pub(crate) fn encode(
 
 /// Side length `fixed_px + count · per_item_px` of a figure that grows with its content, checked
 /// against [`MAX_SIDE_PX`] before any narrowing (so a huge `count` is an error, not an overflow).
-pub(crate) fn grown_side_px(
-    field: &'static str,
-    fixed_px: u32,
-    count: usize,
-    per_item_px: u32,
-) -> Result<u32, ReportError> {
-    let side =
-        u64::from(fixed_px).saturating_add((count as u64).saturating_mul(u64::from(per_item_px)));
+pub(crate) fn grown_side_px(field: &'static str, fixed_px: u32, count: usize, per_item_px: u32) -> Result<u32, ReportError> {
+    let side = u64::from(fixed_px).saturating_add((count as u64).saturating_mul(u64::from(per_item_px)));
     u32::try_from(side)
         .ok()
         .filter(|&side| side <= MAX_SIDE_PX)
-        .ok_or_else(|| {
-            ReportError::invalid(
-                field,
-                side,
-                format!("at most {MAX_SIDE_PX} px (fewer items or smaller panels)"),
-            )
-        })
+        .ok_or_else(|| ReportError::invalid(field, side, format!("at most {MAX_SIDE_PX} px (fewer items or smaller panels)")))
 }
 
 /// Checks that every value is finite, naming the field and the first offending index.
-pub(crate) fn require_finite<T: Into<f64> + Copy>(
-    field: &'static str,
-    values: &[T],
-) -> Result<(), ReportError> {
+pub(crate) fn require_finite<T: Into<f64> + Copy>(field: &'static str, values: &[T]) -> Result<(), ReportError> {
     match values.iter().position(|v| !(*v).into().is_finite()) {
-        Some(i) => Err(ReportError::invalid(
-            field,
-            format!("{} at index {i}", values[i].into()),
-            "a finite number",
-        )),
+        Some(i) => Err(ReportError::invalid(field, format!("{} at index {i}", values[i].into()), "a finite number")),
         None => Ok(()),
     }
 }
@@ -242,11 +178,7 @@ pub(crate) fn require_finite<T: Into<f64> + Copy>(
 /// `(low, high)` of finite values padded by `pad` of the span on each side; a single value or
 /// an empty set gets a unit-wide range so that an axis can still be drawn.
 pub(crate) fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
-    let (low, high) = values
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
+    let (low, high) = values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
     if !low.is_finite() {
         return (0.0, 1.0);
     }
@@ -280,9 +212,6 @@ mod tests {
 
     #[test]
     fn zero_sized_canvas_is_rejected() {
-        assert!(matches!(
-            Canvas::new(0, 10),
-            Err(ReportError::InvalidInput { .. })
-        ));
+        assert!(matches!(Canvas::new(0, 10), Err(ReportError::InvalidInput { .. })));
     }
 }

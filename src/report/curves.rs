@@ -15,12 +15,7 @@ const SERIES_ORDER: [usize; 15] = [4, 5, 2, 0, 6, 1, 7, 8, 9, 10, 11, 12, 13, 14
 
 /// Curves sharing the x values `x`: one line per `(name, y values)`, with a legend. Every series
 /// must have one value per x; non-finite values are rejected.
-pub fn curves_png(
-    x: &[f64],
-    series: &[(String, Vec<f32>)],
-    title: &str,
-    x_label: &str,
-) -> Result<Vec<u8>, ReportError> {
+pub fn curves_png(x: &[f64], series: &[(String, Vec<f32>)], title: &str, x_label: &str) -> Result<Vec<u8>, ReportError> {
     if x.len() < 2 {
         return Err(ReportError::invalid("x length", x.len(), "at least 2"));
     }
@@ -30,21 +25,12 @@ pub fn curves_png(
     }
     for (name, values) in series {
         if values.len() != x.len() {
-            return Err(ReportError::invalid(
-                "series length",
-                format!("{} for {name:?}", values.len()),
-                format!("{} (the length of x)", x.len()),
-            ));
+            return Err(ReportError::invalid("series length", format!("{} for {name:?}", values.len()), format!("{} (the length of x)", x.len())));
         }
         require_finite("series values", values)?;
     }
     let (x_low, x_high) = padded_range(x.iter().copied(), 0.0);
-    let (y_low, y_high) = padded_range(
-        series
-            .iter()
-            .flat_map(|(_, v)| v.iter().map(|&y| f64::from(y))),
-        0.06,
-    );
+    let (y_low, y_high) = padded_range(series.iter().flat_map(|(_, v)| v.iter().map(|&y| f64::from(y))), 0.06);
     let mut canvas = Canvas::new(WIDTH_PX, HEIGHT_PX)?;
     canvas.draw(|area| {
         let mut chart = ChartBuilder::on(area)
@@ -67,9 +53,7 @@ pub fn curves_png(
             chart
                 .draw_series(LineSeries::new(points, colour.stroke_width(2)))?
                 .label(name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(3))
-                });
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(3)));
         }
         draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
     })?;

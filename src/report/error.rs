@@ -5,11 +5,7 @@ use plotters::drawing::DrawingAreaErrorKind;
 pub enum ReportError {
     /// An argument is outside what the figure can show.
     #[error("invalid {field} = {value}: expected {expected}")]
-    InvalidInput {
-        field: &'static str,
-        value: String,
-        expected: String,
-    },
+    InvalidInput { field: &'static str, value: String, expected: String },
     /// The drawing backend failed (it only draws into memory, so this means a bug or no memory).
     #[error("drawing failed: {0}")]
     Drawing(String),
@@ -19,16 +15,8 @@ pub enum ReportError {
 }
 
 impl ReportError {
-    pub(crate) fn invalid(
-        field: &'static str,
-        value: impl std::fmt::Display,
-        expected: impl Into<String>,
-    ) -> Self {
-        ReportError::InvalidInput {
-            field,
-            value: value.to_string(),
-            expected: expected.into(),
-        }
+    pub(crate) fn invalid(field: &'static str, value: impl std::fmt::Display, expected: impl Into<String>) -> Self {
+        ReportError::InvalidInput { field, value: value.to_string(), expected: expected.into() }
     }
 }
 

@@ -85,24 +85,12 @@ pub fn render(page: &Page) -> Result<String, ReportError> {
     if !page.sections.is_empty() {
         html.push_str("<nav>\n<ol>\n");
         for (index, section) in page.sections.iter().enumerate() {
-            writeln!(
-                html,
-                "<li><a href=\"#section-{}\">{}</a></li>",
-                index + 1,
-                escape(&section.heading)
-            )
-            .ok();
+            writeln!(html, "<li><a href=\"#section-{}\">{}</a></li>", index + 1, escape(&section.heading)).ok();
         }
         html.push_str("</ol>\n</nav>\n");
     }
     for (index, section) in page.sections.iter().enumerate() {
-        writeln!(
-            html,
-            "<section id=\"section-{}\">\n<h2>{}</h2>",
-            index + 1,
-            escape(&section.heading)
-        )
-        .ok();
+        writeln!(html, "<section id=\"section-{}\">\n<h2>{}</h2>", index + 1, escape(&section.heading)).ok();
         for block in &section.blocks {
             render_block(&mut html, block)?;
         }
@@ -122,12 +110,7 @@ fn render_block(html: &mut String, block: &Block) -> Result<(), ReportError> {
             for figure in figures {
                 let href = relative_href(&figure.path)?;
                 // The image links to itself so a click opens it at full size.
-                writeln!(
-                    html,
-                    "<figure><a href=\"{href}\"><img src=\"{href}\" alt=\"{}\"></a>",
-                    escape(&figure.alt)
-                )
-                .ok();
+                writeln!(html, "<figure><a href=\"{href}\"><img src=\"{href}\" alt=\"{}\"></a>", escape(&figure.alt)).ok();
                 if !figure.caption.is_empty() {
                     writeln!(html, "<figcaption>{}</figcaption>", escape(&figure.caption)).ok();
                 }
@@ -141,40 +124,19 @@ fn render_block(html: &mut String, block: &Block) -> Result<(), ReportError> {
 }
 
 fn render_table(html: &mut String, table: &Table) -> Result<(), ReportError> {
-    if let Some(r) = table
-        .rows
-        .iter()
-        .position(|row| row.len() != table.header.len())
-    {
+    if let Some(r) = table.rows.iter().position(|row| row.len() != table.header.len()) {
         return Err(ReportError::invalid(
             "table row length",
-            format!(
-                "{} at row {r} of table {:?}",
-                table.rows[r].len(),
-                table.caption
-            ),
+            format!("{} at row {r} of table {:?}", table.rows[r].len(), table.caption),
             format!("{} (the header's length)", table.header.len()),
         ));
     }
     let spanned: usize = table.header_groups.iter().map(|(_, span)| span).sum();
-    if !table.header_groups.is_empty()
-        && (spanned != table.header.len() || table.header_groups.iter().any(|(_, span)| *span == 0))
-    {
+    if !table.header_groups.is_empty() && (spanned != table.header.len() || table.header_groups.iter().any(|(_, span)| *span == 0)) {
         return Err(ReportError::invalid(
             "table header_groups spans",
-            format!(
-                "{:?} in table {:?}",
-                table
-                    .header_groups
-                    .iter()
-                    .map(|(_, span)| span)
-                    .collect::<Vec<_>>(),
-                table.caption
-            ),
-            format!(
-                "spans ≥ 1 adding up to {} (the header's length)",
-                table.header.len()
-            ),
+            format!("{:?} in table {:?}", table.header_groups.iter().map(|(_, span)| span).collect::<Vec<_>>(), table.caption),
+            format!("spans ≥ 1 adding up to {} (the header's length)", table.header.len()),
         ));
     }
     html.push_str("<table>\n");
@@ -225,13 +187,7 @@ pub fn escape(text: &str) -> String {
 /// the URL-safe set (letters, digits, `-._~/`), so names with spaces, `#`, `?` or `%` still
 /// resolve to the file.
 fn relative_href(path: &str) -> Result<String, ReportError> {
-    let reject = |why: &str| {
-        Err(ReportError::invalid(
-            "figure path",
-            format!("{path:?}"),
-            why,
-        ))
-    };
+    let reject = |why: &str| Err(ReportError::invalid("figure path", format!("{path:?}"), why));
     if path.is_empty() {
         return reject("a non-empty relative path");
     }
@@ -262,25 +218,13 @@ mod tests {
 
     #[test]
     fn hrefs_are_percent_encoded() {
-        assert_eq!(
-            relative_href("figures/J_BO 0.1#a.png").unwrap(),
-            "figures/J_BO%200.1%23a.png"
-        );
+        assert_eq!(relative_href("figures/J_BO 0.1#a.png").unwrap(), "figures/J_BO%200.1%23a.png");
         assert_eq!(relative_href("é.png").unwrap(), "%C3%A9.png");
     }
 
     #[test]
     fn paths_leaving_the_folder_are_rejected() {
-        for path in [
-            "",
-            "/abs.png",
-            "\\abs.png",
-            "http://x/y.png",
-            "data:image/png;base64,AA",
-            "C:/x.png",
-            "../up.png",
-            "a/../../b.png",
-        ] {
+        for path in ["", "/abs.png", "\\abs.png", "http://x/y.png", "data:image/png;base64,AA", "C:/x.png", "../up.png", "a/../../b.png"] {
             assert!(relative_href(path).is_err(), "{path:?} was accepted");
         }
     }

@@ -35,11 +35,6 @@ pub use curves::curves_png;
 pub use diagram::diagram_png;
 pub use error::ReportError;
 pub use heatmap::heatmap_png;
-pub use palette::{
-    PHASE_PALETTE, Rgb, cell_type_colour, phase_colour, phase_colour_index, viridis,
-};
+pub use palette::{PHASE_PALETTE, Rgb, cell_type_colour, phase_colour, phase_colour_index, viridis};
 pub use scatter::{ColourBy, scatter_png};
-pub use snapshot::{
-    DISC_RADIUS, SheetCell, Snapshot, TITLE_BAND_PX, animation_png, contact_sheet_png,
-    snapshot_png, strip_png,
-};
+pub use snapshot::{DISC_RADIUS, SheetCell, Snapshot, TITLE_BAND_PX, animation_png, contact_sheet_png, snapshot_png, strip_png};

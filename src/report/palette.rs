@@ -52,10 +52,8 @@ pub fn phase_colour(index: usize) -> Rgb {
 }
 
 /// Lower-case Roman numerals of the paper's phase names, in order.
-const ROMAN_NUMERALS: [&str; 20] = [
-    "i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii", "xiii", "xiv", "xv",
-    "xvi", "xvii", "xviii", "xix", "xx",
-];
+const ROMAN_NUMERALS: [&str; 20] =
+    ["i", "ii", "iii", "iv", "v", "vi", "vii", "viii", "ix", "x", "xi", "xii", "xiii", "xiv", "xv", "xvi", "xvii", "xviii", "xix", "xx"];
 
 /// Palette position of a phase label that is a Roman numeral ("i" … "xx", any case, optional
 /// surrounding spaces): "iv" → 3. `None` for any other label.
@@ -75,20 +73,10 @@ pub(crate) fn rgb((r, g, b): Rgb) -> RGBColor {
 pub(crate) fn text_colour_on(background: Rgb) -> RGBColor {
     let linear = |c: u8| {
         let c = f64::from(c) / 255.0;
-        if c <= 0.040_45 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
+        if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
     };
-    let luminance = 0.2126 * linear(background.0)
-        + 0.7152 * linear(background.1)
-        + 0.0722 * linear(background.2);
-    if luminance > 0.179 {
-        RGBColor(0, 0, 0)
-    } else {
-        RGBColor(255, 255, 255)
-    }
+    let luminance = 0.2126 * linear(background.0) + 0.7152 * linear(background.1) + 0.0722 * linear(background.2);
+    if luminance > 0.179 { RGBColor(0, 0, 0) } else { RGBColor(255, 255, 255) }
 }
 
 /// matplotlib's viridis (van der Walt & Smith, released CC0) at 21 evenly spaced points
@@ -126,19 +114,14 @@ pub fn viridis(t: f64) -> Rgb {
     let lower = (position.floor() as usize).min(VIRIDIS_ANCHORS.len() - 2);
     let fraction = position - lower as f64;
     let (a, b) = (VIRIDIS_ANCHORS[lower], VIRIDIS_ANCHORS[lower + 1]);
-    let mix =
-        |x: u8, y: u8| (f64::from(x) + (f64::from(y) - f64::from(x)) * fraction).round() as u8;
+    let mix = |x: u8, y: u8| (f64::from(x) + (f64::from(y) - f64::from(x)) * fraction).round() as u8;
     (mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 /// Viridis colour of `value` scaled linearly from `[low, high]` to `[0, 1]`; a degenerate range
 /// maps everything to the middle of the scale.
 pub(crate) fn viridis_between(value: f64, low: f64, high: f64) -> RGBColor {
-    let t = if high > low {
-        (value - low) / (high - low)
-    } else {
-        0.5
-    };
+    let t = if high > low { (value - low) / (high - low) } else { 0.5 };
     rgb(viridis(t))
 }
 

@@ -37,23 +37,12 @@ fn ordered_categories(labels: &[String]) -> Vec<&str> {
 }
 
 /// Scatter plot of a 2-D embedding, axes "dimension 1" and "dimension 2".
-pub fn scatter_png(
-    points: &[[f32; 2]],
-    colour_by: ColourBy,
-    title: &str,
-) -> Result<Vec<u8>, ReportError> {
+pub fn scatter_png(points: &[[f32; 2]], colour_by: ColourBy, title: &str) -> Result<Vec<u8>, ReportError> {
     if points.is_empty() {
         return Err(ReportError::invalid("points length", 0, "at least 1"));
     }
-    if let Some(i) = points
-        .iter()
-        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
-    {
-        return Err(ReportError::invalid(
-            "points",
-            format!("{:?} at index {i}", points[i]),
-            "finite coordinates",
-        ));
+    if let Some(i) = points.iter().position(|p| !(p[0].is_finite() && p[1].is_finite())) {
+        return Err(ReportError::invalid("points", format!("{:?} at index {i}", points[i]), "finite coordinates"));
     }
     let colour_count = match &colour_by {
         ColourBy::Categorical(labels) => labels.len(),
@@ -63,11 +52,7 @@ pub fn scatter_png(
         }
     };
     if colour_count != points.len() {
-        return Err(ReportError::invalid(
-            "colour_by length",
-            colour_count,
-            format!("{} (one per point)", points.len()),
-        ));
+        return Err(ReportError::invalid("colour_by length", colour_count, format!("{} (one per point)", points.len())));
     }
     let (x_low, x_high) = padded_range(points.iter().map(|p| f64::from(p[0])), 0.05);
     let (y_low, y_high) = padded_range(points.iter().map(|p| f64::from(p[1])), 0.05);
@@ -115,34 +100,19 @@ pub fn scatter_png(
                 for index in drawing_order {
                     let (category, colour) = (&categories[index], colours[index]);
                     let style = rgb(colour).mix(0.85).filled();
-                    let members = points
-                        .iter()
-                        .zip(labels)
-                        .filter(|(_, label)| label == category);
-                    chart.draw_series(
-                        members.map(|(p, _)| Circle::new(at(p), POINT_RADIUS_PX, style)),
-                    )?;
+                    let members = points.iter().zip(labels).filter(|(_, label)| label == category);
+                    chart.draw_series(members.map(|(p, _)| Circle::new(at(p), POINT_RADIUS_PX, style)))?;
                 }
                 // Drawn beside the plot rather than inside it, so the legend never hides points.
                 for (row, (category, colour)) in legend.iter().enumerate() {
                     let y = LEGEND_TOP_PX + row as i32 * LEGEND_ROW_PX;
                     legend_area.draw(&Circle::new((16, y), 6, rgb(*colour).filled()))?;
-                    legend_area.draw(&Text::new(
-                        category.clone(),
-                        (30, y),
-                        font(14.0).pos(Pos::new(HPos::Left, VPos::Center)),
-                    ))?;
+                    legend_area.draw(&Text::new(category.clone(), (30, y), font(14.0).pos(Pos::new(HPos::Left, VPos::Center))))?;
                 }
             }
             ColourBy::Continuous(values, name) => {
                 let (low, high) = padded_range(values.iter().copied(), 0.0);
-                chart.draw_series(points.iter().zip(values).map(|(p, &v)| {
-                    Circle::new(
-                        at(p),
-                        POINT_RADIUS_PX,
-                        viridis_between(v, low, high).filled(),
-                    )
-                }))?;
+                chart.draw_series(points.iter().zip(values).map(|(p, &v)| Circle::new(at(p), POINT_RADIUS_PX, viridis_between(v, low, high).filled())))?;
                 legend_area.draw(&Text::new(name.clone(), (10, 30), font(15.0)))?;
                 draw_colour_bar(&legend_area, low, high)?;
             }
@@ -158,12 +128,7 @@ mod tests {
 
     #[test]
     fn numerals_come_first_in_numeric_order_then_other_labels_sorted() {
-        let labels: Vec<String> = ["x", "mixed", "ii", "iv", "ii", "engulfed"]
-            .map(String::from)
-            .into();
-        assert_eq!(
-            ordered_categories(&labels),
-            ["ii", "iv", "x", "engulfed", "mixed"]
-        );
+        let labels: Vec<String> = ["x", "mixed", "ii", "iv", "ii", "engulfed"].map(String::from).into();
+        assert_eq!(ordered_categories(&labels), ["ii", "iv", "x", "engulfed", "mixed"]);
     }
 }

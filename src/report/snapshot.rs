@@ -48,22 +48,11 @@ pub struct SheetCell<'a> {
 impl Snapshot<'_> {
     fn validate(&self) -> Result<(), ReportError> {
         if !(self.half_width.is_finite() && self.half_width > 0.0) {
-            return Err(ReportError::invalid(
-                "snapshot.half_width",
-                self.half_width,
-                "a finite number > 0",
-            ));
+            return Err(ReportError::invalid("snapshot.half_width", self.half_width, "a finite number > 0"));
         }
-        for (field, len) in [
-            ("snapshot.y length", self.y.len()),
-            ("snapshot.cell_type length", self.cell_type.len()),
-        ] {
+        for (field, len) in [("snapshot.y length", self.y.len()), ("snapshot.cell_type length", self.cell_type.len())] {
             if len != self.x.len() {
-                return Err(ReportError::invalid(
-                    field,
-                    len,
-                    format!("{} (the length of x)", self.x.len()),
-                ));
+                return Err(ReportError::invalid(field, len, format!("{} (the length of x)", self.x.len())));
             }
         }
         require_finite("snapshot.x", self.x)?;
@@ -72,15 +61,7 @@ impl Snapshot<'_> {
 }
 
 fn check_panel_px(field: &'static str, px: u32) -> Result<(), ReportError> {
-    if (MIN_PANEL_PX..=MAX_PANEL_PX).contains(&px) {
-        Ok(())
-    } else {
-        Err(ReportError::invalid(
-            field,
-            px,
-            format!("{MIN_PANEL_PX}..={MAX_PANEL_PX}"),
-        ))
-    }
+    if (MIN_PANEL_PX..=MAX_PANEL_PX).contains(&px) { Ok(()) } else { Err(ReportError::invalid(field, px, format!("{MIN_PANEL_PX}..={MAX_PANEL_PX}"))) }
 }
 
 /// Draws the cells of `snapshot` as discs filling the square `panel`, y pointing up. A disc that
@@ -106,10 +87,7 @@ fn draw_cells(canvas: &mut Canvas, panel: PixelRect, snapshot: &Snapshot) {
 }
 
 fn draw_frame(area: &Area<'_>, panel: PixelRect) -> Result<(), ReportError> {
-    area.draw(&Rectangle::new(
-        [(panel.x0, panel.y0), (panel.x1 - 1, panel.y1 - 1)],
-        FRAME_GREY.stroke_width(1),
-    ))?;
+    area.draw(&Rectangle::new([(panel.x0, panel.y0), (panel.x1 - 1, panel.y1 - 1)], FRAME_GREY.stroke_width(1)))?;
     Ok(())
 }
 
@@ -126,20 +104,11 @@ pub fn snapshot_png(snapshot: &Snapshot, size_px: u32) -> Result<Vec<u8>, Report
 
 fn snapshot_canvas(snapshot: &Snapshot, size_px: u32) -> Result<Canvas, ReportError> {
     let mut canvas = Canvas::new(size_px, size_px + TITLE_BAND_PX)?;
-    let panel = PixelRect {
-        x0: 0,
-        y0: TITLE_BAND_PX as i32,
-        x1: size_px as i32,
-        y1: (size_px + TITLE_BAND_PX) as i32,
-    };
+    let panel = PixelRect { x0: 0, y0: TITLE_BAND_PX as i32, x1: size_px as i32, y1: (size_px + TITLE_BAND_PX) as i32 };
     draw_cells(&mut canvas, panel, snapshot);
     canvas.draw(|area| {
         draw_frame(area, panel)?;
-        area.draw(&Text::new(
-            snapshot.title.clone(),
-            (size_px as i32 / 2, TITLE_BAND_PX as i32 / 2),
-            centred(16.0),
-        ))?;
+        area.draw(&Text::new(snapshot.title.clone(), (size_px as i32 / 2, TITLE_BAND_PX as i32 / 2), centred(16.0)))?;
         Ok(())
     })?;
     Ok(canvas)
@@ -153,18 +122,10 @@ const MAX_ANIMATION_FRAMES: usize = 500;
 /// other viewers show the first frame), each frame drawn like [`snapshot_png`] with its own
 /// title, shown for `frame_delay_ms` milliseconds, looping forever. APNG rather than GIF: it
 /// keeps the exact colours (no 256-colour quantisation) and needs no encoder beyond `png`.
-pub fn animation_png(
-    frames: &[Snapshot],
-    size_px: u32,
-    frame_delay_ms: u16,
-) -> Result<Vec<u8>, ReportError> {
+pub fn animation_png(frames: &[Snapshot], size_px: u32, frame_delay_ms: u16) -> Result<Vec<u8>, ReportError> {
     check_panel_px("size_px", size_px)?;
     if frames.is_empty() || frames.len() > MAX_ANIMATION_FRAMES {
-        return Err(ReportError::invalid(
-            "frames length",
-            frames.len(),
-            format!("1..={MAX_ANIMATION_FRAMES}"),
-        ));
+        return Err(ReportError::invalid("frames length", frames.len(), format!("1..={MAX_ANIMATION_FRAMES}")));
     }
     if frame_delay_ms == 0 {
         return Err(ReportError::invalid("frame_delay_ms", 0, "1..=65535"));
@@ -172,16 +133,8 @@ pub fn animation_png(
     for frame in frames {
         frame.validate()?;
     }
-    let canvases = frames
-        .iter()
-        .map(|frame| snapshot_canvas(frame, size_px))
-        .collect::<Result<Vec<_>, _>>()?;
-    encode(
-        size_px,
-        size_px + TITLE_BAND_PX,
-        &canvases,
-        Some(frame_delay_ms),
-    )
+    let canvases = frames.iter().map(|frame| snapshot_canvas(frame, size_px)).collect::<Result<Vec<_>, _>>()?;
+    encode(size_px, size_px + TITLE_BAND_PX, &canvases, Some(frame_delay_ms))
 }
 
 /// Layout of a contact sheet, in pixels.
@@ -198,55 +151,26 @@ const SHEET_GAP: i32 = 4;
 /// panel where it is `None`). Rows are labelled with the J_BB values `rows`, columns with the
 /// J_OO values `cols`; each panel is `cell_px` square and carries its phase label, if any, in the
 /// top-left corner. The snapshots' own titles are not drawn (the row and column say it all).
-pub fn contact_sheet_png(
-    rows: &[String],
-    cols: &[String],
-    cells: &[Option<SheetCell>],
-    title: &str,
-    cell_px: u32,
-) -> Result<Vec<u8>, ReportError> {
+pub fn contact_sheet_png(rows: &[String], cols: &[String], cells: &[Option<SheetCell>], title: &str, cell_px: u32) -> Result<Vec<u8>, ReportError> {
     check_panel_px("cell_px", cell_px)?;
     if rows.is_empty() || cols.is_empty() {
-        return Err(ReportError::invalid(
-            "rows × cols",
-            format!("{} × {}", rows.len(), cols.len()),
-            "at least 1 × 1",
-        ));
+        return Err(ReportError::invalid("rows × cols", format!("{} × {}", rows.len(), cols.len()), "at least 1 × 1"));
     }
     if cells.len() != rows.len() * cols.len() {
-        return Err(ReportError::invalid(
-            "cells length",
-            cells.len(),
-            format!("{} (rows × cols, row-major)", rows.len() * cols.len()),
-        ));
+        return Err(ReportError::invalid("cells length", cells.len(), format!("{} (rows × cols, row-major)", rows.len() * cols.len())));
     }
     for cell in cells.iter().flatten() {
         cell.snapshot.validate()?;
     }
     let cell = cell_px as i32;
-    let width = grown_side_px(
-        "contact sheet width",
-        (SHEET_LEFT + SHEET_MARGIN) as u32,
-        cols.len(),
-        cell_px,
-    )? as i32;
-    let height = grown_side_px(
-        "contact sheet height",
-        (SHEET_TOP + SHEET_MARGIN) as u32,
-        rows.len(),
-        cell_px,
-    )? as i32;
+    let width = grown_side_px("contact sheet width", (SHEET_LEFT + SHEET_MARGIN) as u32, cols.len(), cell_px)? as i32;
+    let height = grown_side_px("contact sheet height", (SHEET_TOP + SHEET_MARGIN) as u32, rows.len(), cell_px)? as i32;
     let mut canvas = Canvas::new(width as u32, height as u32)?;
     let panel_at = |index: usize| {
         let (row, col) = ((index / cols.len()) as i32, (index % cols.len()) as i32);
         let x0 = SHEET_LEFT + col * cell + SHEET_GAP / 2;
         let y0 = SHEET_TOP + row * cell + SHEET_GAP / 2;
-        PixelRect {
-            x0,
-            y0,
-            x1: x0 + cell - SHEET_GAP,
-            y1: y0 + cell - SHEET_GAP,
-        }
+        PixelRect { x0, y0, x1: x0 + cell - SHEET_GAP, y1: y0 + cell - SHEET_GAP }
     };
     for (index, sheet_cell) in cells.iter().enumerate() {
         if let Some(sheet_cell) = sheet_cell {
@@ -256,51 +180,24 @@ pub fn contact_sheet_png(
     let label_size = (f64::from(cell_px) / 9.0).clamp(10.0, 24.0);
     canvas.draw(|area| {
         let columns_centre = SHEET_LEFT + cols.len() as i32 * cell / 2;
-        area.draw(&Text::new(
-            title.to_string(),
-            (width / 2, SHEET_TITLE_Y),
-            centred(20.0),
-        ))?;
-        area.draw(&Text::new(
-            "J_OO",
-            (columns_centre, SHEET_AXIS_NAME_Y),
-            centred(16.0),
-        ))?;
-        area.draw(&Text::new(
-            "J_BB",
-            (SHEET_LEFT / 2, SHEET_COLUMN_LABEL_Y),
-            centred(16.0),
-        ))?;
+        area.draw(&Text::new(title.to_string(), (width / 2, SHEET_TITLE_Y), centred(20.0)))?;
+        area.draw(&Text::new("J_OO", (columns_centre, SHEET_AXIS_NAME_Y), centred(16.0)))?;
+        area.draw(&Text::new("J_BB", (SHEET_LEFT / 2, SHEET_COLUMN_LABEL_Y), centred(16.0)))?;
         for (c, value) in cols.iter().enumerate() {
             let x = SHEET_LEFT + c as i32 * cell + cell / 2;
-            area.draw(&Text::new(
-                value.clone(),
-                (x, SHEET_COLUMN_LABEL_Y),
-                centred(14.0),
-            ))?;
+            area.draw(&Text::new(value.clone(), (x, SHEET_COLUMN_LABEL_Y), centred(14.0)))?;
         }
         for (r, value) in rows.iter().enumerate() {
             let y = SHEET_TOP + r as i32 * cell + cell / 2;
-            area.draw(&Text::new(
-                value.clone(),
-                (SHEET_LEFT / 2, y),
-                centred(14.0),
-            ))?;
+            area.draw(&Text::new(value.clone(), (SHEET_LEFT / 2, y), centred(14.0)))?;
         }
         for (index, sheet_cell) in cells.iter().enumerate() {
             let panel = panel_at(index);
             match sheet_cell {
                 None => {
-                    area.draw(&Rectangle::new(
-                        [(panel.x0, panel.y0), (panel.x1 - 1, panel.y1 - 1)],
-                        MISSING_GREY.filled(),
-                    ))?;
+                    area.draw(&Rectangle::new([(panel.x0, panel.y0), (panel.x1 - 1, panel.y1 - 1)], MISSING_GREY.filled()))?;
                     let centre = ((panel.x0 + panel.x1) / 2, (panel.y0 + panel.y1) / 2);
-                    area.draw(&Text::new(
-                        "no data",
-                        centre,
-                        centred(label_size).color(&FRAME_GREY),
-                    ))?;
+                    area.draw(&Text::new("no data", centre, centred(label_size).color(&FRAME_GREY)))?;
                 }
                 Some(sheet_cell) => {
                     draw_frame(area, panel)?;
@@ -316,15 +213,8 @@ pub fn contact_sheet_png(
 }
 
 /// The phase label in the panel's top-left corner, on its phase colour where it is a numeral.
-fn draw_phase_tag(
-    area: &Area<'_>,
-    panel: PixelRect,
-    label: &str,
-    size: f64,
-) -> Result<(), ReportError> {
-    let background = phase_colour_index(label)
-        .map(phase_colour)
-        .unwrap_or((255, 255, 255));
+fn draw_phase_tag(area: &Area<'_>, panel: PixelRect, label: &str, size: f64) -> Result<(), ReportError> {
+    let background = phase_colour_index(label).map(phase_colour).unwrap_or((255, 255, 255));
     let style = font(size);
     let (text_width, _) = area.estimate_text_size(label, &style)?;
     let tag_height = (size * 1.3) as i32;
@@ -334,11 +224,7 @@ fn draw_phase_tag(
     area.draw(&Rectangle::new([corner, far], rgb(background).filled()))?;
     area.draw(&Rectangle::new([corner, far], FRAME_GREY.stroke_width(1)))?;
     let centre = ((corner.0 + far.0) / 2, (corner.1 + far.1) / 2);
-    area.draw(&Text::new(
-        label.to_string(),
-        centre,
-        centred(size).color(&text_colour_on(background)),
-    ))?;
+    area.draw(&Text::new(label.to_string(), centre, centred(size).color(&text_colour_on(background))))?;
     Ok(())
 }
 
@@ -356,40 +242,23 @@ pub fn strip_png(frames: &[Snapshot], cell_px: u32, title: &str) -> Result<Vec<u
         frame.validate()?;
     }
     let cell = cell_px as i32;
-    let width = grown_side_px(
-        "strip width",
-        2 * SHEET_MARGIN as u32,
-        frames.len(),
-        cell_px,
-    )? as i32;
+    let width = grown_side_px("strip width", 2 * SHEET_MARGIN as u32, frames.len(), cell_px)? as i32;
     let height = STRIP_TITLE_BAND + STRIP_FRAME_TITLE_BAND + cell + SHEET_MARGIN;
     let mut canvas = Canvas::new(width as u32, height as u32)?;
     let panel_at = |index: usize| {
         let x0 = SHEET_MARGIN + index as i32 * cell + SHEET_GAP / 2;
         let y0 = STRIP_TITLE_BAND + STRIP_FRAME_TITLE_BAND;
-        PixelRect {
-            x0,
-            y0,
-            x1: x0 + cell - SHEET_GAP,
-            y1: y0 + cell - SHEET_GAP,
-        }
+        PixelRect { x0, y0, x1: x0 + cell - SHEET_GAP, y1: y0 + cell - SHEET_GAP }
     };
     for (index, frame) in frames.iter().enumerate() {
         draw_cells(&mut canvas, panel_at(index), frame);
     }
     canvas.draw(|area| {
-        area.draw(&Text::new(
-            title.to_string(),
-            (width / 2, STRIP_TITLE_BAND / 2),
-            centred(18.0),
-        ))?;
+        area.draw(&Text::new(title.to_string(), (width / 2, STRIP_TITLE_BAND / 2), centred(18.0)))?;
         for (index, frame) in frames.iter().enumerate() {
             let panel = panel_at(index);
             draw_frame(area, panel)?;
-            let centre = (
-                (panel.x0 + panel.x1) / 2,
-                STRIP_TITLE_BAND + STRIP_FRAME_TITLE_BAND / 2,
-            );
+            let centre = ((panel.x0 + panel.x1) / 2, STRIP_TITLE_BAND + STRIP_FRAME_TITLE_BAND / 2);
             area.draw(&Text::new(frame.title.clone(), centre, centred(14.0)))?;
         }
         Ok(())

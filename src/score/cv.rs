@@ -53,24 +53,13 @@ pub fn lenient_accuracy(truth: &[u32], predicted: &[u32], adjacent: &[(u32, u32)
         return Err(ScoreError::LengthMismatch { field: "predicted", expected: truth.len(), found: predicted.len() });
     }
     let adjacent: BTreeSet<(u32, u32)> = adjacent.iter().map(|&(a, b)| (a.min(b), a.max(b))).collect();
-    let accepted = truth
-        .iter()
-        .zip(predicted)
-        .filter(|&(&t, &p)| t == p || adjacent.contains(&(t.min(p), t.max(p))))
-        .count();
+    let accepted = truth.iter().zip(predicted).filter(|&(&t, &p)| t == p || adjacent.contains(&(t.min(p), t.max(p)))).count();
     Ok(accepted as f64 / truth.len() as f64)
 }
 
 /// Stratified `folds`-fold cross-validation (splits from
 /// [`stratified_folds`](super::stratified_folds) with `seed`) of the RBF SVM.
-pub fn cross_validate_svm(
-    x: &[Vec<f64>],
-    y: &[u32],
-    params: &SvmParams,
-    folds: usize,
-    seed: u64,
-    adjacent: &[(u32, u32)],
-) -> Result<SvmCvResult, ScoreError> {
+pub fn cross_validate_svm(x: &[Vec<f64>], y: &[u32], params: &SvmParams, folds: usize, seed: u64, adjacent: &[(u32, u32)]) -> Result<SvmCvResult, ScoreError> {
     if x.len() != y.len() {
         return Err(ScoreError::LengthMismatch { field: "y", expected: x.len(), found: y.len() });
     }

@@ -107,15 +107,9 @@ fn majority_vote_scores(truth: &[u32], clusters: &[u32]) -> MajorityVoteScores {
     }
     let hits_of = |class: &u32| hits.get(class).copied().unwrap_or(0) as f64;
     let accuracy = hits.values().sum::<u64>() as f64 / truth.len() as f64;
-    let precision_macro = predicted_count.iter().map(|(c, &n)| hits_of(c) / n as f64).sum::<f64>()
-        / predicted_count.len() as f64;
-    let recall_macro =
-        true_count.iter().map(|(c, &n)| hits_of(c) / n as f64).sum::<f64>() / true_count.len() as f64;
-    let f1_of_macro_means = if precision_macro + recall_macro > 0.0 {
-        2.0 * precision_macro * recall_macro / (precision_macro + recall_macro)
-    } else {
-        0.0
-    };
+    let precision_macro = predicted_count.iter().map(|(c, &n)| hits_of(c) / n as f64).sum::<f64>() / predicted_count.len() as f64;
+    let recall_macro = true_count.iter().map(|(c, &n)| hits_of(c) / n as f64).sum::<f64>() / true_count.len() as f64;
+    let f1_of_macro_means = if precision_macro + recall_macro > 0.0 { 2.0 * precision_macro * recall_macro / (precision_macro + recall_macro) } else { 0.0 };
     MajorityVoteScores { accuracy, precision_macro, recall_macro, f1_of_macro_means, predicted }
 }
 
@@ -146,9 +140,7 @@ pub fn score_clustering(truth: &[u32], clusters: &[u32]) -> Result<Scores, Score
         let label = match matched.get(&cluster) {
             Some(&class) => class,
             None => {
-                next_unmatched_label = next_unmatched_label
-                    .checked_add(1)
-                    .ok_or(ScoreError::LabelOverflow { max_class })?;
+                next_unmatched_label = next_unmatched_label.checked_add(1).ok_or(ScoreError::LabelOverflow { max_class })?;
                 next_unmatched_label
             }
         };

@@ -46,11 +46,7 @@ fn check_pair(truth: &[u32], predicted: &[u32], predicted_name: &'static str) ->
         return Err(ScoreError::Empty { field: "truth" });
     }
     if truth.len() != predicted.len() {
-        return Err(ScoreError::LengthMismatch {
-            field: predicted_name,
-            expected: truth.len(),
-            found: predicted.len(),
-        });
+        return Err(ScoreError::LengthMismatch { field: predicted_name, expected: truth.len(), found: predicted.len() });
     }
     Ok(())
 }
@@ -91,11 +87,7 @@ pub fn classification_scores(truth: &[u32], predicted: &[u32]) -> Result<Classif
     }
     let precision_macro = precision_sum / label_count;
     let recall_macro = recall_sum / label_count;
-    let f1_of_macro_means = if precision_macro + recall_macro > 0.0 {
-        2.0 * precision_macro * recall_macro / (precision_macro + recall_macro)
-    } else {
-        0.0
-    };
+    let f1_of_macro_means = if precision_macro + recall_macro > 0.0 { 2.0 * precision_macro * recall_macro / (precision_macro + recall_macro) } else { 0.0 };
     Ok(ClassificationScores {
         accuracy: correct as f64 / n,
         precision_macro,

@@ -133,7 +133,6 @@ use crate::lanes::{LANES, LanePacked};
 /// Rows (or test points) sharing one pass over the packed training rows.
 const TILE: usize = 16;
 
-
 /// `X.var()` over all entries (population variance, mean first).
 fn scale_gamma(x: &[Vec<f64>], dimension: usize) -> f64 {
     let count = (x.len() * dimension) as f64;
@@ -162,18 +161,14 @@ impl SvmModel {
             Gamma::Value(value) => value,
         };
         let gram = Gram::new(x, gamma);
-        let members: Vec<Vec<usize>> =
-            classes.iter().map(|&c| (0..y.len()).filter(|&i| y[i] == c).collect()).collect();
+        let members: Vec<Vec<usize>> = classes.iter().map(|&c| (0..y.len()).filter(|&i| y[i] == c).collect()).collect();
 
-        let class_pairs: Vec<(usize, usize)> =
-            (0..classes.len()).flat_map(|i| (i + 1..classes.len()).map(move |j| (i, j))).collect();
+        let class_pairs: Vec<(usize, usize)> = (0..classes.len()).flat_map(|i| (i + 1..classes.len()).map(move |j| (i, j))).collect();
         let pairs = class_pairs
             .par_iter()
             .map(|&(positive, negative)| {
                 let rows: Vec<usize> = members[positive].iter().chain(&members[negative]).copied().collect();
-                let labels: Vec<f64> = (0..rows.len())
-                    .map(|k| if k < members[positive].len() { 1.0 } else { -1.0 })
-                    .collect();
+                let labels: Vec<f64> = (0..rows.len()).map(|k| if k < members[positive].len() { 1.0 } else { -1.0 }).collect();
                 let solution = solve_c_svc(&gram, &rows, &labels, params.c, params.tol)?;
                 let dual_coefficients = rows
                     .iter()
@@ -185,8 +180,7 @@ impl SvmModel {
                 Ok(PairModel { positive, negative, dual_coefficients, rho: solution.rho })
             })
             .collect::<Result<Vec<_>, ScoreError>>()?;
-        let mut support_blocks: Vec<usize> =
-            pairs.iter().flat_map(|p| p.dual_coefficients.iter().map(|&(row, _)| row / LANES)).collect();
+        let mut support_blocks: Vec<usize> = pairs.iter().flat_map(|p| p.dual_coefficients.iter().map(|&(row, _)| row / LANES)).collect();
         support_blocks.sort_unstable();
         support_blocks.dedup();
         Ok(Self { classes, gamma, pairs, dimension, training_rows: LanePacked::new(x), support_blocks })
@@ -336,10 +330,7 @@ fn solve_c_svc(gram: &Gram, rows: &[usize], labels: &[f64], c: f64, tol: f64) ->
     // Q[k][t] = y_k y_t K(x_k, x_t); the single-precision product, as libsvm.
     let q_row = |k: usize| -> Vec<f64> {
         let base = &gram.values[rows[k] * gram.n..(rows[k] + 1) * gram.n];
-        rows.iter()
-            .zip(labels)
-            .map(|(&row, &label)| f64::from((labels[k] * label) as f32 * base[row]))
-            .collect()
+        rows.iter().zip(labels).map(|(&row, &label)| f64::from((labels[k] * label) as f32 * base[row])).collect()
     };
     let q_diagonal: Vec<f64> = rows.iter().map(|&row| gram.diagonal[row]).collect();
     let mut alpha = vec![0.0; l];
@@ -478,11 +469,8 @@ fn select_working_set(
     let mut gmin_index = None;
     let mut objective_min = f64::INFINITY;
     for j in 0..alpha.len() {
-        let (eligible, violation, gradient_term) = if labels[j] > 0.0 {
-            (!is_lower(alpha[j]), gmax + gradient[j], gradient[j])
-        } else {
-            (!is_upper(alpha[j]), gmax - gradient[j], -gradient[j])
-        };
+        let (eligible, violation, gradient_term) =
+            if labels[j] > 0.0 { (!is_lower(alpha[j]), gmax + gradient[j], gradient[j]) } else { (!is_upper(alpha[j]), gmax - gradient[j], -gradient[j]) };
         if !eligible {
             continue;
         }
@@ -491,11 +479,7 @@ fn select_working_set(
         }
         if violation > 0.0 {
             let quadratic = q_diagonal[i] + q_diagonal[j] - 2.0 * labels[i] * labels[j] * q_i[j];
-            let objective = if quadratic > 0.0 {
-                -(violation * violation) / quadratic
-            } else {
-                -(violation * violation) / TAU
-            };
+            let objective = if quadratic > 0.0 { -(violation * violation) / quadratic } else { -(violation * violation) / TAU };
             if objective <= objective_min {
                 gmin_index = Some(j);
                 objective_min = objective;

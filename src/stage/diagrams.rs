@@ -29,30 +29,6 @@ pub struct Subset {
     pub types: Vec<u8>,
 }
 
-/// The `diagrams:` section of pipeline.yaml.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DiagramsSection {
-    /// The simulation step to analyse; `null` (default) = the final frame.
-    pub frame_step: Option<u64>,
-    /// Highest homology dimension: 0 or 1.
-    pub max_dim: usize,
-    /// Largest edge length of the filtration (the analysis' `max_eps`, paper: 20).
-    pub threshold: f64,
-    /// Minimum-image (torus) distances in the simulation's periodic box instead of the paper's
-    /// Euclidean ones; the torus adds two long-lived H1 classes.
-    pub periodic: bool,
-    /// Subset names: "all", a type name ("blue"), or types joined by '+' ("blue+green").
-    /// Default: all, each type alone, and for K > 2 each pair of types.
-    pub subsets: Option<Vec<String>>,
-}
-
-impl Default for DiagramsSection {
-    fn default() -> Self {
-        DiagramsSection { frame_step: None, max_dim: 1, threshold: 20.0, periodic: false, subsets: None }
-    }
-}
-
 /// The parameters of one diagrams task (everything resolved).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -89,9 +65,10 @@ impl std::str::FromStr for FrameSelection {
 }
 
 /// Resolves subset names against the cell type names; errors name the offending entry.
-pub fn resolve_subsets(names: &[String], cell_types: &[String]) -> Result<Vec<Subset>, String> {
+pub fn resolve_subsets(names: &[String], cell_types: &[String]) -> Result<Vec<Subset>, SubsetError> {
     let mut subsets = Vec::with_capacity(names.len());
     for (index, name) in names.iter().enumerate() {
+        let error = |problem: String| SubsetError { index, name: name.clone(), problem };
         let types = if name == "all" {
             (0..cell_types.len() as u8).collect()
         } else {
@@ -99,19 +76,28 @@ pub fn resolve_subsets(names: &[String], cell_types: &[String]) -> Result<Vec<Su
             for part in name.split('+') {
                 match cell_types.iter().position(|t| t == part) {
                     Some(t) if !types.contains(&(t as u8)) => types.push(t as u8),
-                    Some(_) => return Err(format!("[{index}] {name:?} names type {part:?} twice")),
-                    None => return Err(format!("[{index}] {name:?}: unknown cell type {part:?} (types: {}; or \"all\")", cell_types.join(", "))),
+                    Some(_) => return Err(error(format!("names type {part:?} twice"))),
+                    None => return Err(error(format!("unknown cell type {part:?} (types: {}; or \"all\")", cell_types.join(", ")))),
                 }
             }
             types.sort_unstable();
             types
         };
         if subsets.iter().any(|s: &Subset| s.name == *name) {
-            return Err(format!("[{index}] {name:?} is listed twice"));
+            return Err(error("listed twice".into()));
         }
         subsets.push(Subset { name: name.clone(), types });
     }
     Ok(subsets)
+}
+
+/// A subset name that does not resolve: its place in the list, the name, and why.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("[{index}] {name:?}: {problem}")]
+pub struct SubsetError {
+    pub index: usize,
+    pub name: String,
+    pub problem: String,
 }
 
 /// "all", each type, and for K > 2 each pair of types (the SI's blue–green, orange–green).
@@ -149,7 +135,13 @@ pub fn frames(positions: &Table, selection: &FrameSelection) -> Result<Vec<Cloud
     for row in 0..n {
         for (column, value) in [("x", x[row]), ("y", y[row])] {
             if !value.is_finite() {
-                return Err(table::TableError::BadValue { path: positions.path.clone(), column: column.into(), row, message: format!("{value} is not finite") }.into());
+                return Err(table::TableError::BadValue {
+                    path: positions.path.clone(),
+                    column: column.into(),
+                    row,
+                    message: format!("{value} is not finite"),
+                }
+                .into());
             }
         }
         let t = u8::try_from(cell_type[row]).map_err(|_| table::TableError::BadValue {
@@ -185,8 +177,8 @@ pub fn frames(positions: &Table, selection: &FrameSelection) -> Result<Vec<Cloud
             let available: Vec<u64> = all.iter().map(|c| c.step).collect();
             all.retain(|c| c.step == *wanted);
             if all.is_empty() {
-                return Err(StageError::Params {
-                    stage: "diagrams".into(),
+                return Err(StageError::Unsatisfiable {
+                    stage: "diagrams",
                     message: format!("no frame at step {wanted} in {} (steps present: {available:?})", positions.path.display()),
                 });
             }
@@ -210,11 +202,17 @@ pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, St
             let points: Vec<[f64; 2]> = cloud.points.iter().filter(|(_, t)| subset.types.contains(t)).map(|(p, _)| *p).collect();
             rips_persistence(&points, &options)
         })
-        .collect::<Result<_, _>>()
-        .map_err(|e| StageError::Params { stage: "diagrams".into(), message: e.to_string() })?;
+        .collect::<Result<_, _>>()?;
     let rows: usize = results.iter().map(Vec::len).sum();
-    let (mut sim, mut frame, mut step, mut subset, mut dim, mut birth, mut death) =
-        (Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows));
+    let (mut sim, mut frame, mut step, mut subset, mut dim, mut birth, mut death) = (
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+    );
     for ((cloud, s), pairs) in work.iter().zip(&results) {
         for pair in pairs {
             sim.push(cloud.sim.as_str());
@@ -271,8 +269,11 @@ mod tests {
         let resolved = resolve_subsets(&names(&["all", "green+blue"]), &types).unwrap();
         assert_eq!(resolved[0].types, vec![0, 1, 2]);
         assert_eq!(resolved[1].types, vec![0, 2]);
-        assert!(resolve_subsets(&names(&["purple"]), &types).unwrap_err().contains("unknown cell type \"purple\""));
-        assert!(resolve_subsets(&names(&["blue", "blue"]), &types).unwrap_err().contains("listed twice"));
+        assert!(resolve_subsets(&names(&["purple"]), &types).unwrap_err().problem.contains("unknown cell type \"purple\""));
+        assert_eq!(
+            resolve_subsets(&names(&["blue", "blue"]), &types).unwrap_err(),
+            SubsetError { index: 1, name: "blue".into(), problem: "listed twice".into() }
+        );
         assert_eq!(default_subset_names(&names(&["blue", "orange"])), names(&["all", "blue", "orange"]));
     }
 }

@@ -17,10 +17,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::StageError;
+use crate::features::FeatureError;
 use crate::features::curves::{CurveParams, curve, curve_grid};
 use crate::features::images::{ImageParams, image, image_shape};
 use crate::features::orderparams::{OrderParams, Subset as OpSubset, angular_blocks, radial_blocks};
-use crate::features::FeatureError;
 use crate::stage::diagrams::{FrameSelection, Subset};
 use crate::table::{self, Table};
 
@@ -33,23 +33,6 @@ pub const ORDERPARAMS_VERSION: u32 = 1;
 
 /// The footer key holding each block's shape.
 pub const META_SHAPES: &str = "celltopo.shapes";
-
-/// The `features:` section of pipeline.yaml: choices shared by the feature stages.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct FeaturesSection {
-    /// Homology dimensions turned into images and curves.
-    pub dims: Vec<u8>,
-    /// Minimum-image displacements (each simulation's box) for the order parameters; off by
-    /// default, as the authors.
-    pub periodic: bool,
-}
-
-impl Default for FeaturesSection {
-    fn default() -> Self {
-        FeaturesSection { dims: vec![0, 1], periodic: false }
-    }
-}
 
 /// Parameters of an `images` task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -150,8 +133,7 @@ fn diagram_features(diagrams: &Table, dims: &[u8], subsets: Option<&[String]>, v
     let vectors = work
         .par_iter()
         .map(|by_dim| dims.iter().map(|&d| vectorise(d, by_dim.get(&d).map_or(&[][..], Vec::as_slice))).collect::<Result<Vec<_>, _>>())
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| StageError::Params { stage: "features".into(), message: e.to_string() })?;
+        .collect::<Result<Vec<_>, _>>()?;
     Ok((rows, vectors))
 }
 
@@ -188,8 +170,7 @@ fn shapes_json(names: &[String], shapes: &[Vec<usize>]) -> String {
 
 /// Persistence images of every diagram; returns the table and the block shapes (for the footer).
 pub fn images(diagrams: &Table, params: &ImagesParams) -> Result<(RecordBatch, String), StageError> {
-    let shapes: Vec<Vec<usize>> = params.dims.iter().map(|&d| image_shape(d, &params.image)).collect::<Result<_, _>>()
-        .map_err(|e| StageError::Params { stage: "images".into(), message: e.to_string() })?;
+    let shapes: Vec<Vec<usize>> = params.dims.iter().map(|&d| image_shape(d, &params.image)).collect::<Result<_, _>>()?;
     let (rows, vectors) = diagram_features(diagrams, &params.dims, params.subsets.as_deref(), &|dim, pairs| image(dim, pairs, &params.image))?;
     let names: Vec<String> = params.dims.iter().map(|d| format!("h{d}")).collect();
     let widths: Vec<usize> = shapes.iter().map(|s| s.iter().product()).collect();
@@ -198,7 +179,7 @@ pub fn images(diagrams: &Table, params: &ImagesParams) -> Result<(RecordBatch, S
 
 /// Persistence curves of every diagram.
 pub fn curves(diagrams: &Table, params: &CurvesParams) -> Result<(RecordBatch, String), StageError> {
-    let width = curve_grid(&params.curve).map_err(|e| StageError::Params { stage: "curves".into(), message: e.to_string() })?.len();
+    let width = curve_grid(&params.curve)?.len();
     let (rows, vectors) = diagram_features(diagrams, &params.dims, params.subsets.as_deref(), &|_, pairs| curve(pairs, &params.curve))?;
     let names: Vec<String> = params.dims.iter().map(|d| format!("h{d}")).collect();
     let shapes = vec![vec![width]; names.len()];
@@ -213,7 +194,10 @@ pub fn orderparams(positions: &Table, params: &OrderparamsParams) -> Result<(Rec
         .map(|s| match s.types.as_slice() {
             [single] if s.name != "all" => Ok(OpSubset::Type(*single)),
             _ if s.name == "all" => Ok(OpSubset::All),
-            _ => Err(StageError::Params { stage: "orderparams".into(), message: format!("subset {:?}: order parameters are defined for \"all\" or one cell type", s.name) }),
+            _ => Err(StageError::Unsatisfiable {
+                stage: "orderparams",
+                message: format!("subset {:?}: order parameters are defined for \"all\" or one cell type", s.name),
+            }),
         })
         .collect::<Result<_, _>>()?;
     let frames = super::diagrams::frames(positions, &params.frames)?;
@@ -226,8 +210,7 @@ pub fn orderparams(positions: &Table, params: &OrderparamsParams) -> Result<(Rec
             let t: Vec<u8> = frame.points.iter().map(|(_, t)| *t).collect();
             Ok((radial_blocks(&x, &y, &t, &op_subsets, &params.order)?, angular_blocks(&x, &y, &t, &op_subsets, &params.order)?))
         })
-        .collect::<Result<_, FeatureError>>()
-        .map_err(|e| StageError::Params { stage: "orderparams".into(), message: e.to_string() })?;
+        .collect::<Result<_, FeatureError>>()?;
     let mut rows = Vec::new();
     let mut vectors = Vec::new();
     for (frame, (radial, angular)) in frames.iter().zip(blocks) {

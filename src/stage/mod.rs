@@ -7,13 +7,18 @@
 //! The driver then publishes it. The same library functions are also standalone binaries
 //! taking flags (`images --input … --out …`, see each `--help`), for files from anywhere.
 
-pub mod analysis;
+pub mod cluster;
 pub mod diagrams;
+pub mod embed;
 pub mod features;
+pub mod labels;
 pub mod phases;
 pub mod report;
+pub mod results;
+pub mod score;
 pub mod simulate;
 pub mod steady;
+pub mod svm;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -26,22 +31,53 @@ use crate::table;
 
 #[derive(Debug, thiserror::Error)]
 pub enum StageError {
-    #[error("{path}: cannot read the task file: {message}")]
-    Task { path: PathBuf, message: String },
+    #[error("{path}: cannot read the task file: {source}")]
+    TaskRead { path: PathBuf, source: std::io::Error },
+    #[error("{path}: not a task file: {source}")]
+    TaskParse { path: PathBuf, source: serde_json::Error },
     #[error("task is for stage `{found}` version {found_version}, this binary is `{expected}` version {expected_version}")]
     WrongStage { found: String, found_version: u32, expected: String, expected_version: u32 },
-    #[error("parameters of stage `{stage}`: {message}")]
-    Params { stage: String, message: String },
+    /// The task's parameters are not the stage's parameter type.
+    #[error("parameters of stage `{stage}`: {source}")]
+    Params { stage: &'static str, source: serde_json::Error },
+    /// The parameters decode but ask for something the stage cannot do with these inputs.
+    #[error("stage `{stage}`: {message}")]
+    Unsatisfiable { stage: &'static str, message: String },
+    #[error("stage `{stage}` is computed by the driver, not as a process")]
+    InProcess { stage: &'static str },
     #[error("task needs an input with role `{role}`")]
     MissingInput { role: String },
+    /// An input file's content is not what the stage reads.
+    #[error("{path}: {message}")]
+    Input { path: PathBuf, message: String },
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {source}")]
+    Hash { path: PathBuf, source: crate::store::StoreError },
     #[error(transparent)]
     Table(#[from] table::TableError),
     #[error(transparent)]
-    Model(#[from] crate::model::ModelError),
-    #[error("{path}: {message}")]
-    Input { path: PathBuf, message: String },
-    #[error("{0}")]
     Arrow(#[from] arrow_schema::ArrowError),
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+    #[error("diagrams: {0}")]
+    Topology(#[from] crate::topology::TopologyError),
+    #[error("features: {0}")]
+    Features(#[from] crate::features::FeatureError),
+    #[error("phases: {0}")]
+    Phases(#[from] crate::phases::PhasesError),
+    #[error("steady: {0}")]
+    Steady(#[from] crate::steady::SteadyError),
+    #[error("labels: {0}")]
+    Labels(#[from] crate::labels::LabelError),
+    #[error("embed: {0}")]
+    Embed(#[from] crate::embed::EmbedError),
+    #[error("cluster: {0}")]
+    Cluster(#[from] crate::cluster::ClusterError),
+    #[error("score: {0}")]
+    Score(#[from] crate::score::ScoreError),
+    #[error("report figure {path}: {source}")]
+    Figure { path: String, source: crate::report::ReportError },
 }
 
 /// Every stage the driver knows, with the algorithm version that is part of its keys. Bump a
@@ -122,12 +158,12 @@ impl StageKind {
             StageKind::Phases => phases::VERSION,
             StageKind::Steady => steady::VERSION,
             StageKind::Catalog => 1,
-            StageKind::Labels => analysis::LABELS_VERSION,
-            StageKind::Embed => analysis::EMBED_VERSION,
-            StageKind::Cluster => analysis::CLUSTER_VERSION,
-            StageKind::Score => analysis::SCORE_VERSION,
-            StageKind::Svm => analysis::SVM_VERSION,
-            StageKind::Results => analysis::RESULTS_VERSION,
+            StageKind::Labels => labels::VERSION,
+            StageKind::Embed => embed::VERSION,
+            StageKind::Cluster => cluster::VERSION,
+            StageKind::Score => score::VERSION,
+            StageKind::Svm => svm::VERSION,
+            StageKind::Results => results::VERSION,
             StageKind::Report => report::VERSION,
         }
     }
@@ -153,49 +189,13 @@ pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(
         StageKind::Images | StageKind::Curves | StageKind::Orderparams => features::run_task(stage, &task, out),
         StageKind::Phases => phases::run_task(&task, out),
         StageKind::Steady => steady::run_task(&task, out),
-        StageKind::Embed | StageKind::Cluster | StageKind::Score | StageKind::Svm => analysis::run_task(stage, &task, out),
+        StageKind::Embed => embed::run_task(&task, out),
+        StageKind::Cluster => cluster::run_task(&task, out),
+        StageKind::Score => score::run_task(&task, out),
+        StageKind::Svm => svm::run_task(&task, out),
         StageKind::Report => report::run_task(&task, out),
-        StageKind::Catalog | StageKind::Labels | StageKind::Results => {
-            Err(StageError::Params { stage: stage.name().into(), message: "this stage is computed by the driver".into() })
-        }
+        StageKind::Catalog | StageKind::Labels | StageKind::Results => Err(StageError::InProcess { stage: stage.name() }),
     }
-}
-
-/// Runs a stage the driver computes itself (catalog, labels, results), writing to `out`.
-pub fn run_in_process(graph: &crate::pipeline::Graph, store: &crate::store::Store, task: &crate::pipeline::Task, out: &Path) -> Result<(), StageError> {
-    let input_paths = |role: &str| -> Vec<PathBuf> {
-        task.inputs.iter().filter(|(r, _)| r == role).map(|(_, i)| store.artifact_path(&graph.tasks[*i].key)).collect()
-    };
-    let mut footer = footer(&task.preimage, Some(task.key));
-    let batch = match task.stage {
-        StageKind::Catalog => return Ok(crate::catalog::write(graph, store, task, out)?),
-        StageKind::Labels => {
-            let params: analysis::LabelsParams = serde_json::from_value(task.params.clone()).map_err(|e| StageError::Params { stage: "labels".into(), message: e.to_string() })?;
-            let catalog = table::Table::read(&input_paths("catalog")[0])?;
-            let file = task.external.iter().find(|(role, _)| role == "label_file").map(|(_, path)| path.as_path());
-            if let Some(path) = file {
-                // The key holds the file's hash from planning; refuse a file edited since.
-                let now = crate::store::hash_file(path).map_err(|e| StageError::Input { path: path.into(), message: e.to_string() })?.0.blake3;
-                let planned = task.preimage.inputs.iter().find(|i| i.role == "label_file").map(|i| i.key);
-                if planned != Some(now) {
-                    return Err(StageError::Input { path: path.into(), message: "changed since the run was planned; run again".into() });
-                }
-            }
-            let phases = input_paths("phases");
-            let (batch, notes) = analysis::labels(&catalog, &params, file, &phases.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
-            for (key, lines) in [(analysis::META_UNMATCHED, &notes.unmatched), (analysis::META_DROPPED, &notes.dropped), (analysis::META_OUTSIDE_CAPTIONS, &notes.outside_captions)] {
-                footer.insert(key.into(), serde_json::to_string(lines).expect("strings serialise"));
-            }
-            batch
-        }
-        StageKind::Results => {
-            let (scores, svms) = (input_paths("scores"), input_paths("svm"));
-            analysis::results(&scores.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &svms.iter().map(PathBuf::as_path).collect::<Vec<_>>())?
-        }
-        other => return Err(StageError::Params { stage: other.name().into(), message: "runs as its own process".into() }),
-    };
-    table::write_parquet(out, &batch, &footer)?;
-    Ok(())
 }
 
 /// One input of a task: its role, its key and where its artifact is.
@@ -218,8 +218,8 @@ pub struct TaskSpec {
 
 impl TaskSpec {
     pub fn read(path: &Path) -> Result<TaskSpec, StageError> {
-        let text = std::fs::read_to_string(path).map_err(|e| StageError::Task { path: path.into(), message: e.to_string() })?;
-        serde_json::from_str(&text).map_err(|e| StageError::Task { path: path.into(), message: e.to_string() })
+        let text = std::fs::read_to_string(path).map_err(|source| StageError::TaskRead { path: path.into(), source })?;
+        serde_json::from_str(&text).map_err(|source| StageError::TaskParse { path: path.into(), source })
     }
 
     /// Checks that the task is for `stage` at this binary's version, and decodes its parameters.
@@ -232,8 +232,7 @@ impl TaskSpec {
                 expected_version: stage.version(),
             });
         }
-        serde_json::from_value(self.preimage.params.clone())
-            .map_err(|e| StageError::Params { stage: stage.name().into(), message: e.to_string() })
+        serde_json::from_value(self.preimage.params.clone()).map_err(|source| StageError::Params { stage: stage.name(), source })
     }
 
     pub fn input(&self, role: &str) -> Result<&TaskInput, StageError> {
@@ -274,10 +273,10 @@ pub fn write_standalone<P: Serialize>(
 ) -> Result<(), StageError> {
     let mut refs = Vec::with_capacity(inputs.len());
     for (role, path) in inputs {
-        let digest = crate::store::hash_file(path).map_err(|e| StageError::Input { path: path.to_path_buf(), message: e.to_string() })?.0;
+        let digest = crate::store::hash_file(path).map_err(|source| StageError::Hash { path: path.to_path_buf(), source })?.0;
         refs.push(InputRef { role: role.to_string(), key: digest.blake3 });
     }
-    let params = serde_json::to_value(params).map_err(|e| StageError::Params { stage: stage.name().into(), message: e.to_string() })?;
+    let params = serde_json::to_value(params).map_err(|source| StageError::Params { stage: stage.name(), source })?;
     let mut meta = footer(&standalone_preimage(stage, params, refs), None);
     for (key, value) in extra {
         meta.insert(key.to_string(), value.clone());

@@ -31,22 +31,20 @@ pub struct PhasesParams {
 
 /// Names the phase of the final frame of every simulation in `positions`.
 pub fn phases(positions: &Table, params: &PhasesParams) -> Result<RecordBatch, StageError> {
-    let error = |e: crate::phases::PhasesError| StageError::Params { stage: "phases".into(), message: e.to_string() };
-    params.annotator.validate().map_err(error)?;
+    params.annotator.validate()?;
     let (mut sims, mut names, mut reasons) = (Vec::new(), Vec::new(), Vec::new());
     let mut measures: Vec<serde_json::Map<String, serde_json::Value>> = Vec::new();
     for cloud in frames(positions, &FrameSelection::Final)? {
         let points: Vec<[f64; 2]> = cloud.points.iter().map(|p| p.0).collect();
         let types: Vec<u8> = cloud.points.iter().map(|p| p.1).collect();
-        let measured = measure(&points, &types, params.half_width, &params.annotator).map_err(|e| StageError::Input { path: positions.path.clone(), message: format!("{}: {e}", cloud.sim) })?;
+        let measured = measure(&points, &types, params.half_width, &params.annotator)
+            .map_err(|e| StageError::Input { path: positions.path.clone(), message: format!("{}: {e}", cloud.sim) })?;
         let named = classify(&measured, &params.annotator);
         sims.push(cloud.sim);
         names.push(named.phase.as_str().to_string());
         reasons.push(named.reason);
-        match serde_json::to_value(&measured).map_err(|e| StageError::Params { stage: "phases".into(), message: e.to_string() })? {
-            serde_json::Value::Object(map) => measures.push(map),
-            other => return Err(StageError::Params { stage: "phases".into(), message: format!("measures serialise to {other}, not an object") }),
-        }
+        let serde_json::Value::Object(map) = serde_json::to_value(&measured).expect("measures serialise") else { unreachable!("measures are a struct") };
+        measures.push(map);
     }
     let mut fields = vec![Field::new("sim", DataType::Utf8, false), Field::new("phase", DataType::Utf8, false), Field::new("reason", DataType::Utf8, false)];
     let mut columns: Vec<ArrayRef> = vec![Arc::new(StringArray::from(sims)), Arc::new(StringArray::from(names)), Arc::new(StringArray::from(reasons))];
@@ -100,10 +98,9 @@ pub fn agreement(paths: &[&std::path::Path], catalog: &Table) -> Result<Agreemen
         let table = Table::read(path)?;
         annotated.extend(table.string_column("sim")?.into_iter().zip(table.string_column("phase")?));
     }
-    let points = super::analysis::sim_points(catalog)?;
+    let points = super::labels::sim_points(catalog)?;
     let population = if points.iter().any(|p| p.proliferation) { Population::Proliferating } else { Population::Constant };
-    let claims = labels::paper_claims(std::path::Path::new("paper_phase_claims.csv"), labels::PAPER_CLAIMS.as_bytes(), population, Conflicts::Drop)
-        .map_err(|e| StageError::Params { stage: "phases".into(), message: e.to_string() })?;
+    let claims = labels::paper_claims(std::path::Path::new("paper_phase_claims.csv"), labels::PAPER_CLAIMS.as_bytes(), population, Conflicts::Drop)?;
     let paper = labels::assign(&claims, &points).phase;
     let mut per_slice: std::collections::BTreeMap<String, (usize, usize)> = Default::default();
     let mut pairs: Vec<(&str, &str)> = Vec::new();
@@ -115,7 +112,7 @@ pub fn agreement(paths: &[&std::path::Path], catalog: &Table) -> Result<Agreemen
         pairs.push((claim, ours));
     }
     let mut names: Vec<String> = pairs.iter().flat_map(|(a, b)| [a.to_string(), b.to_string()]).collect();
-    names.sort_by_key(|n| super::analysis::roman(n));
+    names.sort_by_key(|n| crate::labels::phase_order(n));
     names.dedup();
     let mut confusion = vec![vec![0u64; names.len()]; names.len()];
     for (claim, ours) in &pairs {

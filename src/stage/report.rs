@@ -54,7 +54,7 @@ struct Files {
 
 impl Files {
     fn add(&mut self, path: String, bytes: Result<Vec<u8>, report::ReportError>) -> Result<Figure, StageError> {
-        let bytes = bytes.map_err(|e| StageError::Params { stage: "report".into(), message: format!("{path}: {e}") })?;
+        let bytes = bytes.map_err(|source| StageError::Figure { path: path.clone(), source })?;
         self.entries.push((path.clone(), bytes));
         Ok(Figure { path, alt: String::new(), caption: String::new() })
     }
@@ -77,7 +77,12 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
     let labels: BTreeMap<String, String> = match inputs.one("labels") {
         Some(path) => {
             let table = Table::read(path)?;
-            let phase = table.column("phase")?.as_any().downcast_ref::<StringArray>().map(|a| a.iter().map(|p| p.map(String::from)).collect::<Vec<_>>()).unwrap_or_default();
+            let phase = table
+                .column("phase")?
+                .as_any()
+                .downcast_ref::<StringArray>()
+                .map(|a| a.iter().map(|p| p.map(String::from)).collect::<Vec<_>>())
+                .unwrap_or_default();
             table.string_column("sim")?.into_iter().zip(phase).filter_map(|(s, p)| p.map(|p| (s, p))).collect()
         }
         None => BTreeMap::new(),
@@ -175,7 +180,7 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
         )],
         sections,
     };
-    let html = render(&page).map_err(|e| StageError::Params { stage: "report".into(), message: e.to_string() })?;
+    let html = render(&page).map_err(|source| StageError::Figure { path: "index.html".into(), source })?;
     files.entries.push(("index.html".into(), html.into_bytes()));
     files.entries.sort_by(|a, b| a.0.cmp(&b.0));
     let schema = Schema::new(vec![Field::new("path", DataType::Utf8, false), Field::new("bytes", DataType::Binary, false)]);
@@ -195,8 +200,15 @@ fn order(list: &[&str], value: &str) -> usize {
 fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageError> {
     let get = |name: &str| results.string_column(name);
     let (family, cells, feature, reduction) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
-    let (accuracy, precision, recall, f1, ari) = (results.f64_column("accuracy")?, results.f64_column("precision")?, results.f64_column("recall")?, results.f64_column("f1")?, results.f64_column("ari")?);
-    let paper: Vec<Option<f64>> = results.column("paper_accuracy")?.as_any().downcast_ref::<arrow_array::Float64Array>().map(|a| a.iter().collect()).unwrap_or_default();
+    let (accuracy, precision, recall, f1, ari) = (
+        results.f64_column("accuracy")?,
+        results.f64_column("precision")?,
+        results.f64_column("recall")?,
+        results.f64_column("f1")?,
+        results.f64_column("ari")?,
+    );
+    let paper: Vec<Option<f64>> =
+        results.column("paper_accuracy")?.as_any().downcast_ref::<arrow_array::Float64Array>().map(|a| a.iter().collect()).unwrap_or_default();
     let mut rows: Vec<usize> = (0..results.num_rows()).collect();
     rows.sort_by_key(|&r| (family[r].clone(), reduction[r].clone(), order(&CELL_ORDER, &cells[r]), order(&FEATURE_ORDER, &feature[r])));
     let show = |v: f64| if v.is_nan() { "–".to_string() } else { format!("{v:.2}") };
@@ -232,7 +244,10 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
         let ours: Vec<f64> = members.iter().map(|&r| accuracy[r]).collect();
         let theirs: Vec<f64> = members.iter().map(|&r| paper.get(r).copied().flatten().unwrap_or(f64::NAN)).collect();
         let title = format!("{fam}, reduction {red}: clustering accuracy");
-        let f = files.add(format!("figures/accuracy_{index:02}.png"), report::bar_chart_png(&names, &[("ours".into(), ours), ("paper".into(), theirs)], &title, "accuracy"))?;
+        let f = files.add(
+            format!("figures/accuracy_{index:02}.png"),
+            report::bar_chart_png(&names, &[("ours".into(), ours), ("paper".into(), theirs)], &title, "accuracy"),
+        )?;
         charts.push(figure(f, format!("Accuracy per cell types × feature, {fam} with reduction {red} (the paper's Figs 5/8)")));
     }
     Ok(Section { heading: "Classification scores".into(), blocks: vec![Block::Figures(charts), Block::Table(table)] })
@@ -243,11 +258,13 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
 fn phases_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result<Section, StageError> {
     let agreement = super::phases::agreement(paths, catalog)?;
     let fraction = |agreed: usize, n: usize| if n == 0 { "–".to_string() } else { format!("{:.2}", agreed as f64 / n as f64) };
-    let mut rows: Vec<Vec<String>> = agreement.per_slice.iter().map(|(slice, n, a)| vec![slice.clone(), n.to_string(), a.to_string(), fraction(*a, *n)]).collect();
+    let mut rows: Vec<Vec<String>> =
+        agreement.per_slice.iter().map(|(slice, n, a)| vec![slice.clone(), n.to_string(), a.to_string(), fraction(*a, *n)]).collect();
     let (total, agreed) = agreement.total();
     rows.push(vec!["all".into(), total.to_string(), agreed.to_string(), fraction(agreed, total)]);
     let table = HtmlTable {
-        caption: "Simulations whose phase the paper's Results text pins down (conflicting claims left out), and how many of them the annotator names the same.".into(),
+        caption: "Simulations whose phase the paper's Results text pins down (conflicting claims left out), and how many of them the annotator names the same."
+            .into(),
         header_groups: vec![],
         header: ["J_BO", "claimed", "agreed", "agreement"].map(String::from).to_vec(),
         rows,
@@ -260,7 +277,10 @@ fn phases_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result
         Block::Table(table),
     ];
     if !agreement.names.is_empty() {
-        let f = files.add("figures/phases_vs_paper.png".into(), report::confusion_png(&agreement.confusion, &agreement.names, &agreement.names, "paper's claim (rows) vs annotator (columns)"))?;
+        let f = files.add(
+            "figures/phases_vs_paper.png".into(),
+            report::confusion_png(&agreement.confusion, &agreement.names, &agreement.names, "paper's claim (rows) vs annotator (columns)"),
+        )?;
         blocks.push(Block::Figures(vec![figure(f, "The paper's phase (rows) against the annotator's (columns), over every claimed simulation")]));
     }
     Ok(Section { heading: "Phase annotator vs the paper".into(), blocks })
@@ -285,22 +305,38 @@ fn steady_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result
             .map(|s| (format!("J_BO {}", s.j_bo), s.median_largest_cluster.iter().map(|&v| v as f32).collect()))
             .collect();
         if !series.is_empty() {
-            let lines = files.add("figures/steady_largest_cluster.png".into(), report::curves_png(&x, &series, "Median largest cluster (cells)", "step (millions)"))?;
-            figures.push(figure(lines, "Median over each slice's simulations of the largest cluster, per stored frame: a rising curve at the end means still coarsening"));
+            let lines =
+                files.add("figures/steady_largest_cluster.png".into(), report::curves_png(&x, &series, "Median largest cluster (cells)", "step (millions)"))?;
+            figures.push(figure(
+                lines,
+                "Median over each slice's simulations of the largest cluster, per stored frame: a rising curve at the end means still coarsening",
+            ));
         }
     }
     let rows: Vec<Vec<String>> = summary
         .slices
         .iter()
         .map(|s| {
-            let mut row = vec![s.j_bo.clone(), s.simulations.to_string(), format!("{} ({:.2})", s.steady, s.steady as f64 / s.simulations.max(1) as f64), s.median_steady_from.map_or("–".into(), |m| m.to_string())];
+            let mut row = vec![
+                s.j_bo.clone(),
+                s.simulations.to_string(),
+                format!("{} ({:.2})", s.steady, s.steady as f64 / s.simulations.max(1) as f64),
+                s.median_steady_from.map_or("–".into(), |m| m.to_string()),
+            ];
             row.extend(s.drifting.iter().map(usize::to_string));
             row
         })
         .collect();
     let mut header: Vec<String> = ["J_BO", "simulations", "steady", "median steady from"].map(String::from).to_vec();
     header.extend(crate::steady::SERIES.iter().map(|s| format!("drifting: {s}")));
-    let table = HtmlTable { caption: "Per slice: simulations at steady state by the last frame, the median step from which they are, and how many are still drifting in each summary.".into(), header_groups: vec![], header, rows };
+    let table = HtmlTable {
+        caption:
+            "Per slice: simulations at steady state by the last frame, the median step from which they are, and how many are still drifting in each summary."
+                .into(),
+        header_groups: vec![],
+        header,
+        rows,
+    };
     Ok(Section {
         heading: "Steady state".into(),
         blocks: vec![
@@ -316,14 +352,22 @@ fn steady_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result
 /// The joint 2-d embeddings, each coloured by phase and by every adhesion parameter (Figs 4/7).
 fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String, String>, files: &mut Files) -> Result<Section, StageError> {
     let sims = catalog.string_column("sim")?;
-    let parameters: Vec<(&str, Vec<f64>)> =
-        ["j_bb", "j_oo", "j_bo"].into_iter().filter(|name| catalog.has_column(name)).map(|name| Ok((name, catalog.f64_column(name)?))).collect::<Result<_, StageError>>()?;
+    let parameters: Vec<(&str, Vec<f64>)> = ["j_bb", "j_oo", "j_bo"]
+        .into_iter()
+        .filter(|name| catalog.has_column(name))
+        .map(|name| Ok((name, catalog.f64_column(name)?)))
+        .collect::<Result<_, StageError>>()?;
     let row_of: BTreeMap<&str, usize> = sims.iter().enumerate().map(|(r, s)| (s.as_str(), r)).collect();
     let mut figures = Vec::new();
     for path in paths {
         let table = Table::read(path)?;
-        let method = table.metadata.get(super::analysis::META_INFO).and_then(|info| serde_json::from_str::<serde_json::Value>(info).ok()).and_then(|v| v["method"].as_str().map(str::to_string)).unwrap_or_else(|| "embedding".into());
-        let name = super::analysis::reduction_display(&method);
+        let method = table
+            .metadata
+            .get(super::embed::META_INFO)
+            .and_then(|info| serde_json::from_str::<serde_json::Value>(info).ok())
+            .and_then(|v| v["method"].as_str().map(str::to_string))
+            .unwrap_or_else(|| "embedding".into());
+        let name = super::results::reduction_display(&method);
         let embedded = table.string_column("sim")?;
         let (width, values) = table.vector_column("embedding")?;
         if width != 2 {
@@ -331,7 +375,10 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
         }
         let points: Vec<[f32; 2]> = values.chunks(2).map(|p| [p[0], p[1]]).collect();
         let phases: Vec<String> = embedded.iter().map(|s| labels.get(s).cloned().unwrap_or_else(|| "unlabelled".into())).collect();
-        let f = files.add(format!("figures/embedding_{method}_phase.png"), report::scatter_png(&points, report::ColourBy::Categorical(phases), &format!("{name}: coloured by phase")))?;
+        let f = files.add(
+            format!("figures/embedding_{method}_phase.png"),
+            report::scatter_png(&points, report::ColourBy::Categorical(phases), &format!("{name}: coloured by phase")),
+        )?;
         figures.push(figure(f, format!("2-d {name} embedding, coloured by ground-truth phase")));
         for (parameter, column) in &parameters {
             let colour: Vec<f64> = embedded.iter().map(|s| row_of.get(s.as_str()).map_or(f64::NAN, |&r| column[r])).collect();
@@ -373,15 +420,20 @@ fn confusion_section(results: &Table, files: &mut Files) -> Result<Option<Sectio
     }
     let mut figures = Vec::new();
     for (fam, r) in best {
-        let parsed: serde_json::Value = serde_json::from_str(&confusion[r]).map_err(|e| StageError::Input { path: results.path.clone(), message: format!("confusion of row {r}: {e}") })?;
+        let parsed: serde_json::Value =
+            serde_json::from_str(&confusion[r]).map_err(|e| StageError::Input { path: results.path.clone(), message: format!("confusion of row {r}: {e}") })?;
         let phases: Vec<String> = parsed["phases"].as_array().map(|a| a.iter().filter_map(|p| p.as_str().map(String::from)).collect()).unwrap_or_default();
-        let counts: Vec<Vec<u64>> = parsed["counts"].as_array().map(|rows| rows.iter().map(|row| row.as_array().map(|c| c.iter().filter_map(|v| v.as_u64()).collect()).unwrap_or_default()).collect()).unwrap_or_default();
+        let counts: Vec<Vec<u64>> = parsed["counts"]
+            .as_array()
+            .map(|rows| rows.iter().map(|row| row.as_array().map(|c| c.iter().filter_map(|v| v.as_u64()).collect()).unwrap_or_default()).collect())
+            .unwrap_or_default();
         if phases.is_empty() {
             continue;
         }
-        let title = format!("{fam}, {} {}, {}: accuracy {:.2}", cells[r], feature[r], super::analysis::reduction_display(&reduction[r]), accuracy[r]);
+        let title = format!("{fam}, {} {}, {}: accuracy {:.2}", cells[r], feature[r], super::results::reduction_display(&reduction[r]), accuracy[r]);
         let f = files.add(format!("figures/confusion_{fam}.png"), report::confusion_png(&counts, &phases, &phases, &title))?;
-        figures.push(figure(f, format!("Confusion matrix of the best {fam} combination: true phase (rows) against the phase of the matched cluster (columns)")));
+        figures
+            .push(figure(f, format!("Confusion matrix of the best {fam} combination: true phase (rows) against the phase of the matched cluster (columns)")));
     }
     Ok(Some(Section { heading: "Confusion matrices".into(), blocks: vec![Block::Figures(figures)] }))
 }
@@ -415,15 +467,22 @@ fn representatives_section(
             let subset = table.string_column("subset")?;
             let (dim, birth, death) = (table.u64_column("dim")?, table.f64_column("birth")?, table.f64_column("death")?);
             let pairs: Vec<(u8, f64, f64)> = (0..table.num_rows()).filter(|&r| subset[r] == "all").map(|r| (dim[r] as u8, birth[r], death[r])).collect();
-            figures.push(figure(files.add(format!("figures/sim{n}_diagram.png"), report::diagram_png(&pairs, params.max_eps, &format!("{name}: persistence diagram")))?, "persistence diagram (all cells)"));
+            figures.push(figure(
+                files.add(format!("figures/sim{n}_diagram.png"), report::diagram_png(&pairs, params.max_eps, &format!("{name}: persistence diagram")))?,
+                "persistence diagram (all cells)",
+            ));
         }
         if let Some(table) = images.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
             let subset = table.string_column("subset")?;
-            let shapes: BTreeMap<String, Vec<usize>> = table.metadata.get(super::features::META_SHAPES).and_then(|s| serde_json::from_str(s).ok()).unwrap_or_default();
+            let shapes: BTreeMap<String, Vec<usize>> =
+                table.metadata.get(super::features::META_SHAPES).and_then(|s| serde_json::from_str(s).ok()).unwrap_or_default();
             if let (Ok((w0, h0)), Some(shape)) = (table.vector_column("h0"), shapes.get("h0")) {
                 let x: Vec<f64> = (0..shape[0]).map(|i| (i as f64 + 0.5) * params.max_eps / shape[0] as f64).collect();
                 let series: Vec<(String, Vec<f32>)> = subset.iter().enumerate().map(|(r, s)| (s.clone(), h0[r * w0..(r + 1) * w0].to_vec())).collect();
-                figures.push(figure(files.add(format!("figures/sim{n}_image_h0.png"), report::curves_png(&x, &series, &format!("{name}: H0 image"), "persistence"))?, "H0 persistence image per subset"));
+                figures.push(figure(
+                    files.add(format!("figures/sim{n}_image_h0.png"), report::curves_png(&x, &series, &format!("{name}: H0 image"), "persistence"))?,
+                    "H0 persistence image per subset",
+                ));
             }
             if let (Ok((w1, h1)), Some(shape), Some(all)) = (table.vector_column("h1"), shapes.get("h1"), subset.iter().position(|s| s == "all")) {
                 // Stored [birth][persistence]; the heat map draws rows bottom-up, so persistence
@@ -431,7 +490,13 @@ fn representatives_section(
                 let (nb, np) = (shape[0], shape[1]);
                 let image = &h1[all * w1..(all + 1) * w1];
                 let transposed: Vec<f32> = (0..np).flat_map(|p| (0..nb).map(move |b| image[b * np + p])).collect();
-                figures.push(figure(files.add(format!("figures/sim{n}_image_h1.png"), report::heatmap_png(&transposed, np, nb, &format!("{name}: H1 image (all cells)"), "birth pixel", "persistence pixel"))?, "H1 persistence image"));
+                figures.push(figure(
+                    files.add(
+                        format!("figures/sim{n}_image_h1.png"),
+                        report::heatmap_png(&transposed, np, nb, &format!("{name}: H1 image (all cells)"), "birth pixel", "persistence pixel"),
+                    )?,
+                    "H1 persistence image",
+                ));
             }
         }
         if let Some(table) = curves.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
@@ -439,7 +504,10 @@ fn representatives_section(
             if let (Ok((w0, h0)), Ok((w1, h1)), Some(all)) = (table.vector_column("h0"), table.vector_column("h1"), subset.iter().position(|s| s == "all")) {
                 let x: Vec<f64> = (0..w0).map(|i| i as f64 * params.max_eps / w0 as f64).collect();
                 let series = vec![("H0".to_string(), h0[all * w0..(all + 1) * w0].to_vec()), ("H1".to_string(), h1[all * w1..(all + 1) * w1].to_vec())];
-                figures.push(figure(files.add(format!("figures/sim{n}_curves.png"), report::curves_png(&x, &series, &format!("{name}: persistence curves"), "t"))?, "Gaussian persistence curves (all cells)"));
+                figures.push(figure(
+                    files.add(format!("figures/sim{n}_curves.png"), report::curves_png(&x, &series, &format!("{name}: persistence curves"), "t"))?,
+                    "Gaussian persistence curves (all cells)",
+                ));
             }
         }
         if let Some(table) = orderparams.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
@@ -452,21 +520,29 @@ fn representatives_section(
                     series.push((format!("{s} homotypic"), rdf[k * wr..k * wr + n_r].to_vec()));
                     series.push((format!("{s} heterotypic"), rdf[k * wr + n_r..(k + 1) * wr].to_vec()));
                 }
-                figures.push(figure(files.add(format!("figures/sim{n}_rdf.png"), report::curves_png(&r, &series, &format!("{name}: radial distribution"), "r"))?, "radial distribution functions"));
+                figures.push(figure(
+                    files.add(format!("figures/sim{n}_rdf.png"), report::curves_png(&r, &series, &format!("{name}: radial distribution"), "r"))?,
+                    "radial distribution functions",
+                ));
                 let theta: Vec<f64> = (0..wa).map(|i| i as f64 * std::f64::consts::TAU / wa as f64).collect();
                 let series: Vec<(String, Vec<f32>)> = subset.iter().enumerate().map(|(k, s)| (s.clone(), adf[k * wa..(k + 1) * wa].to_vec())).collect();
-                figures.push(figure(files.add(format!("figures/sim{n}_adf.png"), report::curves_png(&theta, &series, &format!("{name}: angular distribution"), "θ"))?, "angular distribution functions"));
+                figures.push(figure(
+                    files.add(format!("figures/sim{n}_adf.png"), report::curves_png(&theta, &series, &format!("{name}: angular distribution"), "θ"))?,
+                    "angular distribution functions",
+                ));
             }
         }
         // Time-lapse strips from the simulation's own snapshots, in linear and in log-spaced time.
         if let Some(all_frames) = time_lapses.get(sim) {
             let columns: Vec<(FrameColumns, u64)> = all_frames.iter().map(|f| (frame_columns(f), f.step)).collect();
-            let snapshots: Vec<Snapshot> = columns.iter().map(|((x, y, t), step)| Snapshot { x, y, cell_type: t, half_width: half_width[row], title: format!("step {step}") }).collect();
+            let snapshots: Vec<Snapshot> =
+                columns.iter().map(|((x, y, t), step)| Snapshot { x, y, cell_type: t, half_width: half_width[row], title: format!("step {step}") }).collect();
             let steps: Vec<u64> = all_frames.iter().map(|f| f.step).collect();
             for (spacing, picks) in [("linear", linear_picks(steps.len(), STRIP_FRAMES)), ("log", log_picks(&steps, STRIP_FRAMES))] {
                 let chosen: Vec<Snapshot> = picks.iter().map(|&k| snapshots[k].clone()).collect();
                 if !chosen.is_empty() {
-                    let f = files.add(format!("figures/sim{n}_strip_{spacing}.png"), report::strip_png(&chosen, 160, &format!("{name}: time lapse, {spacing} time")))?;
+                    let f = files
+                        .add(format!("figures/sim{n}_strip_{spacing}.png"), report::strip_png(&chosen, 160, &format!("{name}: time lapse, {spacing} time")))?;
                     figures.push(figure(f, format!("snapshots over time, {spacing}ly spaced (Figs S1/S2)")));
                 }
             }
@@ -505,7 +581,9 @@ fn log_picks(steps: &[u64], count: usize) -> Vec<usize> {
     let targets = count.saturating_sub(picks.len()).max(1);
     for k in 0..targets {
         let target = if targets == 1 { high } else { low + (high - low) * k as f64 / (targets - 1) as f64 };
-        let nearest = (first..steps.len()).min_by(|&a, &b| ((steps[a] as f64).ln() - target).abs().total_cmp(&((steps[b] as f64).ln() - target).abs())).expect("non-empty range");
+        let nearest = (first..steps.len())
+            .min_by(|&a, &b| ((steps[a] as f64).ln() - target).abs().total_cmp(&((steps[b] as f64).ln() - target).abs()))
+            .expect("non-empty range");
         if picks.last() != Some(&nearest) {
             picks.push(nearest);
         }
@@ -539,10 +617,15 @@ fn frame_columns(frame: &Cloud) -> FrameColumns {
 pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError> {
     let table = Table::read(artifact)?;
     let paths = table.string_column("path")?;
-    let bytes = table.column("bytes")?.as_any().downcast_ref::<BinaryArray>().ok_or_else(|| StageError::Input { path: artifact.into(), message: "bytes is not a binary column".into() })?;
+    let bytes = table
+        .column("bytes")?
+        .as_any()
+        .downcast_ref::<BinaryArray>()
+        .ok_or_else(|| StageError::Input { path: artifact.into(), message: "bytes is not a binary column".into() })?;
     let files: Vec<(&str, &[u8])> = paths.iter().enumerate().map(|(row, relative)| (relative.as_str(), bytes.value(row))).collect();
     // Names come from our own artifact, but are still checked: relative, no `..`.
-    if let Some((relative, _)) = files.iter().find(|(relative, _)| relative.starts_with('/') || relative.split('/').any(|part| part == ".." || part.is_empty())) {
+    if let Some((relative, _)) = files.iter().find(|(relative, _)| relative.starts_with('/') || relative.split('/').any(|part| part == ".." || part.is_empty()))
+    {
         return Err(StageError::Input { path: artifact.into(), message: format!("refusing report file name {relative:?}") });
     }
     if folder_holds_exactly(folder, &files) {
@@ -551,7 +634,7 @@ pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError
     let parent = folder.parent().unwrap_or(Path::new("."));
     let io = |path: &Path| {
         let path = path.to_path_buf();
-        move |e: std::io::Error| StageError::Input { path, message: e.to_string() }
+        move |source: std::io::Error| StageError::Io { path, source }
     };
     std::fs::create_dir_all(parent).map_err(io(parent))?;
     let staging = tempfile::Builder::new().prefix(".tmp-report-").tempdir_in(parent).map_err(io(parent))?;

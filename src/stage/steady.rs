@@ -35,8 +35,7 @@ pub struct SteadyTaskParams {
 
 /// Summarises every frame of every simulation in `positions` and tests for drift.
 pub fn steady(positions: &Table, params: &SteadyTaskParams) -> Result<RecordBatch, StageError> {
-    let error = |e: crate::steady::SteadyError| StageError::Params { stage: "steady".into(), message: e.to_string() };
-    params.test.validate().map_err(error)?;
+    params.test.validate()?;
     let mut by_sim: BTreeMap<String, Vec<(u64, FrameSummary)>> = BTreeMap::new();
     for cloud in frames(positions, &FrameSelection::All)? {
         let points: Vec<[f64; 2]> = cloud.points.iter().map(|p| p.0).collect();
@@ -49,18 +48,24 @@ pub fn steady(positions: &Table, params: &SteadyTaskParams) -> Result<RecordBatc
     let widths: Vec<usize> = by_sim.values().map(Vec::len).collect();
     let width = widths.first().copied().unwrap_or(0);
     if widths.iter().any(|&w| w != width) {
-        return Err(StageError::Input { path: positions.path.clone(), message: format!("simulations with different numbers of frames ({widths:?}); steady needs the same frames for every simulation of one table") });
+        return Err(StageError::Input {
+            path: positions.path.clone(),
+            message: format!("simulations with different numbers of frames ({widths:?}); steady needs the same frames for every simulation of one table"),
+        });
     }
-    let width = i32::try_from(width).map_err(|_| StageError::Input { path: positions.path.clone(), message: format!("{width} frames per simulation, more than a list holds") })?;
+    let width = i32::try_from(width)
+        .map_err(|_| StageError::Input { path: positions.path.clone(), message: format!("{width} frames per simulation, more than a list holds") })?;
     let mut sims = Vec::new();
     let mut steps_column = FixedSizeListBuilder::new(UInt64Builder::new(), width);
-    let mut series_columns: Vec<FixedSizeListBuilder<Float64Builder>> = SERIES.iter().map(|_| FixedSizeListBuilder::new(Float64Builder::new(), width)).collect();
+    let mut series_columns: Vec<FixedSizeListBuilder<Float64Builder>> =
+        SERIES.iter().map(|_| FixedSizeListBuilder::new(Float64Builder::new(), width)).collect();
     let mut series_from: Vec<Vec<Option<u64>>> = SERIES.iter().map(|_| Vec::new()).collect();
     let (mut steady_from, mut steady) = (Vec::new(), Vec::new());
     for (sim, frames) in by_sim {
         let steps: Vec<u64> = frames.iter().map(|f| f.0).collect();
         let summaries: Vec<FrameSummary> = frames.iter().map(|f| f.1).collect();
-        let verdict = verdict(&steps, &summaries, &params.test).map_err(|e| StageError::Input { path: positions.path.clone(), message: format!("{sim}: {e}") })?;
+        let verdict =
+            verdict(&steps, &summaries, &params.test).map_err(|e| StageError::Input { path: positions.path.clone(), message: format!("{sim}: {e}") })?;
         steps_column.values().append_slice(&steps);
         steps_column.append(true);
         for (k, column) in series_columns.iter_mut().enumerate() {
@@ -139,7 +144,8 @@ pub fn summary(paths: &[&std::path::Path], catalog: &Table) -> Result<SteadySumm
     let mut half_widths = catalog.f64_column("half_width")?;
     half_widths.sort_by(f64::total_cmp);
     half_widths.dedup();
-    let slice_of: BTreeMap<&str, String> = sims.iter().enumerate().map(|(i, s)| (s.as_str(), if j_bo[i].is_finite() { format!("{:.2}", j_bo[i]) } else { "all".into() })).collect();
+    let slice_of: BTreeMap<&str, String> =
+        sims.iter().enumerate().map(|(i, s)| (s.as_str(), if j_bo[i].is_finite() { format!("{:.2}", j_bo[i]) } else { "all".into() })).collect();
     struct Acc {
         simulations: usize,
         steady_from: Vec<f64>,
@@ -151,7 +157,12 @@ pub fn summary(paths: &[&std::path::Path], catalog: &Table) -> Result<SteadySumm
     for path in paths {
         let table = Table::read(path)?;
         let rows = table.string_column("sim")?;
-        let from = table.column("steady_from")?.as_any().downcast_ref::<UInt64Array>().cloned().ok_or_else(|| StageError::Input { path: path.to_path_buf(), message: "steady_from is not UInt64".into() })?;
+        let from = table
+            .column("steady_from")?
+            .as_any()
+            .downcast_ref::<UInt64Array>()
+            .cloned()
+            .ok_or_else(|| StageError::Input { path: path.to_path_buf(), message: "steady_from is not UInt64".into() })?;
         let step_lists = table.fixed_list_f64_column("steps")?;
         let largest = table.fixed_list_f64_column("largest_cluster")?;
         let per_series: Vec<UInt64Array> = SERIES
@@ -178,7 +189,8 @@ pub fn summary(paths: &[&std::path::Path], catalog: &Table) -> Result<SteadySumm
     let slices = per_slice
         .into_iter()
         .map(|(j_bo, acc)| {
-            let median_largest_cluster = (0..steps.len()).map(|t| median(acc.largest.iter().filter_map(|series| series.get(t).copied()).collect()).unwrap_or(f64::NAN)).collect();
+            let median_largest_cluster =
+                (0..steps.len()).map(|t| median(acc.largest.iter().filter_map(|series| series.get(t).copied()).collect()).unwrap_or(f64::NAN)).collect();
             SliceSteadiness {
                 j_bo,
                 simulations: acc.simulations,
@@ -206,7 +218,14 @@ impl SteadySummary {
             steady += s.steady;
             let from = s.median_steady_from.map_or("–".to_string(), |m| m.to_string());
             let drifting: Vec<String> = s.drifting.iter().map(usize::to_string).collect();
-            out.push_str(&format!("| {} | {} | {} ({:.2}) | {from} | {} |\n", s.j_bo, s.simulations, s.steady, s.steady as f64 / s.simulations.max(1) as f64, drifting.join(" / ")));
+            out.push_str(&format!(
+                "| {} | {} | {} ({:.2}) | {from} | {} |\n",
+                s.j_bo,
+                s.simulations,
+                s.steady,
+                s.steady as f64 / s.simulations.max(1) as f64,
+                drifting.join(" / ")
+            ));
         }
         out.push_str(&format!("| all | {n} | {steady} ({:.2}) | | |\n", steady as f64 / n.max(1) as f64));
         out

@@ -161,7 +161,15 @@ pub fn trend(steps: &[u64], values: &[f64]) -> Trend {
     let slope = sxy / sxx;
     let residual: f64 = steps.iter().zip(values).map(|(&s, &y)| (y - y_mean - slope * (s as f64 - t_mean)).powi(2)).sum();
     let standard_error = (residual / (n - 2.0) / sxx).sqrt();
-    let ratio = |numerator: f64, denominator: f64| if numerator == 0.0 { 0.0 } else if denominator == 0.0 { f64::INFINITY } else { numerator / denominator };
+    let ratio = |numerator: f64, denominator: f64| {
+        if numerator == 0.0 {
+            0.0
+        } else if denominator == 0.0 {
+            f64::INFINITY
+        } else {
+            numerator / denominator
+        }
+    };
     let span = (steps[steps.len() - 1] - steps[0]) as f64;
     Trend { slope, t_statistic: ratio(slope.abs(), standard_error), relative_change: ratio(slope.abs() * span, y_mean.abs()) }
 }

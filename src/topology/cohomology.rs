@@ -58,12 +58,7 @@ struct CofaceStream {
 impl CofaceStream {
     fn new(table: &RankTable, walk: u32, other: u32, edge_rank: u32) -> Self {
         let (position, end) = table.neighbour_range(walk);
-        CofaceStream {
-            other,
-            edge_rank,
-            position,
-            end,
-        }
+        CofaceStream { other, edge_rank, position, end }
     }
 
     fn next(&mut self, table: &RankTable) -> Option<TriangleKey> {
@@ -126,13 +121,7 @@ impl WorkingColumn {
 
     /// Adds the coboundary of edge `rank`; with `after`, only its cofaces with larger keys
     /// (the caller has accounted for the rest).
-    fn add_coboundary(
-        &mut self,
-        table: &RankTable,
-        edges: &[RankedEdge],
-        rank: u32,
-        after: Option<TriangleKey>,
-    ) {
+    fn add_coboundary(&mut self, table: &RankTable, edges: &[RankedEdge], rank: u32, after: Option<TriangleKey>) {
         // Everything up to `after` has been consumed, so an edge already in the sum has exactly
         // the same cofaces left as its new copy would: the two cancel, and both are dropped.
         // Without this, each repeat would be enumerated twice only to cancel entry by entry.
@@ -203,13 +192,7 @@ enum EdgeRole {
 
 /// H1 pairs of the Rips filtration on `edges` (sorted, all within the threshold). `merges`
 /// marks the H0 merge edges; `dense_budget_bytes` picks the rank lookup (see [`RankTable`]).
-pub(crate) fn one_dimensional(
-    points: &[[f64; 2]],
-    metric: &Metric,
-    edges: &[RankedEdge],
-    merges: &[bool],
-    dense_budget_bytes: usize,
-) -> Vec<PersistencePair> {
+pub(crate) fn one_dimensional(points: &[[f64; 2]], metric: &Metric, edges: &[RankedEdge], merges: &[bool], dense_budget_bytes: usize) -> Vec<PersistencePair> {
     let table = RankTable::build(points.len(), edges, dense_budget_bytes);
     let witness_grid = PointGrid::build(points, metric, typical_spacing(points, metric));
     // Columns only ever look up edges that outrank them, which the loop below has already
@@ -241,11 +224,7 @@ pub(crate) fn one_dimensional(
         column.add_coboundary(&table, edges, rank, None);
         loop {
             let Some(pivot) = column.pop_pivot(&table) else {
-                pairs.push(PersistencePair {
-                    dim: 1,
-                    birth,
-                    death: f64::INFINITY,
-                });
+                pairs.push(PersistencePair { dim: 1, birth, death: f64::INFINITY });
                 break;
             };
             if let Some(&(start, len)) = pivot_owner.get(&pivot) {
@@ -256,30 +235,18 @@ pub(crate) fn one_dimensional(
                 continue;
             }
             let owner = longest_edge(pivot);
-            if roles[owner as usize] == EdgeRole::Apparent
-                && *apparent_pivots
-                    .entry(owner)
-                    .or_insert_with(|| smallest_coface(&table, edges, owner))
-                    == pivot
-            {
+            if roles[owner as usize] == EdgeRole::Apparent && *apparent_pivots.entry(owner).or_insert_with(|| smallest_coface(&table, edges, owner)) == pivot {
                 column.add_coboundary(&table, edges, owner, Some(pivot));
                 reduction.push(owner);
                 continue;
             }
             // A pivot nobody owns yet: `rank` pairs with the triangle `pivot`.
             cancel_repeats(&mut reduction);
-            pivot_owner.insert(
-                pivot,
-                (reduction_entries.len() as u32, reduction.len() as u32),
-            );
+            pivot_owner.insert(pivot, (reduction_entries.len() as u32, reduction.len() as u32));
             reduction_entries.extend_from_slice(&reduction);
             let death = edge_length(&edges[owner as usize]);
             if death > birth {
-                pairs.push(PersistencePair {
-                    dim: 1,
-                    birth,
-                    death,
-                });
+                pairs.push(PersistencePair { dim: 1, birth, death });
             }
             break;
         }
@@ -307,14 +274,7 @@ fn smallest_coface(table: &RankTable, edges: &[RankedEdge], rank: u32) -> Triang
 /// filtration order, so a `false` only means "not found cheaply" and the edge is then reduced
 /// explicitly. The check uses the coordinates instead of the rank table: the points stay in
 /// cache, random table rows would not.
-fn has_lune_witness(
-    points: &[[f64; 2]],
-    metric: &Metric,
-    grid: &PointGrid,
-    edges: &[RankedEdge],
-    rank: u32,
-    cells: &mut Vec<usize>,
-) -> bool {
+fn has_lune_witness(points: &[[f64; 2]], metric: &Metric, grid: &PointGrid, edges: &[RankedEdge], rank: u32, cells: &mut Vec<usize>) -> bool {
     let edge = edges[rank as usize];
     let (_, a, b) = edge;
     let (pa, pb) = (points[a as usize], points[b as usize]);
@@ -334,11 +294,7 @@ fn has_lune_witness(
             filtration_key(points, metric, end, k) < edge
         }
     };
-    let witnesses = |cell: usize| {
-        grid.members(cell)
-            .iter()
-            .any(|&k| k != a && k != b && precedes_edge(a, k) && precedes_edge(b, k))
-    };
+    let witnesses = |cell: usize| grid.members(cell).iter().any(|&k| k != a && k != b && precedes_edge(a, k) && precedes_edge(b, k));
     let middle = grid.cell_coords(metric.midpoint(pa, pb));
     if witnesses(grid.index_of(middle)) {
         return true;
@@ -360,11 +316,7 @@ fn typical_spacing(points: &[[f64; 2]], metric: &Metric) -> f64 {
         Metric::Torus { half_width } => (2.0 * half_width, 2.0 * half_width),
         Metric::Euclidean => {
             let span = |axis: usize| {
-                let (lo, hi) = points
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                        (lo.min(p[axis]), hi.max(p[axis]))
-                    });
+                let (lo, hi) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[axis]), hi.max(p[axis])));
                 if hi > lo { hi - lo } else { 0.0 }
             };
             (span(0), span(1))

@@ -5,18 +5,10 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TopologyError {
     /// A point coordinate is NaN or infinite.
-    #[error(
-        "points[{index}][{axis}] = {value} is not finite; every coordinate must be a finite number"
-    )]
-    NonFiniteCoordinate {
-        index: usize,
-        axis: usize,
-        value: f64,
-    },
+    #[error("points[{index}][{axis}] = {value} is not finite; every coordinate must be a finite number")]
+    NonFiniteCoordinate { index: usize, axis: usize, value: f64 },
     /// The filtration threshold is NaN or negative.
-    #[error(
-        "threshold = {value} is invalid; it must be >= 0 (f64::INFINITY is allowed and means the full filtration)"
-    )]
+    #[error("threshold = {value} is invalid; it must be >= 0 (f64::INFINITY is allowed and means the full filtration)")]
     InvalidThreshold { value: f64 },
     /// Only H0 and H1 are computed.
     #[error("max_dim = {value} is unsupported; allowed values are 0 and 1")]
@@ -28,8 +20,6 @@ pub enum TopologyError {
     #[error("points has {count} points; at most {max} are supported")]
     TooManyPoints { count: usize, max: usize },
     /// Edge ranks are stored as u32 (one value is reserved).
-    #[error(
-        "{count} edges lie within the threshold; at most {max} are supported (lower the threshold)"
-    )]
+    #[error("{count} edges lie within the threshold; at most {max} are supported (lower the threshold)")]
     TooManyEdges { count: usize, max: usize },
 }

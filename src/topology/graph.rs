@@ -16,11 +16,7 @@ pub(crate) const NO_EDGE: u32 = u32::MAX;
 pub(crate) type RankedEdge = (u64, u32, u32);
 
 /// All edges of length `<= threshold`, sorted into filtration order (index = rank).
-pub(crate) fn thresholded_edges(
-    points: &[[f64; 2]],
-    metric: &Metric,
-    threshold: f64,
-) -> Vec<RankedEdge> {
+pub(crate) fn thresholded_edges(points: &[[f64; 2]], metric: &Metric, threshold: f64) -> Vec<RankedEdge> {
     let grid = PointGrid::build(points, metric, threshold);
     let mut edges = Vec::new();
     let mut block = Vec::with_capacity(9);
@@ -122,19 +118,13 @@ impl RankTable {
             }
             RankLookup::Dense(ranks)
         } else {
-            let mut by_vertex: Vec<(u32, u32)> =
-                neighbours.iter().map(|&(rank, w)| (w, rank)).collect();
+            let mut by_vertex: Vec<(u32, u32)> = neighbours.iter().map(|&(rank, w)| (w, rank)).collect();
             for v in 0..n {
                 by_vertex[neighbour_start[v]..neighbour_start[v + 1]].sort_unstable();
             }
             RankLookup::Sparse(by_vertex)
         };
-        RankTable {
-            n,
-            lookup,
-            neighbour_start,
-            neighbours,
-        }
+        RankTable { n, lookup, neighbour_start, neighbours }
     }
 
     /// Rank of the edge `{v, w}`, or [`NO_EDGE`] (also for `v == w`).
@@ -143,8 +133,7 @@ impl RankTable {
         match &self.lookup {
             RankLookup::Dense(ranks) => ranks[v as usize * self.n + w as usize],
             RankLookup::Sparse(by_vertex) => {
-                let row = &by_vertex
-                    [self.neighbour_start[v as usize]..self.neighbour_start[v as usize + 1]];
+                let row = &by_vertex[self.neighbour_start[v as usize]..self.neighbour_start[v as usize + 1]];
                 match row.binary_search_by_key(&w, |&(neighbour, _)| neighbour) {
                     Ok(index) => row[index].1,
                     Err(_) => NO_EDGE,
@@ -156,10 +145,7 @@ impl RankTable {
     /// The slice of [`Self::all_neighbours`] holding `v`'s neighbours, as `start..end`.
     #[inline]
     pub(crate) fn neighbour_range(&self, v: u32) -> (usize, usize) {
-        (
-            self.neighbour_start[v as usize],
-            self.neighbour_start[v as usize + 1],
-        )
+        (self.neighbour_start[v as usize], self.neighbour_start[v as usize + 1])
     }
 
     /// Every vertex's neighbour list back to back, each as `(edge rank, neighbour)` increasing
@@ -176,20 +162,12 @@ mod tests {
 
     #[test]
     fn sparse_lookup_agrees_with_dense_lookup() {
-        let points: Vec<[f64; 2]> = (0..60u32)
-            .map(|i| [(i * 37 % 61) as f64 * 0.3, (i * 11 % 17) as f64])
-            .collect();
+        let points: Vec<[f64; 2]> = (0..60u32).map(|i| [(i * 37 % 61) as f64 * 0.3, (i * 11 % 17) as f64]).collect();
         let edges = thresholded_edges(&points, &Metric::Euclidean, 4.0);
-        assert!(
-            !edges.is_empty() && edges.len() < 60 * 59 / 2,
-            "the test needs a partial graph"
-        );
+        assert!(!edges.is_empty() && edges.len() < 60 * 59 / 2, "the test needs a partial graph");
         let dense = RankTable::build(points.len(), &edges, usize::MAX);
         let sparse = RankTable::build(points.len(), &edges, 0);
-        assert!(
-            matches!(dense.lookup, RankLookup::Dense(_))
-                && matches!(sparse.lookup, RankLookup::Sparse(_))
-        );
+        assert!(matches!(dense.lookup, RankLookup::Dense(_)) && matches!(sparse.lookup, RankLookup::Sparse(_)));
         for v in 0..60 {
             for w in 0..60 {
                 assert_eq!(dense.rank(v, w), sparse.rank(v, w), "pair ({v}, {w})");

@@ -33,11 +33,7 @@ impl PointGrid {
                         hi[axis] = hi[axis].max(p[axis]);
                     }
                 }
-                if points.is_empty() {
-                    ([0.0; 2], [0.0; 2], false)
-                } else {
-                    (lo, [hi[0] - lo[0], hi[1] - lo[1]], false)
-                }
+                if points.is_empty() { ([0.0; 2], [0.0; 2], false) } else { (lo, [hi[0] - lo[0], hi[1] - lo[1]], false) }
             }
             Metric::Torus { half_width } => ([-half_width; 2], [2.0 * half_width; 2], true),
         };
@@ -46,31 +42,16 @@ impl PointGrid {
         for axis in 0..2 {
             let wanted = (extent[axis] / min_cell_width).floor();
             // NaN (0/0) and values below one give a single cell; +inf (zero width) the cap.
-            let mut cells = if wanted >= 1.0 {
-                wanted.min(cells_per_axis_cap as f64) as usize
-            } else {
-                1
-            };
+            let mut cells = if wanted >= 1.0 { wanted.min(cells_per_axis_cap as f64) as usize } else { 1 };
             // On a periodic axis, cells must tile the period exactly, and with fewer than
             // three cells the 3×3 neighbourhood would visit a cell twice: use one cell then.
             if periodic && cells < 3 {
                 cells = 1;
             }
             dims[axis] = cells.max(1);
-            cell_width[axis] = if extent[axis] > 0.0 {
-                extent[axis] / dims[axis] as f64
-            } else {
-                1.0
-            };
+            cell_width[axis] = if extent[axis] > 0.0 { extent[axis] / dims[axis] as f64 } else { 1.0 };
         }
-        let mut grid = PointGrid {
-            origin,
-            cell_width,
-            dims,
-            periodic,
-            cell_start: vec![0; dims[0] * dims[1] + 1],
-            members: vec![0; points.len()],
-        };
+        let mut grid = PointGrid { origin, cell_width, dims, periodic, cell_start: vec![0; dims[0] * dims[1] + 1], members: vec![0; points.len()] };
         let cell_of_point: Vec<usize> = points.iter().map(|&p| grid.cell_index(p)).collect();
         for &c in &cell_of_point {
             grid.cell_start[c + 1] += 1;
@@ -87,17 +68,9 @@ impl PointGrid {
     }
 
     fn axis_cell(&self, x: f64, axis: usize) -> usize {
-        let offset = if self.periodic {
-            (x - self.origin[axis]).rem_euclid(self.cell_width[axis] * self.dims[axis] as f64)
-        } else {
-            x - self.origin[axis]
-        };
+        let offset = if self.periodic { (x - self.origin[axis]).rem_euclid(self.cell_width[axis] * self.dims[axis] as f64) } else { x - self.origin[axis] };
         let cell = (offset / self.cell_width[axis]).floor();
-        if cell <= 0.0 {
-            0
-        } else {
-            (cell as usize).min(self.dims[axis] - 1)
-        }
+        if cell <= 0.0 { 0 } else { (cell as usize).min(self.dims[axis] - 1) }
     }
 
     /// Cell coordinates of a point (points outside a Euclidean grid clamp to the border).
@@ -159,17 +132,9 @@ impl PointGrid {
     /// capped where rings would wrap onto themselves (torus) or leave the grid (Euclidean).
     pub(crate) fn rings_for_radius(&self, radius: f64) -> usize {
         let narrowest = self.cell_width[0].min(self.cell_width[1]);
-        let cap = if self.periodic {
-            (self.dims[0].min(self.dims[1]) - 1) / 2
-        } else {
-            self.dims[0].max(self.dims[1])
-        };
+        let cap = if self.periodic { (self.dims[0].min(self.dims[1]) - 1) / 2 } else { self.dims[0].max(self.dims[1]) };
         let rings = (radius / narrowest).ceil();
-        if rings >= cap as f64 {
-            cap
-        } else {
-            rings as usize
-        }
+        if rings >= cap as f64 { cap } else { rings as usize }
     }
 
     /// The cells at Chebyshev distance exactly `ring` from `[cx, cy]`, written into `out`.

@@ -11,10 +11,7 @@ struct DisjointSets {
 
 impl DisjointSets {
     fn new(n: usize) -> Self {
-        DisjointSets {
-            parent: (0..n as u32).collect(),
-            size: vec![1; n],
-        }
+        DisjointSets { parent: (0..n as u32).collect(), size: vec![1; n] }
     }
 
     fn find(&mut self, mut v: u32) -> u32 {
@@ -32,11 +29,7 @@ impl DisjointSets {
         if ra == rb {
             return false;
         }
-        let (big, small) = if self.size[ra as usize] >= self.size[rb as usize] {
-            (ra, rb)
-        } else {
-            (rb, ra)
-        };
+        let (big, small) = if self.size[ra as usize] >= self.size[rb as usize] { (ra, rb) } else { (rb, ra) };
         self.parent[small as usize] = big;
         self.size[big as usize] += self.size[small as usize];
         true
@@ -47,10 +40,7 @@ impl DisjointSets {
 /// of duplicate points are dropped as ripser does; one `[0, +inf)` bar per component left at
 /// the threshold). Returns the pairs and, per edge rank, whether the edge merged two components
 /// (those edges are the negative ones that clearing removes from the H1 reduction).
-pub(crate) fn zero_dimensional(
-    n: usize,
-    edges: &[RankedEdge],
-) -> (Vec<PersistencePair>, Vec<bool>) {
+pub(crate) fn zero_dimensional(n: usize, edges: &[RankedEdge]) -> (Vec<PersistencePair>, Vec<bool>) {
     let mut sets = DisjointSets::new(n);
     let mut merges = vec![false; edges.len()];
     let mut pairs = Vec::new();
@@ -64,18 +54,10 @@ pub(crate) fn zero_dimensional(
             components -= 1;
             let death = edge_length(edge);
             if death > 0.0 {
-                pairs.push(PersistencePair {
-                    dim: 0,
-                    birth: 0.0,
-                    death,
-                });
+                pairs.push(PersistencePair { dim: 0, birth: 0.0, death });
             }
         }
     }
-    pairs.extend((0..components).map(|_| PersistencePair {
-        dim: 0,
-        birth: 0.0,
-        death: f64::INFINITY,
-    }));
+    pairs.extend((0..components).map(|_| PersistencePair { dim: 0, birth: 0.0, death: f64::INFINITY }));
     (pairs, merges)
 }

@@ -36,10 +36,7 @@ impl Metric {
             Metric::Euclidean => (p[0] - q[0], p[1] - q[1]),
             Metric::Torus { half_width } => {
                 let period = 2.0 * half_width;
-                (
-                    periodic_gap(p[0] - q[0], period),
-                    periodic_gap(p[1] - q[1], period),
-                )
+                (periodic_gap(p[0] - q[0], period), periodic_gap(p[1] - q[1], period))
             }
         };
         dx * dx + dy * dy
@@ -96,9 +93,6 @@ mod tests {
     fn torus_midpoint_crosses_the_boundary() {
         let torus = Metric::Torus { half_width: 5.0 };
         let m = torus.midpoint([4.5, 0.0], [-4.5, 2.0]);
-        assert!(
-            (m[0] - (-5.0)).abs() < 1e-12 && (m[1] - 1.0).abs() < 1e-12,
-            "{m:?}"
-        );
+        assert!((m[0] - (-5.0)).abs() < 1e-12 && (m[1] - 1.0).abs() < 1e-12, "{m:?}");
     }
 }

@@ -52,11 +52,7 @@ pub struct RipsOptions {
 
 impl Default for RipsOptions {
     fn default() -> Self {
-        RipsOptions {
-            max_dim: 1,
-            threshold: 20.0,
-            metric: Metric::Euclidean,
-        }
+        RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean }
     }
 }
 
@@ -79,56 +75,31 @@ pub struct PersistencePair {
 /// # Errors
 /// A non-finite coordinate, a NaN or negative threshold, `max_dim > 1`, a torus half-width
 /// that is not finite and positive, or more edges within the threshold than 32-bit ranks hold.
-pub fn rips_persistence(
-    points: &[[f64; 2]],
-    opts: &RipsOptions,
-) -> Result<Vec<PersistencePair>, TopologyError> {
+pub fn rips_persistence(points: &[[f64; 2]], opts: &RipsOptions) -> Result<Vec<PersistencePair>, TopologyError> {
     persistence_with_lookup_budget(points, opts, graph::DENSE_LOOKUP_BUDGET_BYTES)
 }
 
-fn persistence_with_lookup_budget(
-    points: &[[f64; 2]],
-    opts: &RipsOptions,
-    dense_budget_bytes: usize,
-) -> Result<Vec<PersistencePair>, TopologyError> {
+fn persistence_with_lookup_budget(points: &[[f64; 2]], opts: &RipsOptions, dense_budget_bytes: usize) -> Result<Vec<PersistencePair>, TopologyError> {
     validate(points, opts)?;
     let edges = graph::thresholded_edges(points, &opts.metric, opts.threshold);
     // Ranks are u32 and u32::MAX marks "no edge".
     if edges.len() >= graph::NO_EDGE as usize {
-        return Err(TopologyError::TooManyEdges {
-            count: edges.len(),
-            max: graph::NO_EDGE as usize - 1,
-        });
+        return Err(TopologyError::TooManyEdges { count: edges.len(), max: graph::NO_EDGE as usize - 1 });
     }
     let (mut pairs, merges) = h0::zero_dimensional(points.len(), &edges);
     if opts.max_dim >= 1 {
-        pairs.extend(cohomology::one_dimensional(
-            points,
-            &opts.metric,
-            &edges,
-            &merges,
-            dense_budget_bytes,
-        ));
+        pairs.extend(cohomology::one_dimensional(points, &opts.metric, &edges, &merges, dense_budget_bytes));
     }
-    pairs.sort_by(|x, y| {
-        x.dim
-            .cmp(&y.dim)
-            .then(x.birth.total_cmp(&y.birth))
-            .then(x.death.total_cmp(&y.death))
-    });
+    pairs.sort_by(|x, y| x.dim.cmp(&y.dim).then(x.birth.total_cmp(&y.birth)).then(x.death.total_cmp(&y.death)));
     Ok(pairs)
 }
 
 fn validate(points: &[[f64; 2]], opts: &RipsOptions) -> Result<(), TopologyError> {
     if opts.max_dim > 1 {
-        return Err(TopologyError::UnsupportedMaxDim {
-            value: opts.max_dim,
-        });
+        return Err(TopologyError::UnsupportedMaxDim { value: opts.max_dim });
     }
     if opts.threshold.is_nan() || opts.threshold < 0.0 {
-        return Err(TopologyError::InvalidThreshold {
-            value: opts.threshold,
-        });
+        return Err(TopologyError::InvalidThreshold { value: opts.threshold });
     }
     if let Metric::Torus { half_width } = opts.metric
         && !(half_width.is_finite() && half_width > 0.0)
@@ -143,10 +114,7 @@ fn validate(points: &[[f64; 2]], opts: &RipsOptions) -> Result<(), TopologyError
         }
     }
     if points.len() > u32::MAX as usize {
-        return Err(TopologyError::TooManyPoints {
-            count: points.len(),
-            max: u32::MAX as usize,
-        });
+        return Err(TopologyError::TooManyPoints { count: points.len(), max: u32::MAX as usize });
     }
     Ok(())
 }
@@ -160,9 +128,7 @@ mod tests {
         // The sparse lookup only serves clouds above 8192 points; force it on a small one.
         let mut state = 7u64;
         let mut unit = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         let cloud: Vec<[f64; 2]> = (0..400).map(|_| [40.0 * unit(), 40.0 * unit()]).collect();

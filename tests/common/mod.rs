@@ -115,9 +115,7 @@ pub fn artifacts(store: &Path) -> Vec<PathBuf> {
 /// The Python interpreter with the packages of tests/requirements.txt: `$CELLTOPO_PYTHON`, or
 /// the repository's `.venv` that `.ci/run` creates. A missing one fails the test loudly.
 pub fn python() -> PathBuf {
-    let path = std::env::var_os("CELLTOPO_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"));
+    let path = std::env::var_os("CELLTOPO_PYTHON").map(PathBuf::from).unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"));
     assert!(
         path.exists(),
         "no Python for the reference checks at {}: run `python3 -m venv .venv && .venv/bin/pip install -r tests/requirements.txt` (or .ci/run), or set CELLTOPO_PYTHON",

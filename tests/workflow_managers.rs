@@ -3,14 +3,12 @@
 //! scripts run as the array tasks would run them. Every route must end in a store byte-identical
 //! to `celltopo run`'s, and each must resume the others' partial stores.
 
-mod common;
-
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-use common::*;
+use crate::common::*;
 
-/// Tasks of the SMALL pipeline (see tests/engine.rs): 8 simulations × PER_SIM, the catalog, 7 gathering.
+/// Tasks of the SMALL pipeline (see tests/driver.rs): 8 simulations × PER_SIM, the catalog, 7 gathering.
 const TASKS: usize = 8 * PER_SIM + 1 + 7;
 /// simulate, diagrams, images, curves, orderparams, phases, steady.
 const PER_SIM: usize = 7;

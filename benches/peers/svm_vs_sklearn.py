@@ -1,7 +1,7 @@
 """Reruns a finished pipeline's SVM checks with scikit-learn, on the same embeddings and labels.
 
     python3 -m venv /tmp/sk && /tmp/sk/bin/pip install scikit-learn==1.9.1 polars==2.2.0 pyarrow==26.0.1
-    /tmp/sk/bin/python bench/svm_vs_sklearn.py --store DIR --pipeline NAME [--max-features 10000]
+    /tmp/sk/bin/python benches/peers/svm_vs_sklearn.py --store DIR --pipeline NAME [--max-features 10000]
 
 For every `svm[...]` task of the pipeline's last run (its `state.json`) it reads the task's
 embedding and labels artifacts, as a user would in Polars, and runs sklearn's

@@ -2,7 +2,7 @@
 """Zoomed views of the largest cluster of selected simulations (cells drawn at their true
 diameter ~1), to judge by eye what the annotator's measures see.
 
-Usage: .venv/bin/python bench/phases_zoom.py J_BO [DATA_DIR] [LABELS_CSV] [J_BB,J_OO ...]
+Usage: .venv/bin/python benches/peers/phases_zoom.py J_BO [DATA_DIR] [LABELS_CSV] [J_BB,J_OO ...]
 Writes DATA_DIR/zoom_jbo_<J_BO>.png (all sims of the slice when no points are given).
 """
 import os

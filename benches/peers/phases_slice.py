@@ -1,11 +1,11 @@
-"""What bench/phases_render.py and bench/phases_zoom.py share: their command line
+"""What benches/peers/phases_render.py and benches/peers/phases_zoom.py share: their command line
 (J_BO [DATA_DIR] [LABELS_CSV] ...) and the slice's rows of DATA_DIR/index.csv, as written by
-bench/phases_agreement.py."""
+benches/peers/phases_agreement.py."""
 import csv
 import os
 import sys
 
-CRATE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CRATE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def arguments():

@@ -1,6 +1,6 @@
 """Peer timings for benches/cluster_score.rs, in the same run.
 
-    /work/scratch/cluster/.venv/bin/python bench/cluster_vs_scipy.py
+    /work/scratch/cluster/.venv/bin/python benches/peers/cluster_vs_scipy.py
 
 1. Generates the benchmark data (seeded numpy: 12 Gaussian blobs, n = 1,536, in 60 and
    600 dimensions), writes it to target/bench_data/ (raw little-endian f64 + labels)
@@ -27,7 +27,7 @@ from scipy.cluster.hierarchy import fcluster, linkage
 from sklearn.model_selection import StratifiedKFold
 from sklearn.svm import SVC
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 DATA = ROOT / "target" / "bench_data"
 DATA.mkdir(parents=True, exist_ok=True)
 N, CLASSES, REPEATS = 1536, 12, 3

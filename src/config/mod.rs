@@ -5,6 +5,9 @@
 //! keys are errors, and every error names `file:line:column`, the key, the value and the allowed
 //! range. Everything is validated before any work starts.
 
+mod sections;
+mod source_map;
+
 use std::collections::HashMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -12,14 +15,16 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
-use crate::model::{ModelError, ModelParams};
+pub use sections::{AnalysisSection, DiagramsSection, FeaturesSection, LabelsSection, ScatterSection, SvmSection, family_features};
+use source_map::{Node, SourceMap, collect_positions};
+
 use crate::features::FeatureError;
 use crate::features::curves::{CurveParams, curve_grid};
 use crate::features::images::{ImageParams, image_shape};
 use crate::features::orderparams::{OrderParams, radial_grid};
-use crate::stage::diagrams::{DiagramsSection, Subset, default_subset_names, resolve_subsets};
-use crate::stage::analysis::{AnalysisSection, LabelSource, LabelsSection, family_features};
-use crate::stage::features::FeaturesSection;
+use crate::model::{ModelError, ModelParams};
+use crate::stage::diagrams::{Subset, default_subset_names, resolve_subsets};
+use crate::stage::labels::LabelSource;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -31,114 +36,6 @@ pub enum ConfigError {
     /// A value of the right type outside its allowed range.
     #[error("{file}:{location}: `{key}` = {value}: allowed {allowed}")]
     Invalid { file: String, location: String, key: String, value: String, allowed: String },
-}
-
-/// Where a key sits in the file; "(default)" for keys the file does not set.
-struct SourceMap {
-    file: String,
-    positions: HashMap<String, (u64, u64)>,
-}
-
-impl SourceMap {
-    fn locate(&self, key: &str) -> String {
-        // A derived key (`adhesion[0][1]` from `sweep.j_bo`) may not appear itself: fall back
-        // to the nearest enclosing key that does.
-        let mut probe = key;
-        loop {
-            if let Some((line, column)) = self.positions.get(probe) {
-                return format!("{line}:{column}");
-            }
-            match probe.rfind(['.', '[']) {
-                Some(cut) => probe = &probe[..cut],
-                None => return "(default)".into(),
-            }
-        }
-    }
-
-    fn invalid(&self, key: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> ConfigError {
-        let key = key.into();
-        ConfigError::Invalid { file: self.file.clone(), location: self.locate(&key), key, value: value.to_string(), allowed: allowed.into() }
-    }
-}
-
-/// A YAML document as a tree of positions only: used to point validation errors at the value.
-enum Node {
-    Scalar,
-    Seq(Vec<Spanned<Node>>),
-    Map(Vec<(Spanned<String>, Spanned<Node>)>),
-}
-
-impl<'de> Deserialize<'de> for Node {
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Node, D::Error> {
-        struct Visitor;
-        impl<'de> serde::de::Visitor<'de> for Visitor {
-            type Value = Node;
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("any YAML value")
-            }
-            fn visit_bool<E>(self, _: bool) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_i64<E>(self, _: i64) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_u64<E>(self, _: u64) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_f64<E>(self, _: f64) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_str<E>(self, _: &str) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_unit<E>(self) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_none<E>(self) -> Result<Node, E> {
-                Ok(Node::Scalar)
-            }
-            fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> Result<Node, D::Error> {
-                Node::deserialize(d)
-            }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Node, A::Error> {
-                let mut items = Vec::new();
-                while let Some(item) = seq.next_element()? {
-                    items.push(item);
-                }
-                Ok(Node::Seq(items))
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
-                let mut entries = Vec::new();
-                while let Some(entry) = map.next_entry()? {
-                    entries.push(entry);
-                }
-                Ok(Node::Map(entries))
-            }
-        }
-        deserializer.deserialize_any(Visitor)
-    }
-}
-
-fn collect_positions(node: &Spanned<Node>, path: &str, out: &mut HashMap<String, (u64, u64)>) {
-    out.insert(path.to_string(), (node.referenced.line(), node.referenced.column()));
-    match &node.value {
-        Node::Scalar => {}
-        Node::Seq(items) => {
-            for (index, item) in items.iter().enumerate() {
-                collect_positions(item, &format!("{path}[{index}]"), out);
-            }
-        }
-        Node::Map(entries) => {
-            for (name, value) in entries {
-                let child = if path.is_empty() { name.value.clone() } else { format!("{path}.{}", name.value) };
-                collect_positions(value, &child, out);
-                // Point at the value where there is one on the key's line, else at the key.
-                if value.referenced.line() != name.referenced.line() {
-                    out.insert(child, (name.referenced.line(), name.referenced.column()));
-                }
-            }
-        }
-    }
 }
 
 /// The sweep: value lists whose Cartesian product, times the replicates, gives the simulations.
@@ -323,7 +220,11 @@ impl Pipeline {
                 }
                 for (index, type_name) in names.iter().enumerate() {
                     if !valid_identifier(type_name) || type_name == "all" || names[..index].contains(type_name) {
-                        return Err(map.invalid(format!("cell_types[{index}]"), format!("{type_name:?}"), "distinct names of letters, digits and '_', other than \"all\""));
+                        return Err(map.invalid(
+                            format!("cell_types[{index}]"),
+                            format!("{type_name:?}"),
+                            "distinct names of letters, digits and '_', other than \"all\"",
+                        ));
                     }
                 }
                 names.clone()
@@ -341,9 +242,12 @@ impl Pipeline {
         if subset_names.is_empty() {
             return Err(map.invalid("diagrams.subsets", "[]", "at least one subset (\"all\", a type name, or types joined by '+')"));
         }
-        let subsets = resolve_subsets(&subset_names, &cell_types).map_err(|message| {
-            let (index, rest) = message.split_once("] ").unwrap_or(("", &message));
-            map.invalid(format!("diagrams.subsets{index}]"), rest, "\"all\", a cell type name, or cell type names joined by '+'")
+        let subsets = resolve_subsets(&subset_names, &cell_types).map_err(|e| {
+            map.invalid(
+                format!("diagrams.subsets[{}]", e.index),
+                format!("{:?}: {}", e.name, e.problem),
+                "\"all\", a cell type name, or cell type names joined by '+'",
+            )
         })?;
         validate_features(&raw, &map)?;
         raw.phases.validate().map_err(|e| match e {
@@ -397,7 +301,11 @@ fn validate_features(raw: &RawPipeline, map: &SourceMap) -> Result<(), ConfigErr
     }
     for (index, &dim) in dims.iter().enumerate() {
         if dim as usize > raw.diagrams.max_dim || dims[..index].contains(&dim) {
-            return Err(map.invalid(format!("features.dims[{index}]"), dim, format!("distinct dimensions from 0 to diagrams.max_dim = {}", raw.diagrams.max_dim)));
+            return Err(map.invalid(
+                format!("features.dims[{index}]"),
+                dim,
+                format!("distinct dimensions from 0 to diagrams.max_dim = {}", raw.diagrams.max_dim),
+            ));
         }
     }
     image_shape(1, &raw.images).map_err(|e| feature_error(map, "images", e))?;
@@ -413,7 +321,9 @@ fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) 
     let labels = &raw.labels;
     match (labels.source, &labels.file) {
         (LabelSource::File, None) => return Err(map.invalid("labels.file", "null", "a label file when labels.source is file")),
-        (LabelSource::Paper | LabelSource::Grid | LabelSource::Phases | LabelSource::None, Some(_)) => return Err(map.invalid("labels.file", "a file", "unset unless labels.source is file")),
+        (LabelSource::Paper | LabelSource::Grid | LabelSource::Phases | LabelSource::None, Some(_)) => {
+            return Err(map.invalid("labels.file", "a file", "unset unless labels.source is file"));
+        }
         _ => {}
     }
     if matches!(labels.source, LabelSource::Paper | LabelSource::Grid | LabelSource::Phases) && cell_types.len() != 2 {
@@ -432,14 +342,22 @@ fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) 
     }
     for (index, cells) in analysis.cell_types.iter().enumerate() {
         if (cells != "both" && !cell_types.contains(cells)) || analysis.cell_types[..index].contains(cells) {
-            return Err(map.invalid(format!("analysis.cell_types[{index}]"), format!("{cells:?}"), format!("distinct entries among both, {}", cell_types.join(", "))));
+            return Err(map.invalid(
+                format!("analysis.cell_types[{index}]"),
+                format!("{cells:?}"),
+                format!("distinct entries among both, {}", cell_types.join(", ")),
+            ));
         }
     }
     if let Some(features) = &analysis.features {
         for (index, feature) in features.iter().enumerate() {
             let known = analysis.families.iter().any(|f| family_features(f).is_some_and(|list| list.iter().any(|(name, _)| name == feature)));
             if !known {
-                return Err(map.invalid(format!("analysis.features[{index}]"), format!("{feature:?}"), "h0, h1, h0+h1 (images, curves) or rdf, adf, rdf+adf (orderparams)"));
+                return Err(map.invalid(
+                    format!("analysis.features[{index}]"),
+                    format!("{feature:?}"),
+                    "h0, h1, h0+h1 (images, curves) or rdf, adf, rdf+adf (orderparams)",
+                ));
             }
         }
     }
@@ -447,8 +365,8 @@ fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) 
         return Err(map.invalid("analysis.reductions", "[]", "at least one reduction"));
     }
     for (index, method) in analysis.reductions.iter().enumerate() {
-        let name = crate::stage::analysis::reduction_name(method);
-        if analysis.reductions[..index].iter().any(|m| crate::stage::analysis::reduction_name(m) == name) {
+        let name = method.name();
+        if analysis.reductions[..index].iter().any(|m| m.name() == name) {
             return Err(map.invalid(format!("analysis.reductions[{index}]"), name, "each method once"));
         }
     }
@@ -481,7 +399,11 @@ fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) 
         };
         if !features.iter().any(|(name, _)| *name == scatter.feature) {
             let names: Vec<&str> = features.iter().map(|(name, _)| *name).collect();
-            return Err(map.invalid("analysis.scatter.feature", format!("{:?}", scatter.feature), format!("one of {} (for {})", names.join(", "), scatter.family)));
+            return Err(map.invalid(
+                "analysis.scatter.feature",
+                format!("{:?}", scatter.feature),
+                format!("one of {} (for {})", names.join(", "), scatter.family),
+            ));
         }
         if scatter.cell_types != "both" && !cell_types.contains(&scatter.cell_types) {
             return Err(map.invalid("analysis.scatter.cell_types", format!("{:?}", scatter.cell_types), format!("both, {}", cell_types.join(", "))));
@@ -541,11 +463,7 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
             check_adhesion_values(map, key, values)?;
         }
     }
-    for (axis, swept) in [
-        ("n_cells", sweep.n_cells.is_some()),
-        ("half_width", sweep.half_width.is_some()),
-        ("fractions", sweep.fractions.is_some()),
-    ] {
+    for (axis, swept) in [("n_cells", sweep.n_cells.is_some()), ("half_width", sweep.half_width.is_some()), ("fractions", sweep.fractions.is_some())] {
         if swept && raw_has_simulate_key(map, &format!("simulate.{axis}")) {
             return Err(map.invalid(format!("simulate.{axis}"), "a value", format!("unset: sweep.{axis} sets it")));
         }
@@ -556,8 +474,7 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
     let proliferation_axis: Vec<Option<bool>> = sweep.proliferation.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
     let n_axis: Vec<Option<usize>> = sweep.n_cells.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
     let width_axis: Vec<Option<f64>> = sweep.half_width.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
-    let fraction_axis: Vec<Option<(usize, Vec<f64>)>> =
-        sweep.fractions.clone().map_or(vec![None], |v| v.into_iter().enumerate().map(Some).collect());
+    let fraction_axis: Vec<Option<(usize, Vec<f64>)>> = sweep.fractions.clone().map_or(vec![None], |v| v.into_iter().enumerate().map(Some).collect());
     // The size is checked before the adhesion product is built, which would itself be huge.
     let total = [proliferation_axis.len(), n_axis.len(), width_axis.len(), fraction_axis.len(), adhesion_axis_len(sweep), sweep.replicates as usize]
         .into_iter()

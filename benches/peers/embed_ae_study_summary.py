@@ -1,5 +1,5 @@
 """Summarises the tables printed by `cargo bench --bench embed_ae_study` (one or more saved outputs):
-one row per configuration, with the mean over seeds.  python3 bench/embed_ae_study_summary.py OUT..."""
+one row per configuration, with the mean over seeds.  python3 benches/peers/embed_ae_study_summary.py OUT..."""
 import sys, collections, statistics as st
 rows = collections.OrderedDict()
 for path in sys.argv[1:]:

@@ -2,7 +2,7 @@
 """Render the extracted final frames of one J_BO slice as an 8x8 grid of panels (J_BB rows,
 J_OO columns) for eyeballing the annotator's labels against the pictures.
 
-Usage: .venv/bin/python bench/phases_render.py J_BO [DATA_DIR] [LABELS_CSV]
+Usage: .venv/bin/python benches/peers/phases_render.py J_BO [DATA_DIR] [LABELS_CSV]
 Writes DATA_DIR/render_jbo_<J_BO>.png. With LABELS_CSV (the `--csv` output of
 examples/phases_agreement.rs) each panel title shows paper label / our label.
 """

@@ -20,7 +20,7 @@ LAMMPS mapping (overdamped Euler x += dt/eta (F + P)):
     whose timer expired get a new random direction from Python (the schedule is rounded to the
     chunk, which does not matter for timing).
 
-Usage: .venv/bin/python bench/model_lammps.py   (from the crate root; builds the Rust bench)
+Usage: .venv/bin/python benches/peers/model_lammps.py   (from the crate root; builds the Rust bench)
 Requires: pip install lammps==2025.7.22.4.0 mpich numpy (the wheel links libmpi from mpich).
 """
 import ctypes
@@ -46,7 +46,7 @@ WARMUP = int(os.environ.get("MODEL_LAMMPS_WARMUP", "500000"))
 REPOL_CHUNK = 500
 DT, ETA, R_MAX, LA, LR, RHO, PROPULSION = 0.02, 1.0, 1.5, 14.0, 0.5, 0.25, 0.005
 TABLE_POINTS = 20000
-CRATE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CRATE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def rust(mode, half_width, j_bb, j_oo, j_bo, seed, steps, warmup=0):

@@ -2,9 +2,9 @@
 # The same sweep through the three routes of docs/cluster.md, on this machine: `celltopo run`,
 # four `--shard` runs then the gather, and Snakemake on the exported workflow. Trivial
 # simulations, so what is timed is each engine's own cost per task. Prints a Markdown table.
-# Usage: bash bench/engines.sh   (needs .venv with tests/requirements.txt, as .ci/run makes)
+# Usage: bash benches/peers/workflow_managers.sh   (needs .venv with tests/requirements.txt, as .ci/run makes)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 cargo build --release --quiet
 bin="$PWD/target/release/celltopo"
 snakemake="$PWD/.venv/bin/snakemake"

@@ -1,8 +1,6 @@
 //! The pipeline engine end to end, through the real `celltopo` binary.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 
 /// Tasks of the SMALL pipeline: 8 simulations × (simulate, diagrams, images, curves,
 /// orderparams, phases, steady), the catalog, the analysis (labels, embed, cluster, score, svm, results) and the report.
@@ -50,7 +48,10 @@ fn changing_one_sweep_value_reruns_exactly_its_simulations() {
     scratch.write("pipeline.yaml", &SMALL.replace("j_bb: [0.0, 0.25]", "j_bb: [0.0, 0.21]"));
     let plan = scratch.ok(&["plan", "--explain"]);
     assert!(plan.contains(&format!("{} of {TASKS} tasks would run", 4 * PER_SIM + 1 + GATHER)), "{plan}");
-    assert!(plan.contains("4 diagrams inputs changed; 4 images inputs changed; 4 orderparams inputs changed; 4 phases inputs changed; 4 positions inputs changed"), "{plan}");
+    assert!(
+        plan.contains("4 diagrams inputs changed; 4 images inputs changed; 4 orderparams inputs changed; 4 phases inputs changed; 4 positions inputs changed"),
+        "{plan}"
+    );
     assert!(plan.contains("parameter points[2].j_bb changed from 0.25 to 0.21"), "{plan}");
     assert_eq!(plan.lines().filter(|l| l.starts_with("run simulate[j_bb=0.21")).count(), 4, "{plan}");
     assert_eq!(plan.lines().filter(|l| l.starts_with("run diagrams[j_bb=0.21")).count(), 4, "{plan}");
@@ -201,7 +202,10 @@ fn bad_pipelines_get_located_errors_before_any_work() {
         ("seed: 1\nsweep:\n  fractions: [[0.7, 0.4]]\n", "`sweep.fractions[0]` = [0.7, 0.4] (sum 1.1"),
         ("seed: 1\nsweep:\n  j_oo: []\n", "`sweep.j_oo` = []: allowed a non-empty list"),
         // π/(2√3) × 10² / (π · 1² / 4) = 115.5: discs of diameter 1 hexagonally packed in a 10 × 10 box.
-        ("seed: 1\nsweep: {}\nsimulate:\n  n_cells: 100000\n  half_width: 5\n", "pipeline.yaml:4:12: `simulate.n_cells` = 100000: allowed <= 115: the box [-5, 5)"),
+        (
+            "seed: 1\nsweep: {}\nsimulate:\n  n_cells: 100000\n  half_width: 5\n",
+            "pipeline.yaml:4:12: `simulate.n_cells` = 100000: allowed <= 115: the box [-5, 5)",
+        ),
     ];
     for (text, expected) in cases {
         scratch.write("pipeline.yaml", text);

@@ -1,7 +1,7 @@
 """Decodes every PNG of a demo report with Pillow (an independent decoder) and prints a table.
 
-Run after `REPORT_DEMO_DIR=DIR cargo test --test report_demo_page`:
-    .venv/bin/python bench/report_decode_check.py DIR
+Run after `REPORT_DEMO_DIR=DIR cargo test --test main report_demo_page`:
+    .venv/bin/python benches/peers/report_decode_check.py DIR
 Fails (exit 1) if an image does not decode, is blank, or an <img> of index.html is missing.
 """
 import pathlib

@@ -6,8 +6,8 @@
 //! and releases. Two runs of one pipeline therefore never compute a task twice at the same time
 //! and never fail on each other's locks.
 
-use std::collections::BinaryHeap;
 use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -17,6 +17,10 @@ use std::time::{Instant, SystemTime, UNIX_EPOCH};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::catalog;
+
+mod in_process;
+mod summary;
+
 use crate::pipeline::{Graph, PipelineError, Reason, RunState, Task, TaskState, plan};
 use crate::stage::{TaskInput, TaskSpec};
 use crate::store::{Lookup, RunInfo, Store, StoreError};
@@ -29,14 +33,33 @@ pub enum ExecError {
     Store(#[from] StoreError),
     #[error(transparent)]
     Stage(#[from] crate::stage::StageError),
-    #[error("{count} task(s) failed; first: {first}")]
-    Failed { count: usize, first: String },
+    #[error("{count} task(s) failed; first: {task}: {source}")]
+    Failed { count: usize, task: String, source: Box<TaskError> },
     #[error("pipeline `{pipeline}` has no task with key {key}: the pipeline file changed since the workflow was exported; export it again")]
     UnknownTask { pipeline: String, key: String },
-    #[error("{task}: its input(s) {missing} are not in the store yet; the engine must run them first")]
+    #[error("{task}: its input(s) {missing} are not in the store yet; the workflow manager must run them first")]
     InputsMissing { task: String, missing: String },
-    #[error("{task} failed: {message}")]
-    TaskFailed { task: String, message: String },
+    #[error("{task} failed: {source}")]
+    TaskFailed { task: String, source: Box<TaskError> },
+}
+
+/// Why one task failed.
+#[derive(Debug, thiserror::Error)]
+pub enum TaskError {
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// A stage the driver computes in-process failed.
+    #[error(transparent)]
+    Stage(#[from] crate::stage::StageError),
+    #[error("{path}: cannot write the task file: {source}")]
+    TaskFile { path: PathBuf, source: std::io::Error },
+    #[error("cannot start {driver}: {source}")]
+    Spawn { driver: PathBuf, source: std::io::Error },
+    #[error("waiting for {driver}: {source}")]
+    Wait { driver: PathBuf, source: std::io::Error },
+    /// A stage process exited unsuccessfully; `stderr` is the last 20 lines it wrote.
+    #[error("stage {stage} exited with {status}:\n{stderr}")]
+    Exited { stage: &'static str, status: std::process::ExitStatus, stderr: String },
 }
 
 /// How to run.
@@ -75,7 +98,8 @@ struct Schedule {
     ready: BinaryHeap<Reverse<usize>>,
     waiting_on: Vec<usize>,
     in_flight: usize,
-    failures: Vec<String>,
+    /// `(task id, why)` of each failed task.
+    failures: Vec<(String, TaskError)>,
     ran: Vec<usize>,
     finished_elsewhere: Vec<usize>,
 }
@@ -142,8 +166,9 @@ pub fn run(graph: &Graph, store: &Store, options: &RunOptions) -> Result<RunSumm
     summary.ran.sort_unstable();
     summary.done_elsewhere = schedule.finished_elsewhere.len();
     summary.wall_seconds = started.elapsed().as_secs_f64();
-    if let Some(first) = schedule.failures.first() {
-        return Err(ExecError::Failed { count: schedule.failures.len(), first: first.clone() });
+    let count = schedule.failures.len();
+    if let Some((task, source)) = schedule.failures.into_iter().next() {
+        return Err(ExecError::Failed { count, task, source: Box::new(source) });
     }
     Ok(summary)
 }
@@ -173,7 +198,7 @@ fn save_state(graph: &Graph, store: &Store, complete: &[bool]) -> Result<(), Exe
     Ok(())
 }
 
-/// What running one task for an external engine did.
+/// What running one task for an external workflow manager did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SingleOutcome {
     /// This call computed and published the artifact.
@@ -182,18 +207,15 @@ pub enum SingleOutcome {
     Present,
 }
 
-/// Runs the task whose key is `key`, exactly as `run` would run it, for an engine that does its
+/// Runs the task whose key is `key`, exactly as `run` would run it, for a workflow manager that does its
 /// own scheduling (Snakemake, SLURM): its inputs must already be in the store. Afterwards the
 /// catalog's job writes the catalog view, and the report's job (the last task) writes the run
 /// state, the results text and the report folder, so a store filled task by task ends
 /// byte-identical to one filled by `run`.
 pub fn run_single(graph: &Graph, store: &Store, driver: &Path, key: &crate::canonical::Key) -> Result<(SingleOutcome, Option<Finished>), ExecError> {
     let _no_gc_meanwhile = store.run_guard()?;
-    let index = graph
-        .tasks
-        .iter()
-        .position(|t| t.key == *key)
-        .ok_or_else(|| ExecError::UnknownTask { pipeline: graph.pipeline.name.clone(), key: key.to_string() })?;
+    let index =
+        graph.tasks.iter().position(|t| t.key == *key).ok_or_else(|| ExecError::UnknownTask { pipeline: graph.pipeline.name.clone(), key: key.to_string() })?;
     let task = &graph.tasks[index];
     let mut missing = Vec::new();
     for (_, upstream) in &task.inputs {
@@ -206,12 +228,12 @@ pub fn run_single(graph: &Graph, store: &Store, driver: &Path, key: &crate::cano
         return Err(ExecError::InputsMissing { task: task.id.clone(), missing: missing.join(", ") });
     }
     let options = RunOptions { jobs: 1, driver: driver.to_path_buf(), progress: false, verbose: false, only_points: None };
-    let outcome = match execute(graph, store, &options, task).map_err(|message| ExecError::TaskFailed { task: task.id.clone(), message })? {
+    let outcome = match execute(graph, store, &options, task).map_err(|source| ExecError::TaskFailed { task: task.id.clone(), source: Box::new(source) })? {
         Outcome::Ran => SingleOutcome::Ran,
         Outcome::DoneElsewhere => SingleOutcome::Present,
     };
     // The run state and catalog view are per-pipeline files: rewriting them after every task
-    // would make 10^5 engine jobs queue on one file. The catalog's job writes the view; the
+    // would make 10^5 workflow-manager jobs queue on one file. The catalog's job writes the view; the
     // report's job (the last task) records every complete task, as the end of `run` does.
     let finished = if index == graph.catalog {
         let mut complete = vec![false; graph.tasks.len()];
@@ -242,7 +264,7 @@ pub struct Finished {
 pub fn finish(graph: &Graph, store: &Store) -> Result<Finished, ExecError> {
     let dir = crate::pipeline::pipeline_dir(store, &graph.pipeline);
     let _lock = crate::pipeline::lock_pipeline_dir(store, &graph.pipeline)?;
-    let results = match crate::stage::analysis::run_summary(graph, store)? {
+    let results = match summary::run_summary(graph, store)? {
         Some(text) => {
             let path = dir.join("results.md");
             // Unchanged text is not rewritten, so a no-op rerun keeps the file's mtime.
@@ -259,10 +281,7 @@ pub fn finish(graph: &Graph, store: &Store) -> Result<Finished, ExecError> {
 
 fn progress_bar(len: u64, show: bool) -> ProgressBar {
     let bar = ProgressBar::with_draw_target(Some(len), if show { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() });
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} tasks, ETA {eta} {msg}")
-            .expect("the template is valid"),
-    );
+    bar.set_style(ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} tasks, ETA {eta} {msg}").expect("the template is valid"));
     bar
 }
 
@@ -317,40 +336,40 @@ fn worker(
                 }
                 bar.inc(1);
             }
-            Err(message) => s.failures.push(format!("{}: {message}", task.id)),
+            Err(error) => s.failures.push((task.id.clone(), error)),
         }
         wake.notify_all();
     }
 }
 
-fn execute(graph: &Graph, store: &Store, options: &RunOptions, task: &Task) -> Result<Outcome, String> {
-    let _lock = store.lock(&task.key).map_err(|e| e.to_string())?;
-    if let Lookup::Valid = store.lookup(&task.key).map_err(|e| e.to_string())? {
+fn execute(graph: &Graph, store: &Store, options: &RunOptions, task: &Task) -> Result<Outcome, TaskError> {
+    let _lock = store.lock(&task.key)?;
+    if let Lookup::Valid = store.lookup(&task.key)? {
         return Ok(Outcome::DoneElsewhere);
     }
-    store.remove_leftovers(&task.key).map_err(|e| e.to_string())?;
+    store.remove_leftovers(&task.key)?;
     let started = Instant::now();
-    let temporary = store.temporary_path(&task.key).map_err(|e| e.to_string())?;
+    let temporary = store.temporary_path(&task.key)?;
     let result = if task.stage.runs_as_process() {
         run_process(graph, store, &options.driver, task, &temporary)
     } else {
-        crate::stage::run_in_process(graph, store, task, &temporary).map_err(|e| e.to_string())
+        in_process::run_in_process(graph, store, task, &temporary).map_err(TaskError::from)
     };
-    if let Err(message) = result {
+    if let Err(error) = result {
         let _ = std::fs::remove_file(&temporary);
-        return Err(message);
+        return Err(error);
     }
     let run = RunInfo {
         wall_seconds: started.elapsed().as_secs_f64(),
         finished_unix_seconds: SystemTime::now().duration_since(UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0),
     };
-    store.publish(&task.preimage, &temporary, &run).map_err(|e| e.to_string())?;
+    store.publish(&task.preimage, &temporary, &run)?;
     Ok(Outcome::Ran)
 }
 
 /// Runs a stage as its own process on a task file; the child dies with the driver (PR_SET_PDEATHSIG), so a
 /// killed run leaves no orphan writing into the store.
-fn run_process(graph: &Graph, store: &Store, driver: &Path, task: &Task, out: &Path) -> Result<(), String> {
+fn run_process(graph: &Graph, store: &Store, driver: &Path, task: &Task, out: &Path) -> Result<(), TaskError> {
     let spec = TaskSpec {
         key: task.key,
         preimage: task.preimage.clone(),
@@ -365,14 +384,23 @@ fn run_process(graph: &Graph, store: &Store, driver: &Path, task: &Task, out: &P
     };
     let spec_path = out.with_extension("task.json");
     std::fs::write(&spec_path, serde_json::to_vec_pretty(&spec).expect("task specs serialise"))
-        .map_err(|e| format!("{}: {e}", spec_path.display()))?;
+        .map_err(|source| TaskError::TaskFile { path: spec_path.clone(), source })?;
     let mut command = Command::new(driver);
     // Parallelism is across tasks (--jobs); a stage's own thread pool stays at one thread
     // unless the user says otherwise, so N jobs use N cores. Results do not depend on it.
     if std::env::var_os("RAYON_NUM_THREADS").is_none() {
         command.env("RAYON_NUM_THREADS", "1");
     }
-    command.arg("stage").arg(task.stage.name()).arg("--task").arg(&spec_path).arg("--out").arg(out).stdin(Stdio::null()).stdout(Stdio::null()).stderr(Stdio::piped());
+    command
+        .arg("stage")
+        .arg(task.stage.name())
+        .arg("--task")
+        .arg(&spec_path)
+        .arg("--out")
+        .arg(out)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
     // SAFETY: prctl is async-signal-safe and touches no memory of the parent.
     unsafe {
         std::os::unix::process::CommandExt::pre_exec(&mut command, || {
@@ -386,17 +414,17 @@ fn run_process(graph: &Graph, store: &Store, driver: &Path, task: &Task, out: &P
             Ok(())
         });
     }
-    let result = command.spawn().map_err(|e| format!("cannot start {}: {e}", driver.display())).and_then(|mut child| {
+    let result = command.spawn().map_err(|source| TaskError::Spawn { driver: driver.to_path_buf(), source }).and_then(|mut child| {
         let mut stderr = String::new();
         if let Some(mut pipe) = child.stderr.take() {
             let _ = pipe.read_to_string(&mut stderr);
         }
-        let status = child.wait().map_err(|e| format!("{}: {e}", driver.display()))?;
+        let status = child.wait().map_err(|source| TaskError::Wait { driver: driver.to_path_buf(), source })?;
         if status.success() {
             Ok(())
         } else {
             let tail: Vec<&str> = stderr.lines().rev().take(20).collect::<Vec<_>>().into_iter().rev().collect();
-            Err(format!("stage {} exited with {status}:\n{}", task.stage.name(), tail.join("\n")))
+            Err(TaskError::Exited { stage: task.stage.name(), status, stderr: tail.join("\n") })
         }
     });
     let _ = std::fs::remove_file(&spec_path);

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Extract the final frame of every finished `simulate` artifact of a celltopo store into CSVs.
 
-Usage: /work/main/.venv/bin/python bench/phases_agreement.py [STORE] [OUT_DIR]
+Usage: /work/main/.venv/bin/python benches/peers/phases_agreement.py [STORE] [OUT_DIR]
   STORE   default /work/runs/store (opened read-only; nothing is ever written there)
   OUT_DIR default data/ next to this script's crate
 
@@ -22,7 +22,7 @@ import sys
 import pyarrow.parquet as pq
 import pyarrow.compute as pc
 
-CRATE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CRATE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 store = sys.argv[1] if len(sys.argv) > 1 else "/work/runs/store"
 out = sys.argv[2] if len(sys.argv) > 2 else os.path.join(CRATE, "data")
 frames_dir = os.path.join(out, "frames")

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Driver benchmark: per-task overhead, the no-op rerun of the paper's 1,536-simulation preset,
-# and planning 10^5 tasks. Prints a Markdown table. Usage: bash bench/driver.sh
+# and planning 10^5 tasks. Prints a Markdown table. Usage: bash benches/peers/driver.sh
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 cargo build --release --quiet
 bin="$PWD/target/release/celltopo"
 work=$(mktemp -d)

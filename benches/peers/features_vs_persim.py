@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Time celltopo's feature families against the peer tools on the same inputs, in one run.
 
-    .venv/bin/python bench/features_vs_persim.py            # from the crate root
+    .venv/bin/python benches/peers/features_vs_persim.py            # from the crate root
 
 Makes synthetic inputs (an 821-bar H1 diagram -- the size quoted in issue 5 -- a 199-bar H0
 diagram, and cell clouds of N = 200 and 3000 at the paper's density), writes them to a JSON
@@ -31,7 +31,7 @@ from persim import PersistenceImager
 from scipy import stats
 
 RNG = np.random.default_rng(7)
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def median_time(f, min_total=1.0, min_runs=3, max_runs=200):

@@ -1,6 +1,6 @@
 """Times the reference tools on the inputs that `cargo bench --bench embed_methods` just wrote.
 
-    cargo bench --bench embed_methods && .venv/bin/python bench/embed_reference.py [600 60000]
+    cargo bench --bench embed_methods && .venv/bin/python benches/peers/embed_reference.py [600 60000]
     EMBED_BENCH_METHODS=pca ...   # a subset of pca,umap,phate (as for the Rust half)
 
 sklearn PCA (default solver, as a user would call it: "auto", which is randomized at both sizes,

@@ -2,8 +2,8 @@
 
 Usage (from the crate root, with the venv that has ripser and giotto-ph):
     cargo bench --no-run --bench topology_rips
-    CARGO_TARGET_DIR=target/holos cargo build --release --manifest-path bench/holos_runner/Cargo.toml  # optional
-    python bench/topology_vs_peers.py [--sizes 200,1000,2000,3000] [--repeat 3] [--out table.md]
+    CARGO_TARGET_DIR=target/holos cargo build --release --manifest-path benches/peers/holos_runner/Cargo.toml  # optional
+    python benches/peers/topology_vs_peers.py [--sizes 200,1000,2000,3000] [--repeat 3] [--out table.md]
 
 Clouds (threshold 20, maxdim 1, Euclidean), written to target/bench_clouds/*.csv so every tool
 times the very same points:
@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 CLOUDS = ROOT / "target" / "bench_clouds"
 
 PEER_SNIPPET = r"""
@@ -101,7 +101,7 @@ def main():
     ap.add_argument("--big-repeat", type=int, default=1, help="repeats for N >= 2000 (peers take seconds)")
     ap.add_argument("--tools", default="celltopo,ripser.py,giotto-ph,giotto-ph+collapse,holos-tda,holos-tda+collapse",
                     help="holos-tda needs: CARGO_TARGET_DIR=target/holos cargo build --release "
-                         "--manifest-path bench/holos_runner/Cargo.toml")
+                         "--manifest-path benches/peers/holos_runner/Cargo.toml")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     import ripser, gph  # noqa: F401  (versions for the table header)

@@ -1,0 +1,318 @@
+//! The `results` stage: every score row in one table, the paper's numbers beside ours, and its
+//! Markdown rendering. The driver runs it in-process.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use arrow_array::{Float64Array, RecordBatch};
+use arrow_schema::{DataType, Field, Schema};
+
+use super::StageError;
+use super::score::{Breakdown, Combination};
+use crate::table::Table;
+
+pub const VERSION: u32 = 1;
+
+/// The paper's Tables S1–S6 (accuracy, precision, recall, F1 per combination).
+pub const PAPER_TABLES: &str = include_str!("../../reference/paper_tables_clustering.csv");
+/// The paper's Tables S7–S8 (SVM accuracy at C = 0.5, 1, 2; its lenient scorer).
+pub const PAPER_SVM_TABLES: &str = include_str!("../../reference/paper_tables_svm.csv");
+
+/// The paper's names for our combination fields.
+fn paper_key(c: &Combination) -> Option<(String, String, String, String, String)> {
+    let table = match (c.population.as_str(), c.family.as_str()) {
+        ("constant", "images") => "S1",
+        ("constant", "curves") => "S2",
+        ("constant", "orderparams") => "S3",
+        ("proliferating", "images") => "S4",
+        ("proliferating", "curves") => "S5",
+        ("proliferating", "orderparams") => "S6",
+        _ => return None,
+    };
+    let cells = match c.cell_types.as_str() {
+        "both" => "B+O",
+        "blue" => "B",
+        "orange" => "O",
+        _ => return None,
+    };
+    Some((table.into(), c.population.clone(), cells.into(), c.feature.to_uppercase(), reduction_display(&c.reduction)))
+}
+
+/// A reduction's name as the paper's tables print it: N/A, PCA, UMAP, PHATE, AE.
+pub fn reduction_display(reduction: &str) -> String {
+    match reduction {
+        "none" => "N/A".to_string(),
+        "autoencoder" => "AE".to_string(),
+        other => other.to_uppercase(),
+    }
+}
+
+/// Gathers every score row into one table, with the paper's accuracy, precision, recall and F1
+/// beside ours where the paper reports that combination; with SVM rows, one strict and one
+/// lenient accuracy column per C (`svm_strict_c0.5`, …) and the paper's (lenient) value beside.
+pub fn results(scores: &[&Path], svms: &[&Path]) -> Result<RecordBatch, StageError> {
+    let paper = Table::parse_csv(Path::new("paper_tables_clustering.csv"), PAPER_TABLES.as_bytes())?;
+    let key = |t: &Table, r: usize| -> Result<(String, String, String, String, String), StageError> {
+        Ok((
+            t.string_column("table")?[r].clone(),
+            t.string_column("population")?[r].clone(),
+            t.string_column("cell_types")?[r].clone(),
+            t.string_column("feature")?[r].clone(),
+            t.string_column("reduction")?[r].clone(),
+        ))
+    };
+    let mut paper_rows = BTreeMap::new();
+    for r in 0..paper.num_rows() {
+        paper_rows.insert(key(&paper, r)?, r);
+    }
+    let tables: Vec<Table> = scores.iter().map(|p| Table::read(p)).collect::<Result<_, _>>()?;
+    let batches: Vec<RecordBatch> = tables.iter().map(|t| t.batch.clone()).collect();
+    let Some(first) = batches.first() else {
+        return Err(StageError::Unsatisfiable { stage: "results", message: "no score to gather".into() });
+    };
+    let ours = arrow_select::concat::concat_batches(&first.schema(), &batches)?;
+    let ours = Table { path: "scores".into(), batch: ours, metadata: Default::default() };
+    let mut combinations = Vec::new();
+    for r in 0..ours.num_rows() {
+        combinations.push(Combination {
+            population: ours.string_column("population")?[r].clone(),
+            family: ours.string_column("family")?[r].clone(),
+            cell_types: ours.string_column("cell_types")?[r].clone(),
+            feature: ours.string_column("feature")?[r].clone(),
+            reduction: ours.string_column("reduction")?[r].clone(),
+        });
+    }
+    let mut fields: Vec<Field> = ours.batch.schema().fields().iter().map(|f| f.as_ref().clone()).collect();
+    let mut columns = ours.batch.columns().to_vec();
+    for name in ["accuracy", "precision", "recall", "f1"] {
+        let values = paper.f64_column(name)?;
+        let beside: Vec<Option<f64>> = combinations.iter().map(|c| paper_key(c).and_then(|k| paper_rows.get(&k)).map(|&r| values[r])).collect();
+        fields.push(Field::new(format!("paper_{name}"), DataType::Float64, true));
+        columns.push(Arc::new(Float64Array::from(beside)));
+    }
+    if !svms.is_empty() {
+        let paper_svm = Table::parse_csv(Path::new("paper_tables_svm.csv"), PAPER_SVM_TABLES.as_bytes())?;
+        let mut paper_svm_rows = BTreeMap::new();
+        for r in 0..paper_svm.num_rows() {
+            paper_svm_rows.insert(key(&paper_svm, r)?, r);
+        }
+        // (combination, C) → (strict, lenient)
+        let mut by_combination: BTreeMap<(Combination, String), (f64, f64)> = BTreeMap::new();
+        let mut penalties: Vec<String> = Vec::new();
+        for path in svms {
+            let t = Table::read(path)?;
+            let (c, strict, lenient) = (t.f64_column("c")?, t.f64_column("strict_accuracy")?, t.f64_column("lenient_accuracy")?);
+            for r in 0..t.num_rows() {
+                let combination = Combination {
+                    population: t.string_column("population")?[r].clone(),
+                    family: t.string_column("family")?[r].clone(),
+                    cell_types: t.string_column("cell_types")?[r].clone(),
+                    feature: t.string_column("feature")?[r].clone(),
+                    reduction: t.string_column("reduction")?[r].clone(),
+                };
+                let penalty = format!("{:?}", c[r]);
+                if !penalties.contains(&penalty) {
+                    penalties.push(penalty.clone());
+                }
+                by_combination.insert((combination, penalty), (strict[r], lenient[r]));
+            }
+        }
+        for penalty in &penalties {
+            let lookup = |c: &Combination| by_combination.get(&(c.clone(), penalty.clone())).copied();
+            fields.push(Field::new(format!("svm_strict_c{penalty}"), DataType::Float64, true));
+            columns.push(Arc::new(Float64Array::from(combinations.iter().map(|c| lookup(c).map(|v| v.0)).collect::<Vec<_>>())));
+            fields.push(Field::new(format!("svm_lenient_c{penalty}"), DataType::Float64, true));
+            columns.push(Arc::new(Float64Array::from(combinations.iter().map(|c| lookup(c).map(|v| v.1)).collect::<Vec<_>>())));
+            let paper_column = format!("acc_C{penalty}");
+            let paper_values = if paper_svm.has_column(&paper_column) { Some(paper_svm.f64_column(&paper_column)?) } else { None };
+            let beside: Vec<Option<f64>> = combinations
+                .iter()
+                .map(|c| {
+                    let mut k = paper_key(c)?;
+                    k.0 = if c.population == "constant" { "S7".into() } else { "S8".into() };
+                    paper_values.as_ref().zip(paper_svm_rows.get(&k)).map(|(v, &r)| v[r])
+                })
+                .collect();
+            fields.push(Field::new(format!("paper_svm_c{penalty}"), DataType::Float64, true));
+            columns.push(Arc::new(Float64Array::from(beside)));
+        }
+    }
+    Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
+}
+
+/// The sentence above the results table: what was clustered, where Ward was cut, what was
+/// scored, against which ground truth; and how that differs from the paper's protocol.
+fn protocol_sentence(results: &Table) -> Result<String, StageError> {
+    let on = results.string_column("cluster_on")?;
+    let (k, n_sims, n_scored, n_phases) =
+        (results.u64_column("k")?, results.u64_column("n_sims")?, results.u64_column("n_scored")?, results.u64_column("n_phases")?);
+    let mut protocols: Vec<String> = (0..results.num_rows())
+        .map(|r| {
+            let clustered = if on[r] == "all" { format!("all {} simulations", n_sims[r]) } else { format!("the {} labelled simulations", n_sims[r]) };
+            format!(
+                "Ward on {clustered} (`analysis.cluster_on: {}`), cut at k = {} ({} phases among the labelled), scored on the {} labelled",
+                on[r], k[r], n_phases[r], n_scored[r]
+            )
+        })
+        .collect();
+    protocols.sort();
+    protocols.dedup();
+    Ok(format!(
+        "**Protocol:** {}. The paper's (brackets): Ward on all 1,536 simulations, every one hand-labelled, cut at its 12 phases; its cluster-to-phase matching is not stated.\n",
+        protocols.join("; ")
+    ))
+}
+
+/// One-to-one / many-to-one accuracy per J_BO slice of every both-types image combination (the
+/// paper's best family), from the score rows' breakdowns.
+fn slice_table(results: &Table) -> Result<String, StageError> {
+    let get = |name: &str| results.string_column(name);
+    let (family, cells, feature, reduction, breakdowns) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("breakdown")?);
+    let mut rows = Vec::new();
+    let mut slices: Vec<String> = Vec::new();
+    for r in 0..results.num_rows() {
+        if family[r] != "images" || cells[r] != "both" {
+            continue;
+        }
+        let breakdown: Breakdown = serde_json::from_str(&breakdowns[r])
+            .map_err(|e| StageError::Input { path: results.path.clone(), message: format!("breakdown of row {r}: {e}") })?;
+        for slice in &breakdown.slices {
+            if !slices.contains(&slice.j_bo) {
+                slices.push(slice.j_bo.clone());
+            }
+        }
+        rows.push((feature[r].clone(), reduction[r].clone(), breakdown));
+    }
+    if rows.is_empty() || slices.len() < 2 {
+        return Ok(String::new());
+    }
+    slices.sort();
+    rows.sort_by(|a, b| (&a.0, &a.1).cmp(&(&b.0, &b.1)));
+    let mut out = String::from("\nPer J_BO slice, images of both types: one-to-one / many-to-one accuracy of the slice's labelled simulations (scored n).\n\n");
+    out.push_str(&format!(
+        "| feature | reduction | {} |\n|---|---|{}\n",
+        slices.iter().map(|s| format!("J_BO = {s}")).collect::<Vec<_>>().join(" | "),
+        "---|".repeat(slices.len())
+    ));
+    for (feature, reduction, breakdown) in &rows {
+        let cells: Vec<String> = slices
+            .iter()
+            .map(|s| match breakdown.slices.iter().find(|x| &x.j_bo == s) {
+                Some(x) => format!("{:.2} / {:.2} ({})", x.accuracy, x.accuracy_many_to_one, x.n_scored),
+                None => "–".into(),
+            })
+            .collect();
+        out.push_str(&format!("| {feature} | {reduction} | {} |\n", cells.join(" | ")));
+    }
+    Ok(out)
+}
+
+/// Where the paper's headline row (images of both types, H0+H1, no reduction) loses accuracy:
+/// per phase, its one-to-one recall and the clusters its simulations went to; per cluster, the
+/// phases and unlabelled simulations it holds.
+fn phase_table(results: &Table) -> Result<String, StageError> {
+    let get = |name: &str| results.string_column(name);
+    let (family, cells, feature, reduction, breakdowns) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("breakdown")?);
+    let Some(row) = (0..results.num_rows()).find(|&r| family[r] == "images" && cells[r] == "both" && feature[r] == "h0+h1" && reduction[r] == "none") else {
+        return Ok(String::new());
+    };
+    let breakdown: Breakdown = serde_json::from_str(&breakdowns[row])
+        .map_err(|e| StageError::Input { path: results.path.clone(), message: format!("breakdown of row {row}: {e}") })?;
+    if breakdown.phases.is_empty() {
+        return Ok(String::new());
+    }
+    let name_of = |cluster: u32| -> String {
+        match breakdown.clusters.iter().find(|c| c.cluster == cluster).and_then(|c| c.matched.clone()) {
+            Some(phase) => format!("c{cluster}→{phase}"),
+            None => format!("c{cluster}→unmatched"),
+        }
+    };
+    let mut out = String::from(
+        "\nThe headline row (images, both types, H0+H1, no reduction) per phase: scored simulations, one-to-one recall, and the clusters they went to (cN→phase: the phase the matching gave cluster N).\n\n| phase | n | recall | clusters |\n|---|---:|---:|---|\n",
+    );
+    for p in &breakdown.phases {
+        let spread: Vec<String> = p.clusters.iter().map(|(c, n)| format!("{} {n}", name_of(*c))).collect();
+        out.push_str(&format!("| {} | {} | {:.2} | {} |\n", p.phase, p.n, p.recall, spread.join(", ")));
+    }
+    out.push_str("\n| cluster | matched | majority | labelled simulations by phase | unlabelled |\n|---|---|---|---|---:|\n");
+    for c in &breakdown.clusters {
+        let held: Vec<String> = c.phases.iter().map(|(p, n)| format!("{p} {n}")).collect();
+        out.push_str(&format!(
+            "| c{} | {} | {} | {} | {} |\n",
+            c.cluster,
+            c.matched.as_deref().unwrap_or("–"),
+            c.majority.as_deref().unwrap_or("–"),
+            held.join(", "),
+            c.unlabelled
+        ));
+    }
+    Ok(out)
+}
+
+/// The results as a Markdown table in the paper's layout (rows: cell types × feature, one
+/// accuracy column per reduction, the paper's value in brackets).
+pub fn format_results(results: &Table) -> Result<String, StageError> {
+    let get = |name: &str| results.string_column(name);
+    let (population, family, cells, feature, reduction) = (get("population")?, get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
+    let paper = results.column("paper_accuracy")?.as_any().downcast_ref::<Float64Array>().map(|a| a.iter().collect::<Vec<_>>()).unwrap_or_default();
+    let mut reductions: Vec<String> = reduction.clone();
+    reductions.sort();
+    reductions.dedup();
+    let mut out = protocol_sentence(results)?;
+    for (column, title) in [
+        ("accuracy", "One-to-one accuracy (clusters matched to phases by the Hungarian algorithm; a phase split over two clusters loses one of them)"),
+        ("accuracy_many_to_one", "Many-to-one accuracy (each cluster stands for its majority phase: the clustering's purity; splits cost nothing, merges do)"),
+    ] {
+        let accuracy = results.f64_column(column)?;
+        let mut grid: BTreeMap<(String, String, String, String), BTreeMap<String, String>> = BTreeMap::new();
+        for r in 0..results.num_rows() {
+            let cell = match paper.get(r).copied().flatten() {
+                Some(p) => format!("{:.2} ({p:.2})", accuracy[r]),
+                None => format!("{:.2}", accuracy[r]),
+            };
+            grid.entry((population[r].clone(), family[r].clone(), cells[r].clone(), feature[r].clone())).or_default().insert(reduction[r].clone(), cell);
+        }
+        out.push_str(&format!("\n{title}; in brackets the paper's accuracy for the same combination (Tables S1–S6).\n\n"));
+        out.push_str(&format!(
+            "| population | family | cell types | feature | {} |\n|---|---|---|---|{}\n",
+            reductions.join(" | "),
+            "---|".repeat(reductions.len())
+        ));
+        for ((p, f, c, x), row) in &grid {
+            let cells: Vec<String> = reductions.iter().map(|r| row.get(r).cloned().unwrap_or_else(|| "–".into())).collect();
+            out.push_str(&format!("| {p} | {f} | {c} | {x} | {} |\n", cells.join(" | ")));
+        }
+    }
+    out.push_str(&slice_table(results)?);
+    out.push_str(&phase_table(results)?);
+    let svm_columns: Vec<String> = results.batch.schema().fields().iter().map(|f| f.name().clone()).filter(|n| n.starts_with("svm_lenient_c")).collect();
+    if !svm_columns.is_empty() {
+        let penalties: Vec<String> = svm_columns.iter().map(|n| n.trim_start_matches("svm_lenient_c").to_string()).collect();
+        out.push_str(&format!(
+            "\n| population | family | cell types | feature | reduction | {} |\n|---|---|---|---|---|{}\n",
+            penalties.iter().map(|p| format!("SVM C={p}")).collect::<Vec<_>>().join(" | "),
+            "---|".repeat(penalties.len())
+        ));
+        let column = |name: &str| -> Vec<Option<f64>> {
+            results.column(name).ok().and_then(|c| c.as_any().downcast_ref::<Float64Array>().map(|a| a.iter().collect())).unwrap_or_default()
+        };
+        let lenient: Vec<Vec<Option<f64>>> = penalties.iter().map(|p| column(&format!("svm_lenient_c{p}"))).collect();
+        let paper: Vec<Vec<Option<f64>>> = penalties.iter().map(|p| column(&format!("paper_svm_c{p}"))).collect();
+        for r in 0..results.num_rows() {
+            if lenient.iter().all(|l| l.get(r).copied().flatten().is_none()) {
+                continue;
+            }
+            let accuracies: Vec<String> = (0..penalties.len())
+                .map(|k| match (lenient[k].get(r).copied().flatten(), paper[k].get(r).copied().flatten()) {
+                    (Some(v), Some(p)) => format!("{v:.2} ({p:.2})"),
+                    (Some(v), None) => format!("{v:.2}"),
+                    _ => "–".into(),
+                })
+                .collect();
+            out.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", population[r], family[r], cells[r], feature[r], reduction[r], accuracies.join(" | ")));
+        }
+        out.push_str("\nSVM: stratified k-fold cross-validated accuracy on the labelled simulations, lenient scoring (confusions between `labels.adjacent` phases forgiven; none listed = strict); the paper's Tables S7–S8 in brackets.\n");
+    }
+    Ok(out)
+}
