@@ -7,7 +7,7 @@ fn bars(pairs: &[PersistencePair], dim: u8) -> Vec<(f64, f64)> {
 }
 
 fn opts(threshold: f64, metric: Metric) -> RipsOptions {
-    RipsOptions { max_dim: 1, threshold, metric }
+    RipsOptions { max_dim: 1, threshold, metric, ..RipsOptions::default() }
 }
 
 const INF: f64 = f64::INFINITY;
@@ -122,6 +122,11 @@ fn invalid_input_is_refused_with_the_field_named() {
     assert!(matches!(error, TopologyError::NonFiniteCoordinate { index: 1, axis: 1, .. }), "{error:?}");
     assert!(error.to_string().contains("points[1][1]"), "{error}");
 
+    for tolerance in [-1e-9, 1.0, f64::NAN] {
+        let error = rips_persistence(&[[0.0, 0.0]], &RipsOptions { min_relative_persistence: tolerance, ..options.clone() }).unwrap_err();
+        assert!(error.to_string().contains("min_relative_persistence") && error.to_string().contains("0 <= value < 1"), "{error}");
+    }
+
     for threshold in [-1.0, f64::NAN] {
         let error = rips_persistence(&[[0.0, 0.0]], &opts(threshold, Metric::Euclidean)).unwrap_err();
         assert!(matches!(error, TopologyError::InvalidThreshold { .. }), "{error:?}");
@@ -142,9 +147,9 @@ fn invalid_input_is_refused_with_the_field_named() {
 #[test]
 fn options_deserialize_strictly() {
     let parsed: RipsOptions = serde_json::from_str(r#"{"max_dim": 1, "threshold": 12.5, "metric": {"torus": {"half_width": 20.0}}}"#).unwrap();
-    assert_eq!(parsed, RipsOptions { max_dim: 1, threshold: 12.5, metric: Metric::Torus { half_width: 20.0 } });
+    assert_eq!(parsed, RipsOptions { max_dim: 1, threshold: 12.5, metric: Metric::Torus { half_width: 20.0 }, ..RipsOptions::default() });
     let defaults: RipsOptions = serde_json::from_str("{}").unwrap();
     assert_eq!(defaults, RipsOptions::default());
-    assert_eq!(defaults, RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean });
+    assert_eq!(defaults, RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean, min_relative_persistence: 1e-9 });
     assert!(serde_json::from_str::<RipsOptions>(r#"{"treshold": 3}"#).is_err());
 }

@@ -26,7 +26,12 @@ fn load_cases() -> Vec<Case> {
                 Some(half_width) => Metric::Torus { half_width },
                 None => Metric::Euclidean,
             };
-            let options = RipsOptions { max_dim: case["maxdim"].as_u64().unwrap() as usize, threshold: case["threshold"].as_f64().unwrap(), metric };
+            let options = RipsOptions {
+                max_dim: case["maxdim"].as_u64().unwrap() as usize,
+                threshold: case["threshold"].as_f64().unwrap(),
+                metric,
+                ..RipsOptions::default()
+            };
             let expected = case["diagrams"]
                 .as_array()
                 .unwrap()
@@ -117,4 +122,21 @@ fn point_order_does_not_change_tie_heavy_diagrams() {
 
 fn gcd(a: usize, b: usize) -> usize {
     if b == 0 { a } else { gcd(b, a % b) }
+}
+
+#[test]
+fn rounding_artefacts_of_a_hexagonal_lattice_are_dropped_as_ripser_drops_them() {
+    for name in ["hexagonal_lattice_8x8", "hexagonal_lattice_8x8_shifted"] {
+        let case = load_cases().into_iter().find(|c| c.name == name).expect("the lattice cases are in the fixture");
+        // Keeping every bar of positive length shows the artefacts: H1 bars whose death and
+        // birth are equal distances that f64 rounded apart.
+        let everything = rips_persistence(&case.points, &RipsOptions { min_relative_persistence: 0.0, ..case.options.clone() }).unwrap();
+        let artefacts: Vec<&PersistencePair> = everything.iter().filter(|p| p.dim == 1).collect();
+        assert!(!artefacts.is_empty(), "{name}: the lattice no longer produces rounding artefacts; the case tests nothing");
+        assert!(artefacts.iter().all(|p| p.death - p.birth < 1e-14 * p.death), "{name}: {artefacts:?}");
+        // The default drops exactly those, leaving ripser.py's counts (H1: none).
+        let pairs = rips_persistence(&case.points, &case.options).unwrap();
+        let counts: Vec<usize> = (0..2).map(|d| pairs.iter().filter(|p| p.dim == d as u8).count()).collect();
+        assert_eq!(counts, case.expected.iter().map(Vec::len).collect::<Vec<_>>(), "{name}");
+    }
 }

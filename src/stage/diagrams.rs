@@ -18,8 +18,9 @@ use super::StageError;
 use crate::table::{self, Table};
 use crate::topology::{Metric, RipsOptions, rips_persistence};
 
-/// Bump when the diagrams for the same positions and parameters change.
-pub const VERSION: u32 = 1;
+/// Bump when the diagrams for the same positions and parameters change. 2: bars within
+/// rounding of zero persistence dropped (`RipsOptions::min_relative_persistence`).
+pub const VERSION: u32 = 2;
 
 /// A named set of cell types whose cells are analysed together.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -193,6 +194,7 @@ pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, St
         max_dim: params.max_dim,
         threshold: params.threshold,
         metric: params.torus_half_width.map_or(Metric::Euclidean, |half_width| Metric::Torus { half_width }),
+        ..RipsOptions::default()
     };
     let clouds = frames(positions, &params.frames)?;
     let work: Vec<(&Cloud, &Subset)> = clouds.iter().flat_map(|c| params.subsets.iter().map(move |s| (c, s))).collect();

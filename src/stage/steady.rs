@@ -18,8 +18,9 @@ use crate::stage::diagrams::{FrameSelection, frames};
 use crate::steady::{FrameSummary, SERIES, SteadyParams, summarise, verdict};
 use crate::table::{self, Table};
 
-/// Bump when the output for the same positions and parameters changes.
-pub const VERSION: u32 = 2;
+/// Bump when the output for the same positions and parameters changes. 3: H0/H1 totals without
+/// the rounding-artefact bars `topology` now drops.
+pub const VERSION: u32 = 3;
 
 /// Parameters of a `steady` task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

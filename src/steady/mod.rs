@@ -123,7 +123,7 @@ pub fn summarise(points: &[[f64; 2]], half_width: f64, threshold: f64, params: &
         }
     }
     let contacts: usize = (0..n).map(|i| graph.degree(i)).sum();
-    let options = RipsOptions { max_dim: 1, threshold, metric: Metric::Torus { half_width } };
+    let options = RipsOptions { max_dim: 1, threshold, metric: Metric::Torus { half_width }, ..RipsOptions::default() };
     let (mut h0, mut h1) = (0.0, 0.0);
     for pair in rips_persistence(points, &options)? {
         if pair.death.is_finite() {

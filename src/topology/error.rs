@@ -16,6 +16,9 @@ pub enum TopologyError {
     /// The torus metric needs a finite positive box half-width.
     #[error("metric torus half_width = {value} is invalid; it must be finite and > 0")]
     InvalidHalfWidth { value: f64 },
+    /// The rounding tolerance is a fraction of a bar's death.
+    #[error("min_relative_persistence = {value} is invalid; allowed 0 <= value < 1")]
+    InvalidMinRelativePersistence { value: f64 },
     /// Point indices are stored as u32.
     #[error("points has {count} points; at most {max} are supported")]
     TooManyPoints { count: usize, max: usize },

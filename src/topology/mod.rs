@@ -8,8 +8,12 @@
 //! # Numerics
 //! Distances are computed in **f64** as `sqrt(dx*dx + dy*dy)`; births and deaths are exact
 //! edge lengths. ripser.py rounds distances to f32, so values agree with it up to f32 rounding
-//! (the tests allow 1e-6 relative), and a bar shorter than f32 resolution, which ripser.py
-//! would see as `birth == death` and drop, is kept here. The filtration includes every edge of
+//! (the tests allow 1e-6 relative). Mathematically equal distances can round apart in f64 (a
+//! lattice with √3/2 offsets, pixel-grid microscopy coordinates), leaving bars of persistence
+//! 2e-16 that are artefacts, not features; every bar with `death − birth <=
+//! min_relative_persistence × death` is dropped (default 1e-9: a thousand times any rounding
+//! of the distance formula, far below any length a cell pattern has). ripser.py, which rounds
+//! to f32, drops the same bars as `birth == death`. The filtration includes every edge of
 //! length `<= threshold`. Equal lengths are ordered by vertex indices; the diagram does not
 //! depend on that choice (tested by relabelling lattice inputs).
 //!
@@ -48,11 +52,17 @@ pub struct RipsOptions {
     pub threshold: f64,
     /// Distance between points. Default Euclidean.
     pub metric: Metric,
+    /// Bars with `death − birth <= min_relative_persistence × death` are dropped as rounding
+    /// artefacts (see the module notes). Default 1e-9; 0 keeps every bar of positive length.
+    pub min_relative_persistence: f64,
 }
+
+/// The default [`RipsOptions::min_relative_persistence`].
+pub const MIN_RELATIVE_PERSISTENCE: f64 = 1e-9;
 
 impl Default for RipsOptions {
     fn default() -> Self {
-        RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean }
+        RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean, min_relative_persistence: MIN_RELATIVE_PERSISTENCE }
     }
 }
 
@@ -70,7 +80,8 @@ pub struct PersistencePair {
 /// Persistence diagram of the Vietoris–Rips filtration of `points` up to `opts.threshold`.
 ///
 /// Returns the pairs of dimensions `0..=opts.max_dim`, sorted by `(dim, birth, death)` with
-/// `total_cmp` (a deterministic order). Pairs with `birth == death` are omitted.
+/// `total_cmp` (a deterministic order). Pairs with `birth == death`, and those within
+/// `opts.min_relative_persistence` of it, are omitted.
 ///
 /// # Errors
 /// A non-finite coordinate, a NaN or negative threshold, `max_dim > 1`, a torus half-width
@@ -90,6 +101,8 @@ fn persistence_with_lookup_budget(points: &[[f64; 2]], opts: &RipsOptions, dense
     if opts.max_dim >= 1 {
         pairs.extend(cohomology::one_dimensional(points, &opts.metric, &edges, &merges, dense_budget_bytes));
     }
+    // Essential classes (death = +inf) always stay; `tolerance × inf` would drop them.
+    pairs.retain(|p| p.death == f64::INFINITY || p.death - p.birth > opts.min_relative_persistence * p.death);
     pairs.sort_by(|x, y| x.dim.cmp(&y.dim).then(x.birth.total_cmp(&y.birth)).then(x.death.total_cmp(&y.death)));
     Ok(pairs)
 }
@@ -100,6 +113,9 @@ fn validate(points: &[[f64; 2]], opts: &RipsOptions) -> Result<(), TopologyError
     }
     if opts.threshold.is_nan() || opts.threshold < 0.0 {
         return Err(TopologyError::InvalidThreshold { value: opts.threshold });
+    }
+    if !(0.0..1.0).contains(&opts.min_relative_persistence) {
+        return Err(TopologyError::InvalidMinRelativePersistence { value: opts.min_relative_persistence });
     }
     if let Metric::Torus { half_width } = opts.metric
         && !(half_width.is_finite() && half_width > 0.0)
