@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
-pub use sections::{AnalysisSection, DiagramsSection, FeaturesSection, LabelsSection, ScatterSection, SvmSection, family_features};
+pub use sections::{AnalysisSection, DiagramsSection, FeaturesSection, LabelsSection, ScatterSection, SectionError, SvmSection, family_features};
 use source_map::{Node, SourceMap, collect_positions};
 
 use crate::features::FeatureError;
@@ -231,13 +231,8 @@ impl Pipeline {
             }
             None => default_type_names(k),
         };
+        raw.diagrams.validate().map_err(|e| map.invalid(e.key, e.value, e.allowed))?;
         let diagrams = &raw.diagrams;
-        if diagrams.max_dim > 1 {
-            return Err(map.invalid("diagrams.max_dim", diagrams.max_dim, "0 (components) or 1 (components and loops)"));
-        }
-        if !diagrams.threshold.is_finite() || diagrams.threshold <= 0.0 {
-            return Err(map.invalid("diagrams.threshold", diagrams.threshold, "a finite filtration threshold > 0"));
-        }
         let subset_names = diagrams.subsets.clone().unwrap_or_else(|| default_subset_names(&cell_types));
         if subset_names.is_empty() {
             return Err(map.invalid("diagrams.subsets", "[]", "at least one subset (\"all\", a type name, or types joined by '+')"));
@@ -263,7 +258,7 @@ impl Pipeline {
         if cell_types.len() != 2 && !map.positions.contains_key("labels.source") {
             raw.labels.source = LabelSource::None;
         }
-        validate_analysis(&raw, &cell_types, &map)?;
+        raw.analysis.validate(&raw.labels, &cell_types).map_err(|e| map.invalid(e.key, e.value, e.allowed))?;
         Ok(Pipeline {
             name,
             seed: raw.seed,
@@ -295,120 +290,13 @@ fn feature_error(map: &SourceMap, section: &str, error: FeatureError) -> ConfigE
 }
 
 fn validate_features(raw: &RawPipeline, map: &SourceMap) -> Result<(), ConfigError> {
-    let dims = &raw.features.dims;
-    if dims.is_empty() {
-        return Err(map.invalid("features.dims", "[]", "a non-empty list of homology dimensions (0, 1)"));
-    }
-    for (index, &dim) in dims.iter().enumerate() {
-        if dim as usize > raw.diagrams.max_dim || dims[..index].contains(&dim) {
-            return Err(map.invalid(
-                format!("features.dims[{index}]"),
-                dim,
-                format!("distinct dimensions from 0 to diagrams.max_dim = {}", raw.diagrams.max_dim),
-            ));
-        }
-    }
+    raw.features.validate(raw.diagrams.max_dim).map_err(|e| map.invalid(e.key, e.value, e.allowed))?;
     image_shape(1, &raw.images).map_err(|e| feature_error(map, "images", e))?;
     curve_grid(&raw.curves).map_err(|e| feature_error(map, "curves", e))?;
     if raw.orderparams.periodic.is_some() {
         return Err(map.invalid("orderparams.periodic", "a half-width", "unset: `features.periodic: true` uses each simulation's own box"));
     }
     radial_grid(&raw.orderparams).map_err(|e| feature_error(map, "orderparams", e))?;
-    Ok(())
-}
-
-fn validate_analysis(raw: &RawPipeline, cell_types: &[String], map: &SourceMap) -> Result<(), ConfigError> {
-    let labels = &raw.labels;
-    match (labels.source, &labels.file) {
-        (LabelSource::File, None) => return Err(map.invalid("labels.file", "null", "a label file when labels.source is file")),
-        (LabelSource::Paper | LabelSource::Grid | LabelSource::Phases | LabelSource::None, Some(_)) => {
-            return Err(map.invalid("labels.file", "a file", "unset unless labels.source is file"));
-        }
-        _ => {}
-    }
-    if matches!(labels.source, LabelSource::Paper | LabelSource::Grid | LabelSource::Phases) && cell_types.len() != 2 {
-        let source = match labels.source {
-            LabelSource::Paper => "paper",
-            LabelSource::Grid => "grid",
-            _ => "phases",
-        };
-        return Err(map.invalid("labels.source", source, "file or none: the paper's phases are for two cell types"));
-    }
-    let analysis = &raw.analysis;
-    for (index, family) in analysis.families.iter().enumerate() {
-        if family_features(family).is_none() || analysis.families[..index].contains(family) {
-            return Err(map.invalid(format!("analysis.families[{index}]"), format!("{family:?}"), "distinct names among images, curves, orderparams"));
-        }
-    }
-    for (index, cells) in analysis.cell_types.iter().enumerate() {
-        if (cells != "both" && !cell_types.contains(cells)) || analysis.cell_types[..index].contains(cells) {
-            return Err(map.invalid(
-                format!("analysis.cell_types[{index}]"),
-                format!("{cells:?}"),
-                format!("distinct entries among both, {}", cell_types.join(", ")),
-            ));
-        }
-    }
-    if let Some(features) = &analysis.features {
-        for (index, feature) in features.iter().enumerate() {
-            let known = analysis.families.iter().any(|f| family_features(f).is_some_and(|list| list.iter().any(|(name, _)| name == feature)));
-            if !known {
-                return Err(map.invalid(
-                    format!("analysis.features[{index}]"),
-                    format!("{feature:?}"),
-                    "h0, h1, h0+h1 (images, curves) or rdf, adf, rdf+adf (orderparams)",
-                ));
-            }
-        }
-    }
-    if analysis.reductions.is_empty() {
-        return Err(map.invalid("analysis.reductions", "[]", "at least one reduction"));
-    }
-    for (index, method) in analysis.reductions.iter().enumerate() {
-        let name = method.name();
-        if analysis.reductions[..index].iter().any(|m| m.name() == name) {
-            return Err(map.invalid(format!("analysis.reductions[{index}]"), name, "each method once"));
-        }
-    }
-    if analysis.dims == 0 {
-        return Err(map.invalid("analysis.dims", 0, ">= 1"));
-    }
-    if let Some(svm) = &analysis.svm {
-        for (index, &c) in svm.c.iter().enumerate() {
-            if !(c.is_finite() && c > 0.0) {
-                return Err(map.invalid(format!("analysis.svm.c[{index}]"), c, "a finite penalty > 0"));
-            }
-        }
-        if svm.folds < 2 {
-            return Err(map.invalid("analysis.svm.folds", svm.folds, ">= 2"));
-        }
-        for (index, family) in svm.families.iter().enumerate() {
-            if !analysis.families.contains(family) {
-                return Err(map.invalid(format!("analysis.svm.families[{index}]"), format!("{family:?}"), "one of analysis.families"));
-            }
-        }
-    }
-    if let Some(k) = analysis.clusters
-        && k < 2
-    {
-        return Err(map.invalid("analysis.clusters", k, ">= 2, or null for the number of phases"));
-    }
-    if let Some(scatter) = &analysis.scatter {
-        let Some(features) = family_features(&scatter.family) else {
-            return Err(map.invalid("analysis.scatter.family", format!("{:?}", scatter.family), "images, curves or orderparams"));
-        };
-        if !features.iter().any(|(name, _)| *name == scatter.feature) {
-            let names: Vec<&str> = features.iter().map(|(name, _)| *name).collect();
-            return Err(map.invalid(
-                "analysis.scatter.feature",
-                format!("{:?}", scatter.feature),
-                format!("one of {} (for {})", names.join(", "), scatter.family),
-            ));
-        }
-        if scatter.cell_types != "both" && !cell_types.contains(&scatter.cell_types) {
-            return Err(map.invalid("analysis.scatter.cell_types", format!("{:?}", scatter.cell_types), format!("both, {}", cell_types.join(", "))));
-        }
-    }
     Ok(())
 }
 

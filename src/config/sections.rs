@@ -1,6 +1,9 @@
 //! The sections of `pipeline.yaml` as the user writes them: one type per section (or part of
-//! one), each with its defaults. `config` reads them, validates them and resolves them into the
-//! stages' task parameters; no stage sees a section.
+//! one), each with its defaults and, where its values are constrained, a `validate()` that names
+//! the key, the value and what is allowed ([`SectionError`]). Sections whose parameters belong
+//! to a science module (`simulate`, `images`, `curves`, `orderparams`, `phases`, `steady`) are
+//! that module's parameter types, validated there. `config` reads the sections, locates their
+//! errors in the file and resolves them into the stages' task parameters; no stage sees a section.
 
 use serde::{Deserialize, Serialize};
 
@@ -172,5 +175,163 @@ pub fn family_features(family: &str) -> Option<[(&'static str, &'static [&'stati
         "images" | "curves" => Some([("h0", &["h0"]), ("h1", &["h1"]), ("h0+h1", &["h0", "h1"])]),
         "orderparams" => Some([("rdf", &["rdf"]), ("adf", &["adf"]), ("rdf+adf", &["rdf", "adf"])]),
         _ => None,
+    }
+}
+
+/// A value of a section outside its allowed range: the key (as written in pipeline.yaml), the
+/// value and what is allowed. `config` adds the key's position in the file.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("`{key}` = {value}: allowed {allowed}")]
+pub struct SectionError {
+    pub key: String,
+    pub value: String,
+    pub allowed: String,
+}
+
+fn invalid(key: impl Into<String>, value: impl std::fmt::Display, allowed: impl Into<String>) -> SectionError {
+    SectionError { key: key.into(), value: value.to_string(), allowed: allowed.into() }
+}
+
+impl AnalysisSection {
+    /// Checks the section against the ground truth it will be scored on and the sweep's cell
+    /// types; an error names the key (`analysis.…` or `labels.…`), the value and what is allowed.
+    pub fn validate(&self, labels: &LabelsSection, cell_types: &[String]) -> Result<(), SectionError> {
+        match (labels.source, &labels.file) {
+            (LabelSource::File, None) => return Err(invalid("labels.file", "null", "a label file when labels.source is file")),
+            (LabelSource::Paper | LabelSource::Grid | LabelSource::Phases | LabelSource::None, Some(_)) => {
+                return Err(invalid("labels.file", "a file", "unset unless labels.source is file"));
+            }
+            _ => {}
+        }
+        if matches!(labels.source, LabelSource::Paper | LabelSource::Grid | LabelSource::Phases) && cell_types.len() != 2 {
+            let source = match labels.source {
+                LabelSource::Paper => "paper",
+                LabelSource::Grid => "grid",
+                _ => "phases",
+            };
+            return Err(invalid("labels.source", source, "file or none: the paper's phases are for two cell types"));
+        }
+        let analysis = self;
+        for (index, family) in analysis.families.iter().enumerate() {
+            if family_features(family).is_none() || analysis.families[..index].contains(family) {
+                return Err(invalid(format!("analysis.families[{index}]"), format!("{family:?}"), "distinct names among images, curves, orderparams"));
+            }
+        }
+        for (index, cells) in analysis.cell_types.iter().enumerate() {
+            if (cells != "both" && !cell_types.contains(cells)) || analysis.cell_types[..index].contains(cells) {
+                return Err(invalid(
+                    format!("analysis.cell_types[{index}]"),
+                    format!("{cells:?}"),
+                    format!("distinct entries among both, {}", cell_types.join(", ")),
+                ));
+            }
+        }
+        if let Some(features) = &analysis.features {
+            for (index, feature) in features.iter().enumerate() {
+                let known = analysis.families.iter().any(|f| family_features(f).is_some_and(|list| list.iter().any(|(name, _)| name == feature)));
+                if !known {
+                    return Err(invalid(
+                        format!("analysis.features[{index}]"),
+                        format!("{feature:?}"),
+                        "h0, h1, h0+h1 (images, curves) or rdf, adf, rdf+adf (orderparams)",
+                    ));
+                }
+            }
+        }
+        if analysis.reductions.is_empty() {
+            return Err(invalid("analysis.reductions", "[]", "at least one reduction"));
+        }
+        for (index, method) in analysis.reductions.iter().enumerate() {
+            let name = method.name();
+            if analysis.reductions[..index].iter().any(|m| m.name() == name) {
+                return Err(invalid(format!("analysis.reductions[{index}]"), name, "each method once"));
+            }
+        }
+        if analysis.dims == 0 {
+            return Err(invalid("analysis.dims", 0, ">= 1"));
+        }
+        if let Some(svm) = &analysis.svm {
+            for (index, &c) in svm.c.iter().enumerate() {
+                if !(c.is_finite() && c > 0.0) {
+                    return Err(invalid(format!("analysis.svm.c[{index}]"), c, "a finite penalty > 0"));
+                }
+            }
+            if svm.folds < 2 {
+                return Err(invalid("analysis.svm.folds", svm.folds, ">= 2"));
+            }
+            for (index, family) in svm.families.iter().enumerate() {
+                if !analysis.families.contains(family) {
+                    return Err(invalid(format!("analysis.svm.families[{index}]"), format!("{family:?}"), "one of analysis.families"));
+                }
+            }
+        }
+        if let Some(k) = analysis.clusters
+            && k < 2
+        {
+            return Err(invalid("analysis.clusters", k, ">= 2, or null for the number of phases"));
+        }
+        if let Some(scatter) = &analysis.scatter {
+            let Some(features) = family_features(&scatter.family) else {
+                return Err(invalid("analysis.scatter.family", format!("{:?}", scatter.family), "images, curves or orderparams"));
+            };
+            if !features.iter().any(|(name, _)| *name == scatter.feature) {
+                let names: Vec<&str> = features.iter().map(|(name, _)| *name).collect();
+                return Err(invalid(
+                    "analysis.scatter.feature",
+                    format!("{:?}", scatter.feature),
+                    format!("one of {} (for {})", names.join(", "), scatter.family),
+                ));
+            }
+            if scatter.cell_types != "both" && !cell_types.contains(&scatter.cell_types) {
+                return Err(invalid("analysis.scatter.cell_types", format!("{:?}", scatter.cell_types), format!("both, {}", cell_types.join(", "))));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl DiagramsSection {
+    pub fn validate(&self) -> Result<(), SectionError> {
+        if self.max_dim > 1 {
+            return Err(invalid("diagrams.max_dim", self.max_dim, "0 (components) or 1 (components and loops)"));
+        }
+        if !self.threshold.is_finite() || self.threshold <= 0.0 {
+            return Err(invalid("diagrams.threshold", self.threshold, "a finite filtration threshold > 0"));
+        }
+        Ok(())
+    }
+}
+
+impl FeaturesSection {
+    /// Checks the homology dimensions against the highest one the diagrams compute.
+    pub fn validate(&self, max_dim: usize) -> Result<(), SectionError> {
+        let dims = &self.dims;
+        if dims.is_empty() {
+            return Err(invalid("features.dims", "[]", "a non-empty list of homology dimensions (0, 1)"));
+        }
+        for (index, &dim) in dims.iter().enumerate() {
+            if dim as usize > max_dim || dims[..index].contains(&dim) {
+                return Err(invalid(format!("features.dims[{index}]"), dim, format!("distinct dimensions from 0 to diagrams.max_dim = {max_dim}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_section_names_the_key_the_value_and_what_is_allowed() {
+        let twice = FeaturesSection { dims: vec![0, 0], ..FeaturesSection::default() };
+        let error = twice.validate(1).unwrap_err();
+        assert_eq!((error.key.as_str(), error.value.as_str()), ("features.dims[1]", "0"));
+        assert!(FeaturesSection::default().validate(0).unwrap_err().allowed.contains("diagrams.max_dim = 0"));
+        let error = DiagramsSection { threshold: f64::NAN, ..DiagramsSection::default() }.validate().unwrap_err();
+        assert_eq!(error.to_string(), "`diagrams.threshold` = NaN: allowed a finite filtration threshold > 0");
+        let no_reduction = AnalysisSection { reductions: vec![], ..AnalysisSection::default() };
+        assert_eq!(no_reduction.validate(&LabelsSection::default(), &["blue".into(), "orange".into()]).unwrap_err().key, "analysis.reductions");
+        assert!(AnalysisSection::default().validate(&LabelsSection::default(), &["blue".into(), "orange".into()]).is_ok());
     }
 }
