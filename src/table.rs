@@ -36,6 +36,8 @@ pub enum TableError {
     WrongType { path: PathBuf, column: String, found: String, expected: String },
     #[error("{path}: column `{column}`, row {row}: {message}")]
     BadValue { path: PathBuf, column: String, row: usize, message: String },
+    #[error("{path}: the file is empty; expected {expected}")]
+    Empty { path: PathBuf, expected: &'static str },
 }
 
 /// Writer settings fixed once so that identical tables give identical bytes: one codec, no
@@ -86,6 +88,9 @@ pub struct Table {
 impl Table {
     pub fn read(path: &Path) -> Result<Table, TableError> {
         let file = File::open(path).map_err(|source| TableError::Io { path: path.to_path_buf(), source })?;
+        if file.metadata().map_err(|source| TableError::Io { path: path.to_path_buf(), source })?.len() == 0 {
+            return Err(TableError::Empty { path: path.to_path_buf(), expected: "a Parquet file" });
+        }
         let parquet = |source| TableError::Parquet { path: path.to_path_buf(), source };
         let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(parquet)?;
         let metadata = builder
@@ -110,6 +115,9 @@ impl Table {
 
     /// Parses CSV bytes; `path` names them in messages.
     pub fn parse_csv(path: &Path, bytes: &[u8]) -> Result<Table, TableError> {
+        if bytes.iter().all(u8::is_ascii_whitespace) {
+            return Err(TableError::Empty { path: path.to_path_buf(), expected: "a CSV file with a header row" });
+        }
         let bad = |row: usize, column: &str, message: String| TableError::BadValue { path: path.to_path_buf(), column: column.into(), row, message };
         let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(bytes);
         let headers: Vec<String> = reader.headers().map_err(|e| bad(0, "", format!("bad CSV header: {e}")))?.iter().map(String::from).collect();

@@ -308,3 +308,20 @@ fn report_from_files_and_from_a_store_equals_the_report_of_the_run() {
     let refused = run(report, &["--positions", "x.parquet", "--out", "nothing"], &scratch);
     assert!(!refused.status.success() && stderr(&refused).contains("--catalog"), "{}", stderr(&refused));
 }
+
+#[test]
+fn an_empty_input_file_is_named_as_empty() {
+    let scratch = Scratch::new();
+    scratch.write("empty.csv", "");
+    scratch.write("blank.csv", "\n  \n");
+    scratch.write("empty.parquet", "");
+    for (binary, input) in
+        [(env!("CARGO_BIN_EXE_diagrams"), "empty.csv"), (env!("CARGO_BIN_EXE_diagrams"), "blank.csv"), (env!("CARGO_BIN_EXE_images"), "empty.parquet")]
+    {
+        let output = run(binary, &["--input", input, "--out", "out.parquet"], &scratch);
+        assert!(!output.status.success(), "{input} accepted");
+        let expected = if input.ends_with(".csv") { "expected a CSV file with a header row" } else { "expected a Parquet file" };
+        assert!(stderr(&output).contains(&format!("{input}: the file is empty; {expected}")), "{input}: {}", stderr(&output));
+        assert!(!scratch.path().join("out.parquet").exists());
+    }
+}
