@@ -213,7 +213,7 @@ fn slurm_export_refuses_impossible_arrays() {
     scratch.write("pipeline.yaml", SMALL);
     let output = scratch.celltopo(&["export", "slurm", "--shards", "9"]);
     assert!(!output.status.success());
-    assert!(stderr(&output).contains("--shards = 9: allowed 1 ..= the number of simulations"), "{}", stderr(&output));
+    assert!(stderr(&output).contains("--shards = 9: allowed 1 ..= 8 (the number of simulations)"), "{}", stderr(&output));
     assert!(!scratch.path().join("slurm").exists(), "nothing written on a refused export");
 }
 

@@ -20,7 +20,7 @@ pub enum ExportError {
     #[error("{path}: {source}")]
     Io { path: PathBuf, source: std::io::Error },
     #[error("--{field} = {value}: allowed {allowed}")]
-    Invalid { field: &'static str, value: String, allowed: &'static str },
+    Invalid { field: &'static str, value: String, allowed: String },
 }
 
 /// What every export needs: the pipeline, its store, and what its jobs will call.

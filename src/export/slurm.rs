@@ -33,20 +33,24 @@ pub fn export(spec: &SlurmExport) -> Result<Vec<PathBuf>, ExportError> {
     let Workflow { graph, store, pipeline_file, executable, out } = &spec.workflow;
     let points = graph.pipeline.points.len();
     if spec.shards == 0 || spec.shards > points.max(1) {
-        return Err(ExportError::Invalid { field: "shards", value: spec.shards.to_string(), allowed: "1 ..= the number of simulations" });
+        return Err(ExportError::Invalid {
+            field: "shards",
+            value: spec.shards.to_string(),
+            allowed: format!("1 ..= {} (the number of simulations)", points.max(1)),
+        });
     }
     if spec.cpus_per_task == 0 {
-        return Err(ExportError::Invalid { field: "cpus-per-task", value: "0".into(), allowed: "≥ 1" });
+        return Err(ExportError::Invalid { field: "cpus-per-task", value: "0".into(), allowed: "≥ 1".into() });
     }
     if spec.throttle == Some(0) {
-        return Err(ExportError::Invalid { field: "throttle", value: "0".into(), allowed: "≥ 1" });
+        return Err(ExportError::Invalid { field: "throttle", value: "0".into(), allowed: "≥ 1".into() });
     }
     // Both go into `#SBATCH` lines of a shell script: a newline would start a shell command.
     for (field, value) in [("partition", &spec.partition), ("account", &spec.account)] {
         if let Some(value) = value
             && (value.is_empty() || !value.chars().all(|c| c.is_ascii_alphanumeric() || "_-.,:+".contains(c)))
         {
-            return Err(ExportError::Invalid { field, value: format!("{value:?}"), allowed: "a SLURM name: letters, digits and _ - . , : +" });
+            return Err(ExportError::Invalid { field, value: format!("{value:?}"), allowed: "a SLURM name: letters, digits and _ - . , : +".into() });
         }
     }
     let resources = estimate(graph, store);
@@ -83,7 +87,7 @@ pub fn export(spec: &SlurmExport) -> Result<Vec<PathBuf>, ExportError> {
         return Err(ExportError::Invalid {
             field: "out",
             value: format!("{logs_text:?}"),
-            allowed: "a path without control characters or double quotes (it goes into #SBATCH lines)",
+            allowed: "a path without control characters or double quotes (it goes into #SBATCH lines)".into(),
         });
     }
     let header = |name: &str, minutes: u64, mem_mb: u64| {
