@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-use crate::common::{Scratch, stderr};
+use crate::common::{Scratch, deterministic_files, stderr};
 use celltopo::table::Table;
 
 fn run(binary: &str, args: &[&str], scratch: &Scratch) -> std::process::Output {
@@ -242,29 +242,12 @@ fn files_written_by_polars_go_through_embed_cluster_score_svm_as_scipy_and_sklea
     assert!(!scratch.path().join("bad.parquet").exists(), "no partial output");
 }
 
-/// Every file under `dir`, as relative path → bytes.
-fn folder(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
-    let mut files = std::collections::BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(at) = stack.pop() {
-        for entry in std::fs::read_dir(&at).expect("a folder") {
-            let path = entry.expect("an entry").path();
-            if path.is_dir() {
-                stack.push(path);
-            } else {
-                files.insert(path.strip_prefix(dir).expect("inside").to_string_lossy().into_owned(), std::fs::read(&path).expect("readable"));
-            }
-        }
-    }
-    files
-}
-
 #[test]
 fn report_from_files_and_from_a_store_equals_the_report_of_the_run() {
     let scratch = Scratch::new();
     scratch.write("pipeline.yaml", crate::common::SMALL);
     scratch.ok(&["run", "--no-progress"]);
-    let by_run = folder(&scratch.path().join("data/pipelines/pipeline/report"));
+    let by_run = deterministic_files(&scratch.path().join("data/pipelines/pipeline/report"));
     assert!(by_run.contains_key("index.html") && by_run.len() > 10, "{:?}", by_run.keys());
 
     // The report task's own record says which files and parameters made it: give the same to
@@ -290,13 +273,13 @@ fn report_from_files_and_from_a_store_equals_the_report_of_the_run() {
     args.extend(["--name".into(), params["pipeline"].as_str().unwrap().into(), "--table".into(), "report.parquet".into(), "--out".into(), "from-files".into()]);
     let report = env!("CARGO_BIN_EXE_report");
     ok(report, &args.iter().map(String::as_str).collect::<Vec<_>>(), &scratch);
-    let from_files = folder(&scratch.path().join("from-files"));
+    let from_files = deterministic_files(&scratch.path().join("from-files"));
     assert_eq!(from_files.keys().collect::<Vec<_>>(), by_run.keys().collect::<Vec<_>>());
     assert!(from_files == by_run, "the same inputs and parameters give another page");
     assert!(Table::read(&scratch.path().join("report.parquet")).unwrap().num_rows() == by_run.len());
 
     ok(report, &["--store", "data", "--pipeline", "pipeline.yaml", "--out", "from-store"], &scratch);
-    assert!(folder(&scratch.path().join("from-store")) == by_run);
+    assert!(deterministic_files(&scratch.path().join("from-store")) == by_run);
 
     // A store without the run: a clear error naming what to do, and no folder.
     std::fs::create_dir(scratch.path().join("empty")).unwrap();
