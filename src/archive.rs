@@ -26,6 +26,8 @@ pub enum ArchiveError {
     Io { path: PathBuf, source: io::Error },
     #[error(transparent)]
     Store(#[from] StoreError),
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
     #[error("{archive}: refusing member {member:?}: {why}")]
     BadMember { archive: PathBuf, member: String, why: String },
     #[error("{archive}: {problems} problem(s) found:\n{details}")]
@@ -144,7 +146,9 @@ pub fn create(store: &Store, graph: &Graph, pipeline_file: &Path, out: &Path) ->
         let path = path.to_path_buf();
         move |source| ArchiveError::Io { path, source }
     };
-    if let Ok(metadata) = std::fs::symlink_metadata(out) {
+    // A link is written through (`output`); what it points to must be an earlier archive.
+    let out = &crate::output::file_target(out)?;
+    if let Ok(metadata) = std::fs::metadata(out) {
         refuse_unless_archive(out, &metadata)?;
     }
     let mut members: Vec<(Member, PathBuf)> = vec![(Member::Pipeline, pipeline_file.to_path_buf())];
@@ -172,7 +176,7 @@ pub fn create(store: &Store, graph: &Graph, pipeline_file: &Path, out: &Path) ->
     members.dedup_by_key(|(member, _)| member.name());
 
     let dir = out.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let temporary = tempfile::Builder::new().prefix(".tmp-").suffix(".tar").tempfile_in(dir).map_err(io(out))?;
+    let temporary = crate::output::temporary_file_in(dir, ".tmp-", ".tar")?;
     let mut builder = tar::Builder::new(temporary.as_file());
     let mut manifest = Manifest { format: FORMAT.into(), pipeline: graph.pipeline.name.clone(), members: BTreeMap::new() };
     for (member, path) in &members {
@@ -195,7 +199,7 @@ pub fn create(store: &Store, graph: &Graph, pipeline_file: &Path, out: &Path) ->
 fn refuse_unless_archive(out: &Path, metadata: &std::fs::Metadata) -> Result<(), ArchiveError> {
     let refuse = |why: String| ArchiveError::WouldOverwrite { path: out.to_path_buf(), why };
     if !metadata.file_type().is_file() {
-        return Err(refuse(format!("it is a {}", crate::store::file_kind(metadata.file_type()))));
+        return Err(refuse(format!("it is a {}", crate::output::file_kind(metadata.file_type()))));
     }
     let file = File::open(out).map_err(|source| ArchiveError::Io { path: out.to_path_buf(), source })?;
     let mut members = 0usize;

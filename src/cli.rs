@@ -49,6 +49,16 @@ pub struct StageIo {
     pub input: std::path::PathBuf,
 }
 
+impl StageIo {
+    /// Refuses, before any work, an `--out` that cannot be written (a device, FIFO, folder or
+    /// link to nothing) or that is `--input` or one of `others` (see `output`).
+    pub fn check(&self, others: &[&std::path::Path]) -> Result<(), crate::output::OutputError> {
+        let mut inputs = vec![self.input.as_path()];
+        inputs.extend_from_slice(others);
+        crate::output::check_file(&self.out, &inputs)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::message;

@@ -15,6 +15,7 @@ pub mod gc;
 pub mod labels;
 mod lanes;
 pub mod model;
+pub mod output;
 pub mod phases;
 pub mod pipeline;
 pub mod report;

@@ -40,6 +40,8 @@ pub enum StoreError {
         "{path}: this filesystem refuses file locks ({source}); celltopo needs them to share a store between processes (NFS: lockd running or NFSv4; Lustre: mount with -o flock; GPFS and BeeGFS support them)"
     )]
     LocksUnsupported { path: PathBuf, source: io::Error },
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
 }
 
 fn io_err(path: &Path) -> impl FnOnce(io::Error) -> StoreError + '_ {
@@ -226,7 +228,7 @@ impl Store {
     pub fn temporary_path(&self, key: &Key) -> Result<PathBuf, StoreError> {
         let shard = self.shard(key);
         fs::create_dir_all(&shard).map_err(io_err(&shard))?;
-        let file = tempfile::Builder::new().prefix(&format!(".tmp-{key}-")).suffix(".parquet").tempfile_in(&shard).map_err(io_err(&shard))?;
+        let file = crate::output::temporary_file_in(&shard, &format!(".tmp-{key}-"), ".parquet")?;
         let (_, path) = file.keep().map_err(|e| StoreError::Io { path: shard.clone(), source: e.error })?;
         Ok(path)
     }
@@ -370,7 +372,7 @@ impl Store {
         match fs::symlink_metadata(&path) {
             Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Some("artifact file is missing".into())),
             Err(e) => return Err(io_err(&path)(e)),
-            Ok(meta) if !meta.file_type().is_file() => return Ok(Some(format!("not a regular file but a {}", file_kind(meta.file_type())))),
+            Ok(meta) if !meta.file_type().is_file() => return Ok(Some(format!("not a regular file but a {}", crate::output::file_kind(meta.file_type())))),
             Ok(_) => {}
         }
         // One byte past the recorded size is enough to know the sizes differ.
@@ -506,30 +508,19 @@ fn hash_file_up_to(path: &Path, limit: u64) -> Result<(Digest, fs::Metadata), St
     Ok((Digest { blake3: Key::from_hash(hasher.finalize()), bytes }, meta))
 }
 
-/// What a non-regular file is, in words, for messages.
-pub(crate) fn file_kind(kind: fs::FileType) -> &'static str {
-    use std::os::unix::fs::FileTypeExt;
-    if kind.is_dir() {
-        "directory"
-    } else if kind.is_symlink() {
-        "symbolic link"
-    } else if kind.is_fifo() {
-        "FIFO"
-    } else if kind.is_char_device() || kind.is_block_device() {
-        "device"
-    } else {
-        "socket"
-    }
-}
-
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
 /// readers see the old content or the new, never a mix. With `durable`, fsyncs file and directory.
+/// `path` may be a link (its target is written) but not a device, FIFO or folder (`output`).
 pub fn write_atomically(path: &Path, bytes: &[u8], durable: bool) -> Result<(), StoreError> {
-    let dir = path.parent().unwrap_or(Path::new("."));
+    let path = &crate::output::file_target(path)?;
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
     fs::create_dir_all(dir).map_err(io_err(dir))?;
     // Named after the final file, so leftovers of a killed write can be traced to their key.
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("file");
-    let mut file = tempfile::Builder::new().prefix(&format!(".tmp-{name}-")).tempfile_in(dir).map_err(io_err(dir))?;
+    let mut file = crate::output::temporary_file_in(dir, &format!(".tmp-{name}-"), "")?;
     file.write_all(bytes).map_err(io_err(path))?;
     if durable {
         file.as_file().sync_all().map_err(io_err(path))?;

@@ -38,6 +38,8 @@ pub enum TableError {
     BadValue { path: PathBuf, column: String, row: usize, message: String },
     #[error("{path}: the file is empty; expected {expected}")]
     Empty { path: PathBuf, expected: &'static str },
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
 }
 
 /// Writer settings fixed once so that identical tables give identical bytes: one codec, no
@@ -65,14 +67,15 @@ pub fn write_parquet(path: &Path, batch: &RecordBatch, metadata: &BTreeMap<Strin
 }
 
 /// Writes to a temporary file beside `path` and renames it into place, so a standalone stage
-/// run never leaves a partial file where a complete one is expected.
+/// run never leaves a partial file where a complete one is expected. `path` may be a link (its
+/// target is written) but not a device, FIFO or folder (`output`).
 pub fn write_parquet_atomically(path: &Path, batch: &RecordBatch, metadata: &BTreeMap<String, String>) -> Result<(), TableError> {
-    let io = |source| TableError::Io { path: path.to_path_buf(), source };
+    let path = &crate::output::file_target(path)?;
     let dir = match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir,
         _ => Path::new("."),
     };
-    let temporary = tempfile::Builder::new().prefix(".tmp-").suffix(".parquet").tempfile_in(dir).map_err(io)?;
+    let temporary = crate::output::temporary_file_in(dir, ".tmp-", ".parquet")?;
     write_parquet(temporary.path(), batch, metadata)?;
     temporary.persist(path).map_err(|e| TableError::Io { path: path.to_path_buf(), source: e.error })?;
     Ok(())

@@ -62,6 +62,9 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    let mut inputs = vec![args.input.as_path()];
+    inputs.extend(args.labels.as_deref());
+    celltopo::output::check_file(&args.out, &inputs)?;
     let on = match args.on {
         OnArg::All => ClusterOn::All,
         OnArg::Scored => ClusterOn::Scored,

@@ -68,6 +68,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    args.io.check(&[])?;
     let input = args.io.input.as_path();
     let kind = match args.kind {
         Kind::Gaussian => CurveKind::GaussianPersistence,

@@ -49,6 +49,7 @@ fn main() -> ExitCode {
 }
 
 fn diagrams(args: Args) -> Result<ExitCode> {
+    args.io.check(&[])?;
     let input = args.io.input.as_path();
     let mut positions = Table::read_any(input)?;
     let mut cell_types = args.cell_types.clone();

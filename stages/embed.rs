@@ -73,6 +73,7 @@ fn is_vector(data_type: &DataType) -> bool {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    celltopo::output::check_file(&args.out, &args.input.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
     if args.dims == 0 {
         bail!("--dims 0: allowed >= 1");
     }

@@ -89,6 +89,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    args.io.check(&[])?;
     let input = args.io.input.as_path();
     let infinite_deaths = match args.infinite_deaths {
         InfiniteDeathsArg::Drop => InfiniteDeaths::Drop,

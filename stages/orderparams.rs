@@ -47,6 +47,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    args.io.check(&[])?;
     let input = args.io.input.as_path();
     let frames: FrameSelection = args.frame.parse().map_err(|e| anyhow::anyhow!("--frame {e}"))?;
     let names = default_type_names(args.types);

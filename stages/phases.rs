@@ -35,6 +35,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    args.io.check(&args.thresholds.as_deref().into_iter().collect::<Vec<_>>())?;
     let input = args.io.input.as_path();
     let annotator: PhaseParams = match &args.thresholds {
         Some(path) => {

@@ -9,7 +9,7 @@ use clap::Parser;
 
 use celltopo::config::{DiagramsSection, Pipeline};
 use celltopo::pipeline::Graph;
-use celltopo::stage::report::{ReportInputs, ReportParams, materialise, report};
+use celltopo::stage::report::{ExistingFolder, ReportInputs, ReportParams, materialise, report};
 use celltopo::stage::{StageKind, write_standalone};
 use celltopo::store::{Lookup, Store};
 
@@ -93,6 +93,8 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    // Before any work: the folder must be new, empty or an earlier report.
+    celltopo::output::folder_target(&args.out, celltopo::report::html::GENERATOR)?;
     let index = match (&args.store, &args.pipeline) {
         (Some(store), Some(pipeline)) => from_store(store, pipeline, &args.out)?,
         _ => from_files(&args)?,
@@ -114,7 +116,7 @@ fn from_store(store: &Path, pipeline_file: &Path, out: &Path) -> Result<PathBuf>
             pipeline_file.display()
         );
     }
-    Ok(materialise(&store.artifact_path(&key), out)?)
+    Ok(materialise(&store.artifact_path(&key), out, ExistingFolder::OnlyReports)?)
 }
 
 fn from_files(args: &Args) -> Result<PathBuf> {
@@ -158,6 +160,7 @@ fn from_files(args: &Args) -> Result<PathBuf> {
         }
     };
     let inputs: Vec<(&str, &Path)> = by_role.iter().flat_map(|(role, paths)| paths.iter().map(move |p| (*role, *p))).collect();
+    celltopo::output::check_file(&table, &inputs.iter().map(|(_, path)| *path).collect::<Vec<_>>())?;
     write_standalone(StageKind::Report, &params, &inputs, &batch, &[], &table)?;
-    Ok(materialise(&table, &args.out)?)
+    Ok(materialise(&table, &args.out, ExistingFolder::OnlyReports)?)
 }

@@ -47,6 +47,9 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    let mut inputs = vec![args.clusters.as_path(), args.labels.as_path()];
+    inputs.extend(args.catalog.as_deref());
+    celltopo::output::check_file(&args.out, &inputs)?;
     let clusters = Table::read_any(&args.clusters)?;
     let labels = Table::read_any(&args.labels)?;
     let catalog = args.catalog.as_deref().map(Table::read_any).transpose()?;

@@ -94,6 +94,10 @@ fn main() -> ExitCode {
 }
 
 fn simulate(args: Args) -> Result<ExitCode> {
+    celltopo::output::check_file(&args.out, &args.params.as_deref().into_iter().collect::<Vec<_>>())?;
+    if let Some(png) = &args.png {
+        celltopo::output::check_file(png, &[args.out.as_path()])?;
+    }
     let mut model = match &args.params {
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;

@@ -40,6 +40,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    args.io.check(&args.test.as_deref().into_iter().collect::<Vec<_>>())?;
     let input = args.io.input.as_path();
     let test: SteadyParams = match &args.test {
         Some(path) => {

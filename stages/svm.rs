@@ -59,6 +59,7 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Args) -> Result<ExitCode> {
+    celltopo::output::check_file(&args.out, &[args.input.as_path(), args.labels.as_path()])?;
     if args.folds < 2 {
         bail!("--folds {}: allowed >= 2", args.folds);
     }

@@ -122,7 +122,7 @@ fn violations(modules: &[&str], forbidden_modules: &[&str], forbidden_words: &[&
 fn the_science_modules_never_see_files_arrow_or_the_store() {
     let found = violations(
         &SCIENCE,
-        &["table", "store", "stage", "config", "pipeline", "exec", "catalog", "archive", "gc"],
+        &["table", "store", "stage", "config", "pipeline", "exec", "catalog", "archive", "gc", "output"],
         &["arrow_array", "arrow_schema", "parquet", "std::fs"],
     );
     assert!(found.is_empty(), "science modules reaching for I/O:\n{}", found.join("\n"));

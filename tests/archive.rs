@@ -117,7 +117,7 @@ fn archive_never_overwrites_something_that_is_not_an_archive() {
     assert!(!scratch.celltopo(&["archive", "notes.txt"]).status.success());
     std::fs::create_dir(scratch.path().join("folder")).unwrap();
     let output = scratch.celltopo(&["archive", "folder"]);
-    assert!(stderr(&output).contains("it is a directory"), "{}", stderr(&output));
+    assert!(stderr(&output).contains("folder: refusing to write over a directory"), "{}", stderr(&output));
     // An earlier archive is replaced.
     scratch.ok(&["archive", "run.tar"]);
     scratch.ok(&["archive", "run.tar"]);

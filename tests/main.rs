@@ -23,6 +23,7 @@ mod features_orderparams;
 mod model_api;
 mod model_lammps;
 mod model_physics;
+mod outputs;
 mod phases_classify;
 mod phases_measures;
 mod phases_scipy;

@@ -275,7 +275,11 @@ pub fn finish(graph: &Graph, store: &Store) -> Result<Finished, ExecError> {
         }
         None => None,
     };
-    let report = crate::stage::report::materialise(&store.artifact_path(&graph.tasks[graph.report].key), &dir.join("report"))?;
+    let report = crate::stage::report::materialise(
+        &store.artifact_path(&graph.tasks[graph.report].key),
+        &dir.join("report"),
+        crate::stage::report::ExistingFolder::Replace,
+    )?;
     Ok(Finished { results, report })
 }
 

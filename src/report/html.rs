@@ -67,6 +67,10 @@ table{border-collapse:collapse;margin:1em 0;font-size:.92em}caption{text-align:l
 th,td{border:1px solid #ccc;padding:.25em .6em;text-align:right}th{background:#f3f3f3}th[colspan]{text-align:center}\
 td:first-child,th:first-child{text-align:left}";
 
+/// The line in every page's head that marks a folder as a celltopo report, so writing a report
+/// replaces an earlier one but never an unrelated folder.
+pub const GENERATOR: &str = "<meta name=\"generator\" content=\"celltopo\">";
+
 /// Renders `page` as a complete HTML5 document. All text is escaped; image paths are checked
 /// to be relative and inside the page's folder (no scheme, no leading `/` or `\`, no `..`) and
 /// are percent-encoded. The output depends on `page` only (no dates), so it can be diffed.
@@ -74,6 +78,8 @@ pub fn render(page: &Page) -> Result<String, ReportError> {
     let mut html = String::new();
     html.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
     html.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+    html.push_str(GENERATOR);
+    html.push('\n');
     // An empty inline icon stops browsers from requesting /favicon.ico (a console error offline).
     html.push_str("<link rel=\"icon\" href=\"data:,\">\n");
     writeln!(html, "<title>{}</title>", escape(&page.title)).ok();

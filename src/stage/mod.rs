@@ -57,6 +57,8 @@ pub enum StageError {
     #[error(transparent)]
     Table(#[from] table::TableError),
     #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
+    #[error(transparent)]
     Arrow(#[from] arrow_schema::ArrowError),
     #[error(transparent)]
     Model(#[from] crate::model::ModelError),
@@ -281,6 +283,8 @@ pub fn write_standalone<P: Serialize>(
     for (key, value) in extra {
         meta.insert(key.to_string(), value.clone());
     }
+    // The binaries check this before their work too; here it guards every caller.
+    crate::output::refuse_input(out, &inputs.iter().map(|(_, path)| *path).collect::<Vec<_>>())?;
     table::write_parquet_atomically(out, batch, &meta)?;
     Ok(())
 }

@@ -17,7 +17,7 @@ use crate::report::{self, SheetCell, Snapshot};
 use crate::stage::diagrams::{Cloud, FrameSelection, frames};
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 
 /// Parameters of the report task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -610,11 +610,21 @@ fn frame_columns(frame: &Cloud) -> FrameColumns {
     (frame.points.iter().map(|p| p.0[0]).collect(), frame.points.iter().map(|p| p.0[1]).collect(), frame.points.iter().map(|p| p.1).collect())
 }
 
+/// What `materialise` may replace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExistingFolder {
+    /// Whatever is at the path: for the folder inside a store, which is the store's own.
+    Replace,
+    /// Only an empty folder or an earlier report (see `output::folder_target`): for a folder
+    /// the user names, since `report --out ~` must not replace a home folder.
+    OnlyReports,
+}
+
 /// Writes a report artifact out as a folder, replacing the previous one whole: the files go to
 /// a temporary sibling folder that is then renamed into place. A folder that already holds
 /// exactly the artifact's files is left untouched, so a no-op rerun keeps its modification times
 /// (what rsync, make and Snakemake look at).
-pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError> {
+pub fn materialise(artifact: &Path, folder: &Path, existing: ExistingFolder) -> Result<PathBuf, StageError> {
     let table = Table::read(artifact)?;
     let paths = table.string_column("path")?;
     let bytes = table
@@ -631,13 +641,20 @@ pub fn materialise(artifact: &Path, folder: &Path) -> Result<PathBuf, StageError
     if folder_holds_exactly(folder, &files) {
         return Ok(folder.join("index.html"));
     }
-    let parent = folder.parent().unwrap_or(Path::new("."));
+    let folder = &match existing {
+        ExistingFolder::Replace => folder.to_path_buf(),
+        ExistingFolder::OnlyReports => crate::output::folder_target(folder, crate::report::html::GENERATOR)?,
+    };
+    let parent = match folder.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source: std::io::Error| StageError::Io { path, source }
     };
     std::fs::create_dir_all(parent).map_err(io(parent))?;
-    let staging = tempfile::Builder::new().prefix(".tmp-report-").tempdir_in(parent).map_err(io(parent))?;
+    let staging = crate::output::temporary_dir_in(parent, ".tmp-report-")?;
     for (relative, content) in &files {
         let target = staging.path().join(relative);
         if let Some(dir) = target.parent() {
