@@ -253,8 +253,9 @@ fn read_members(archive: &Path, mut keep: impl FnMut(&Member, &[u8]) -> Result<(
     Ok(seen)
 }
 
-/// Checks an archive: member names, the manifest's checksums, and that every record matches
-/// its artifact. Returns the number of members checked.
+/// Checks an archive: member names, the manifest's checksums, and the whole chain of every
+/// object: its record's preimage hashes to its key, its artifact's bytes are the record's
+/// checksum, and the artifact's footer names the key. Returns the number of members checked.
 pub fn verify(archive: &Path) -> Result<usize, ArchiveError> {
     let mut manifest_bytes = None;
     let mut records: Vec<Record> = Vec::new();
@@ -263,10 +264,18 @@ pub fn verify(archive: &Path) -> Result<usize, ArchiveError> {
         match member {
             Member::Manifest => manifest_bytes = Some(bytes.to_vec()),
             Member::Object { key, kind: ObjectKind::Record } => match serde_json::from_slice::<Record>(bytes) {
-                Ok(record) if record.key == *key => records.push(record),
-                Ok(record) => problems.push(format!("{}: record is for {}", member.name(), record.key)),
+                Ok(record) if record.key != *key => problems.push(format!("{}: record is for {}", member.name(), record.key)),
+                Ok(record) => match store::check_preimage(&record) {
+                    Ok(()) => records.push(record),
+                    Err(why) => problems.push(format!("{}: {why}", member.name())),
+                },
                 Err(e) => problems.push(format!("{}: malformed record: {e}", member.name())),
             },
+            Member::Object { key, kind: ObjectKind::Artifact } => {
+                if let Some(why) = store::footer_disagrees(&bytes::Bytes::copy_from_slice(bytes), key) {
+                    problems.push(format!("{}: {why}", member.name()));
+                }
+            }
             _ => {}
         }
         Ok(())
@@ -317,11 +326,18 @@ pub fn verify(archive: &Path) -> Result<usize, ArchiveError> {
 }
 
 /// Verifies an archive, then copies its objects and pipeline files into `store` (atomically per
-/// file, artifacts before records). Returns the number of files written.
-pub fn restore(archive: &Path, store: &Store) -> Result<usize, ArchiveError> {
+/// file, artifacts before records). An object the store already holds and verifies is kept as
+/// it is, never replaced.
+pub fn restore(archive: &Path, store: &Store) -> Result<Restored, ArchiveError> {
     verify(archive)?;
     let mut pending: Vec<(Member, Vec<u8>)> = Vec::new();
+    let mut held: BTreeMap<Key, bool> = BTreeMap::new();
     read_members(archive, |member, bytes| {
+        if let Member::Object { key, .. } = member
+            && *held.entry(*key).or_insert_with(|| store.lookup(key).is_ok_and(|found| found == store::Lookup::Valid))
+        {
+            return Ok(());
+        }
         if member.destination(store).is_some() {
             pending.push((member.clone(), bytes.to_vec()));
         }
@@ -338,7 +354,16 @@ pub fn restore(archive: &Path, store: &Store) -> Result<usize, ArchiveError> {
         let destination = member.destination(store).expect("filtered above");
         store::write_atomically(&destination, bytes, true)?;
     }
-    Ok(pending.len())
+    Ok(Restored { files: pending.len(), kept: held.values().filter(|&&valid| valid).count() })
+}
+
+/// What `restore` did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Restored {
+    /// Files written into the store.
+    pub files: usize,
+    /// Objects the store already held and verified, left as they were.
+    pub kept: usize,
 }
 
 #[cfg(test)]

@@ -326,6 +326,7 @@ impl Store {
         if record.key != *key || record.format != RECORD_FORMAT {
             return Err(StoreError::BadRecord { path, message: format!("record is for {} ({})", record.key, record.format) });
         }
+        check_preimage(&record).map_err(|message| StoreError::BadRecord { path, message })?;
         Ok(Some(record))
     }
 
@@ -385,6 +386,10 @@ impl Store {
                 record.artifact.blake3.short(16),
                 record.artifact.bytes
             )));
+        }
+        let file = File::open(&path).map_err(io_err(&path))?;
+        if let Some(reason) = footer_disagrees(&file, key) {
+            return Ok(Some(reason));
         }
         self.remember_fingerprint(key, &meta);
         Ok(None)
@@ -532,6 +537,30 @@ pub fn write_atomically(path: &Path, bytes: &[u8], durable: bool) -> Result<(), 
     Ok(())
 }
 
+/// A record is the artifact's own only if its preimage hashes to its key: an edited preimage (other
+/// parameters, other inputs) with the key left as it was would otherwise be believed.
+pub fn check_preimage(record: &Record) -> Result<(), String> {
+    match record.preimage.key() {
+        Ok(key) if key == record.key => Ok(()),
+        Ok(key) => Err(format!("its preimage hashes to {}, not to its key: the record was edited", key.short(16))),
+        Err(e) => Err(format!("its preimage cannot be hashed: {e}")),
+    }
+}
+
+/// Why the Parquet footer of an artifact (a file, or bytes in memory) does not name `key`, if it
+/// does not. With the bytes matching the record's checksum, this catches an artifact swapped for
+/// another's whose record checksum was edited to match: the footer names the other key.
+pub fn footer_disagrees<R: parquet::file::reader::ChunkReader>(artifact: &R, key: &Key) -> Option<String> {
+    match crate::table::footer_metadata(artifact) {
+        Ok(footer) => match footer.get(crate::table::META_KEY) {
+            Some(found) if *found == key.hex() => None,
+            Some(found) => Some(format!("its footer names the key {}, not its own: another artifact's bytes", &found[..found.len().min(16)])),
+            None => Some("its footer names no key".into()),
+        },
+        Err(e) => Some(format!("not a readable Parquet file: {e}")),
+    }
+}
+
 fn sync_dir(dir: &Path) -> Result<(), StoreError> {
     File::open(dir).and_then(|d| d.sync_all()).map_err(io_err(dir))
 }
@@ -545,21 +574,42 @@ mod tests {
         Preimage { stage: "test".into(), version: 1, params: json!({"value": value}), inputs: vec![] }
     }
 
-    fn publish(store: &Store, value: i64, bytes: &[u8]) -> Record {
+    /// A one-row Parquet file whose footer names `key`, as every stage writes its artifact.
+    fn artifact_bytes(key: &Key, value: i64) -> Vec<u8> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.parquet");
+        let column: arrow_array::ArrayRef = std::sync::Arc::new(arrow_array::Int64Array::from(vec![value]));
+        let batch = arrow_array::RecordBatch::try_from_iter([("value", column)]).unwrap();
+        let footer = std::collections::BTreeMap::from([(crate::table::META_KEY.to_string(), key.hex())]);
+        crate::table::write_parquet(&path, &batch, &footer).unwrap();
+        fs::read(path).unwrap()
+    }
+
+    fn publish(store: &Store, value: i64) -> Record {
         let pre = preimage(value);
         let key = pre.key().unwrap();
         let tmp = store.temporary_path(&key).unwrap();
-        fs::write(&tmp, bytes).unwrap();
+        fs::write(&tmp, artifact_bytes(&key, value)).unwrap();
         store.publish(&pre, &tmp, &RunInfo { wall_seconds: 0.0, finished_unix_seconds: 0 }).unwrap()
+    }
+
+    fn corrupt_because(store: &Store, key: &Key, says: &str) {
+        match store.lookup(key).unwrap() {
+            Lookup::Corrupt { reason } => assert!(reason.contains(says), "expected {says:?} in {reason:?}"),
+            other => panic!("expected corrupt ({says}), got {other:?}"),
+        }
+        assert!(store.verify_all().unwrap().iter().any(|(k, reason)| k == key && reason.contains(says)));
     }
 
     #[test]
     fn published_artifacts_are_found_and_verified() {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path()).unwrap();
-        let record = publish(&store, 1, b"hello");
-        assert_eq!(record.artifact, Digest { blake3: Key::of_bytes(b"hello"), bytes: 5 });
+        let record = publish(&store, 1);
+        let bytes = fs::read(store.artifact_path(&record.key)).unwrap();
+        assert_eq!(record.artifact, Digest { blake3: Key::of_bytes(&bytes), bytes: bytes.len() as u64 });
         assert_eq!(store.lookup(&record.key).unwrap(), Lookup::Valid);
+        assert!(store.verify_all().unwrap().is_empty());
         assert_eq!(store.lookup(&preimage(2).key().unwrap()).unwrap(), Lookup::Missing);
         assert_eq!(store.recorded_keys().unwrap(), vec![record.key]);
         let leftovers: Vec<_> = store.object_files().unwrap().into_iter().filter(|(_, n)| n.starts_with(".tmp-")).collect();
@@ -570,14 +620,53 @@ mod tests {
     fn truncation_and_bit_flips_are_detected() {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path()).unwrap();
-        let record = publish(&store, 1, b"hello world");
+        let record = publish(&store, 1);
         let path = store.artifact_path(&record.key);
-        fs::write(&path, b"hello").unwrap();
+        let bytes = fs::read(&path).unwrap();
+        fs::write(&path, &bytes[..bytes.len() - 5]).unwrap();
         assert!(matches!(store.lookup(&record.key).unwrap(), Lookup::Corrupt { reason } if reason.contains("truncated")));
-        fs::write(&path, b"hellO world").unwrap();
+        let mut flipped = bytes.clone();
+        flipped[bytes.len() / 2] ^= 1;
+        fs::write(&path, &flipped).unwrap();
         assert!(matches!(store.lookup(&record.key).unwrap(), Lookup::Corrupt { reason } if reason.contains("bytes differ")));
         fs::remove_file(&path).unwrap();
         assert!(matches!(store.lookup(&record.key).unwrap(), Lookup::Corrupt { reason } if reason.contains("missing")));
+    }
+
+    #[test]
+    fn an_artifact_swapped_for_another_with_its_checksum_edited_is_corrupt() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let (one, two) = (publish(&store, 1), publish(&store, 2));
+        // Two's bytes in one's place, and one's record made to agree with them.
+        fs::copy(store.artifact_path(&two.key), store.artifact_path(&one.key)).unwrap();
+        let forged = Record { artifact: two.artifact, ..one.clone() };
+        fs::write(store.record_path(&one.key), serde_json::to_vec_pretty(&forged).unwrap()).unwrap();
+        corrupt_because(&store, &one.key, "its footer names the key");
+        assert_eq!(store.lookup(&two.key).unwrap(), Lookup::Valid);
+    }
+
+    #[test]
+    fn an_edited_preimage_is_corrupt() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let record = publish(&store, 1);
+        // Same key, same checksum, other parameters: the record would explain the artifact wrongly.
+        let edited = Record { preimage: preimage(99), ..record.clone() };
+        fs::write(store.record_path(&record.key), serde_json::to_vec_pretty(&edited).unwrap()).unwrap();
+        corrupt_because(&store, &record.key, "its preimage hashes to");
+    }
+
+    #[test]
+    fn an_artifact_without_its_key_in_the_footer_is_corrupt() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let pre = preimage(5);
+        let key = pre.key().unwrap();
+        let tmp = store.temporary_path(&key).unwrap();
+        fs::write(&tmp, b"not parquet").unwrap();
+        store.publish(&pre, &tmp, &RunInfo { wall_seconds: 0.0, finished_unix_seconds: 0 }).unwrap();
+        corrupt_because(&store, &key, "not a readable Parquet file");
     }
 
     #[test]
@@ -594,7 +683,7 @@ mod tests {
     fn removal_takes_everything() {
         let dir = tempfile::tempdir().unwrap();
         let store = Store::open(dir.path()).unwrap();
-        let record = publish(&store, 3, b"abc");
+        let record = publish(&store, 3);
         store.remove(&record.key).unwrap();
         assert_eq!(store.lookup(&record.key).unwrap(), Lookup::Missing);
         let names: Vec<_> = store.object_files().unwrap().into_iter().map(|(_, n)| n).filter(|n| !n.ends_with(".lock")).collect();

@@ -81,6 +81,17 @@ pub fn write_parquet_atomically(path: &Path, batch: &RecordBatch, metadata: &BTr
     Ok(())
 }
 
+/// The key-value metadata of a Parquet footer, read without decoding any rows: of a `File`, or
+/// of bytes in memory (`bytes::Bytes`, as an archive member is).
+pub fn footer_metadata<R: parquet::file::reader::ChunkReader>(reader: &R) -> Result<BTreeMap<String, String>, parquet::errors::ParquetError> {
+    let metadata = parquet::file::metadata::ParquetMetaDataReader::new().parse_and_finish(reader)?;
+    Ok(key_value_map(metadata.file_metadata().key_value_metadata()))
+}
+
+fn key_value_map(pairs: Option<&Vec<KeyValue>>) -> BTreeMap<String, String> {
+    pairs.map(|kvs| kvs.iter().map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default())).collect()).unwrap_or_default()
+}
+
 /// A whole Parquet file in memory: its rows as one batch, and its footer metadata.
 pub struct Table {
     pub path: PathBuf,
@@ -96,12 +107,7 @@ impl Table {
         }
         let parquet = |source| TableError::Parquet { path: path.to_path_buf(), source };
         let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(parquet)?;
-        let metadata = builder
-            .metadata()
-            .file_metadata()
-            .key_value_metadata()
-            .map(|kvs| kvs.iter().map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default())).collect())
-            .unwrap_or_default();
+        let metadata = key_value_map(builder.metadata().file_metadata().key_value_metadata());
         let schema = builder.schema().clone();
         let reader = builder.build().map_err(parquet)?;
         let batches: Vec<RecordBatch> = reader.collect::<Result<_, _>>().map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;

@@ -288,8 +288,11 @@ fn run() -> Result<ExitCode> {
         }
         Command::Restore { archive, store } => {
             let store = Store::open(&store)?;
-            let files = archive::restore(&archive, &store)?;
-            println!("restored {files} files into {}", store.root().display());
+            let restored = archive::restore(&archive, &store)?;
+            println!("restored {} files into {}", restored.files, store.root().display());
+            if restored.kept > 0 {
+                println!("kept {} objects the store already held and verified (a restore never replaces a valid artifact)", restored.kept);
+            }
         }
         Command::Task { target, key, receipt } => {
             let (graph, store) = load(&target)?;

@@ -123,3 +123,120 @@ fn archive_never_overwrites_something_that_is_not_an_archive() {
     scratch.ok(&["archive", "run.tar"]);
     assert!(scratch.ok(&["verify", "run.tar"]).contains("members match"));
 }
+
+/// The members of a tar file, in order.
+fn members(tar_path: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    let mut archive = tar::Archive::new(std::fs::File::open(tar_path).unwrap());
+    let mut out = Vec::new();
+    for entry in archive.entries().unwrap() {
+        let mut entry = entry.unwrap();
+        let name = entry.path().unwrap().to_string_lossy().into_owned();
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut entry, &mut bytes).unwrap();
+        out.push((name, bytes));
+    }
+    out
+}
+
+/// Writes `members` as a tar with a manifest recomputed to match them, as a forger would.
+fn write_consistent_tar(path: &std::path::Path, members: &[(String, Vec<u8>)]) {
+    let mut manifest: serde_json::Value = serde_json::from_slice(&members.iter().find(|(n, _)| n == "MANIFEST.json").unwrap().1).unwrap();
+    let mut builder = tar::Builder::new(std::fs::File::create(path).unwrap());
+    for (name, bytes) in members.iter().filter(|(n, _)| n != "MANIFEST.json") {
+        manifest["members"][name] = serde_json::json!({"blake3": celltopo::canonical::Key::of_bytes(bytes).hex(), "bytes": bytes.len()});
+        let mut header = tar::Header::new_ustar();
+        header.set_size(bytes.len() as u64);
+        header.set_mode(0o644);
+        builder.append_data(&mut header, name, bytes.as_slice()).unwrap();
+    }
+    let manifest = serde_json::to_vec_pretty(&manifest).unwrap();
+    let mut header = tar::Header::new_ustar();
+    header.set_size(manifest.len() as u64);
+    builder.append_data(&mut header, "MANIFEST.json", manifest.as_slice()).unwrap();
+    builder.finish().unwrap();
+}
+
+fn record_of(members: &[(String, Vec<u8>)], stage: &str) -> Vec<(usize, serde_json::Value)> {
+    members
+        .iter()
+        .enumerate()
+        .filter(|(_, (name, _))| name.ends_with(".json") && !name.ends_with(".run.json") && name.starts_with("objects/"))
+        .map(|(i, (_, bytes))| (i, serde_json::from_slice::<serde_json::Value>(bytes).unwrap()))
+        .filter(|(_, record)| record["preimage"]["stage"] == stage)
+        .collect()
+}
+
+fn index_of(members: &[(String, Vec<u8>)], key: &str, extension: &str) -> usize {
+    members.iter().position(|(name, _)| name == &format!("objects/{}/{key}.{extension}", &key[..2])).unwrap()
+}
+
+#[test]
+fn a_self_consistent_forgery_of_swapped_artifacts_or_an_edited_preimage_fails_verification() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    scratch.ok(&["archive", "run.tar"]);
+    let original = members(&scratch.path().join("run.tar"));
+    let simulations = record_of(&original, "simulate");
+    let ((one_at, one), (_, two)) = (&simulations[0], &simulations[1]);
+    let (one_key, two_key) = (one["key"].as_str().unwrap(), two["key"].as_str().unwrap());
+
+    // Two's artifact in one's place, one's record checksum and the manifest edited to match.
+    let mut swapped = original.clone();
+    let (one_artifact, two_artifact) = (index_of(&original, one_key, "parquet"), index_of(&original, two_key, "parquet"));
+    swapped[one_artifact].1 = original[two_artifact].1.clone();
+    let mut forged = one.clone();
+    forged["artifact"] = two["artifact"].clone();
+    swapped[*one_at].1 = serde_json::to_vec_pretty(&forged).unwrap();
+    write_consistent_tar(&scratch.path().join("swapped.tar"), &swapped);
+    let output = scratch.celltopo(&["verify", "swapped.tar"]);
+    assert!(!output.status.success(), "a swapped artifact verified");
+    assert!(stderr(&output).contains(&format!("{}: its footer names the key {}", original[one_artifact].0, &two_key[..16])), "{}", stderr(&output));
+
+    // One's preimage edited (another seed), key and checksum left as they were.
+    let mut edited = original.clone();
+    let mut record = one.clone();
+    record["preimage"]["params"]["seed"] = serde_json::json!(12345);
+    edited[*one_at].1 = serde_json::to_vec_pretty(&record).unwrap();
+    write_consistent_tar(&scratch.path().join("edited.tar"), &edited);
+    let output = scratch.celltopo(&["verify", "edited.tar"]);
+    assert!(!output.status.success(), "an edited preimage verified");
+    assert!(stderr(&output).contains("its preimage hashes to"), "{}", stderr(&output));
+    for tar in ["swapped.tar", "edited.tar"] {
+        assert!(!scratch.celltopo(&["restore", tar, "--store", "data"]).status.success(), "{tar} restored");
+    }
+    assert!(scratch.ok(&["verify"]).contains("match their records"), "the store is intact");
+}
+
+#[test]
+fn restore_never_replaces_an_artifact_the_store_holds_and_verifies() {
+    let scratch = Scratch::new();
+    scratch.write("pipeline.yaml", SMALL);
+    scratch.ok(&["run", "--no-progress"]);
+    scratch.ok(&["archive", "run.tar"]);
+    let mut forged = members(&scratch.path().join("run.tar"));
+    // A forgery no check can see without recomputing: the score table rewritten with its footer
+    // (so its own key), its record's checksum and the manifest updated.
+    let (record_at, record) = record_of(&forged, "score").remove(0);
+    let key = record["key"].as_str().unwrap().to_string();
+    let artifact_at = index_of(&forged, &key, "parquet");
+    let path = scratch.path().join("score.parquet");
+    std::fs::write(&path, &forged[artifact_at].1).unwrap();
+    let table = celltopo::table::Table::read(&path).unwrap();
+    let rows = table.batch.num_rows();
+    celltopo::table::write_parquet(&path, &table.batch.slice(0, rows - 1), &table.metadata).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let mut record = record.clone();
+    record["artifact"] = serde_json::json!({"blake3": celltopo::canonical::Key::of_bytes(&bytes).hex(), "bytes": bytes.len()});
+    forged[artifact_at].1 = bytes;
+    forged[record_at].1 = serde_json::to_vec_pretty(&record).unwrap();
+    write_consistent_tar(&scratch.path().join("forged.tar"), &forged);
+    assert!(scratch.ok(&["verify", "forged.tar"]).contains("members match"), "the documented limit: a consistent forgery verifies");
+
+    let before = deterministic_files(&scratch.path().join("data"));
+    let restored = scratch.ok(&["restore", "forged.tar", "--store", "data"]);
+    assert!(restored.contains("kept 64 objects the store already held and verified"), "{restored}");
+    assert!(deterministic_files(&scratch.path().join("data")) == before, "a valid artifact was replaced");
+    let rerun = scratch.ok(&["run", "--no-progress"]);
+    assert_eq!(counts(&rerun), (64, 0, 64), "{rerun}");
+}
