@@ -152,7 +152,7 @@ impl Graph {
         let inputs: Vec<(String, usize)> =
             per_simulation.iter().filter(|(role, _)| *role == scatter.family).map(|(_, task)| ("features".to_string(), *task)).collect();
         let mut tasks = Vec::new();
-        for reduction in analysis.reductions.iter().filter(|r| !matches!(r, crate::embed::Method::None)) {
+        for reduction in analysis.reductions.iter().filter(|r| !matches!(r, crate::embed::Method::None {})) {
             let params = EmbedParams {
                 blocks: blocks.clone(),
                 reduction: reduction.clone(),

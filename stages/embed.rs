@@ -101,7 +101,7 @@ fn run(args: Args) -> Result<ExitCode> {
         }
     }
     let reduction = match args.method {
-        MethodArg::None => Method::None,
+        MethodArg::None => Method::None {},
         MethodArg::Pca => Method::Pca(PcaParams::default()),
         MethodArg::Umap => Method::Umap(UmapParams::default()),
         MethodArg::Phate => Method::Phate(PhateParams::default()),

@@ -9,7 +9,10 @@ fn method_serialises_with_a_tag_and_defaults() {
     let m: Method = serde_json::from_str(r#"{"method": "pca"}"#).unwrap();
     assert_eq!(m, Method::Pca(PcaParams::default()));
     let m: Method = serde_json::from_str(r#"{"method": "none"}"#).unwrap();
-    assert_eq!(m, Method::None);
+    assert_eq!(m, Method::None {});
+    // Serialised as before it refused stray keys, so task keys did not change.
+    assert_eq!(serde_json::to_string(&Method::None {}).unwrap(), r#"{"method":"none"}"#);
+    assert!(serde_json::from_str::<Method>(r#"{"method": "none", "dims": 3}"#).is_err());
     assert!(serde_json::from_str::<Method>(r#"{"method": "umap", "n_neighbours": 30}"#).is_err());
     assert!(serde_json::from_str::<Method>(r#"{"method": "tsne"}"#).is_err());
     let text = serde_json::to_string(&Method::Pca(PcaParams::default())).unwrap();
@@ -35,7 +38,7 @@ fn preprocessing_by_hand() {
 #[test]
 fn none_returns_the_raw_features() {
     let x = Matrix::new(2, 3, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]).unwrap();
-    let e = embed(&x, &Method::None, 20, 0).unwrap();
+    let e = embed(&x, &Method::None {}, 20, 0).unwrap();
     assert_eq!((e.rows, e.dims), (2, 3));
     assert_eq!(e.data, x.data);
 }

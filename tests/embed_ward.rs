@@ -21,7 +21,7 @@ fn ward_ari(method: &Method) -> f64 {
 
 #[test]
 fn raw_features() {
-    assert!(ward_ari(&Method::None) > FLOOR);
+    assert!(ward_ari(&Method::None {}) > FLOOR);
 }
 
 #[test]

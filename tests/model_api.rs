@@ -160,9 +160,59 @@ fn three_types_and_serde_round_trip() {
 #[test]
 fn runaway_positions_are_an_error_not_nan_frames() {
     // Δt/η overflows to infinity although both are finite and positive: the first move sends the
-    // cells to ±∞/NaN, which the next list rebuild reports.
+    // cells to ±∞, an infinitely long step.
     let params = ModelParams { eta: 1e-310, ..small() };
-    assert!(matches!(simulate(&params, 1, &mut |_| {}), Err(ModelError::NonFinite { step: 1, .. })));
+    assert!(matches!(simulate(&params, 1, &mut |_| {}), Err(ModelError::Unstable { step: 1, moved, .. }) if moved.is_infinite()));
+}
+
+#[test]
+fn an_unstable_integration_is_an_error_that_names_dt() {
+    // Adhesion 1e300 (finite, so valid): pair forces of ~1e298 throw cells ~1e296 in the first
+    // step. Before the check the run published positions near 1e281 in a box of half-width 8.
+    let params = ModelParams { adhesion: vec![vec![1e300, 0.0], vec![0.0, 0.01]], ..small() };
+    match simulate(&params, 1, &mut |_| {}) {
+        Err(ModelError::Unstable { step: 1, moved, limit, dt, .. }) => {
+            assert!(moved > 1e200, "{moved}");
+            // Half the Verlet skin of 0.1.
+            assert_eq!((limit, dt), (0.05, 0.02));
+        }
+        other => panic!("expected Unstable at step 1, got {other:?}"),
+    }
+    // dt = 20 (1,000 × the paper's): self-propulsion alone (0.005) moves a cell 20 × 0.005 = 0.1
+    // per step, twice the bound.
+    let params = ModelParams { dt: 20.0, ..small() };
+    let error = simulate(&params, 1, &mut |_| {}).unwrap_err();
+    assert!(matches!(error, ModelError::Unstable { step: 1, .. }), "{error:?}");
+    assert!(error.to_string().contains("Lower dt (now 20)"), "{error}");
+    // dt = 2 (100 ×) moves cells 0.01 per step from propulsion: within the bound, so it runs.
+    assert!(simulate(&ModelParams { dt: 2.0, steps: 200, ..small() }, 1, &mut |_| {}).is_ok());
+}
+
+#[test]
+fn a_run_storing_more_positions_than_the_memory_budget_is_refused_before_any_work() {
+    use celltopo::model::MAX_STORED_POSITIONS;
+    assert_eq!(MAX_STORED_POSITIONS, 25_000_000);
+    // 10^15 steps with the paper's 50,000-step snapshots: 2·10^10 + 1 frames of 200 cells.
+    let params = ModelParams { steps: 10u64.pow(15), ..ModelParams::default() };
+    match params.validate() {
+        Err(error @ ModelError::Invalid { .. }) => {
+            let text = error.to_string();
+            assert!(text.contains("`snapshot_every` = 50000") && text.contains("would store 4000000000200"), "{text}");
+        }
+        other => panic!("expected Invalid, got {other:?}"),
+    }
+    // The budget holds 25,000,000 / 200 = 125,000 frames: step 0 and 124,999 multiples fit, one
+    // more does not.
+    let at = |multiples: u64| ModelParams { steps: 50_000 * multiples, ..ModelParams::default() };
+    assert_eq!(at(124_999).recorded_frames(), 125_000);
+    assert!(at(124_999).validate().is_ok());
+    assert_eq!(invalid_field(&at(125_000)), "snapshot_every");
+    // Only the final frame: the same run length stores one frame and is allowed.
+    assert!(ModelParams { steps: 10u64.pow(15), snapshot_every: 0, ..ModelParams::default() }.validate().is_ok());
+    // With proliferation the population can grow to max_cells, so that is what is counted.
+    let growing =
+        ModelParams { steps: 50_000 * 1_250, proliferation: Some(Proliferation { max_cells: 20_000, ..Proliferation::default() }), ..ModelParams::default() };
+    assert_eq!(invalid_field(&growing), "snapshot_every");
 }
 
 #[test]

@@ -531,6 +531,15 @@ mod tests {
     }
 
     #[test]
+    fn a_stray_key_under_any_reduction_is_refused_none_included() {
+        for method in ["none", "pca"] {
+            let error =
+                parse(&format!("seed: 1\nsweep: {{}}\nanalysis:\n  reductions:\n    - method: {method}\n      whitenn: true\n")).unwrap_err().to_string();
+            assert!(error.contains("unknown field `whitenn`"), "{method}: {error}");
+        }
+    }
+
+    #[test]
     fn malformed_yaml_is_located() {
         let error = parse("seed: 1\nsweep: [j_bb: 0.1\n").unwrap_err().to_string();
         assert!(error.starts_with("p.yaml:"), "{error}");

@@ -158,7 +158,7 @@ impl Default for AnalysisSection {
             families: vec!["images".into(), "curves".into(), "orderparams".into()],
             cell_types: vec!["both".into(), "blue".into(), "orange".into()],
             features: None,
-            reductions: vec![Method::None],
+            reductions: vec![Method::None {}],
             preprocess: Preprocess::default(),
             dims: 20,
             clusters: None,

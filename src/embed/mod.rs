@@ -68,8 +68,11 @@ impl Matrix {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Method {
-    /// The raw features, unchanged (the paper's "N/A" rows); `dims` is ignored.
-    None,
+    /// The raw features, unchanged (the paper's "N/A" rows); `dims` is ignored. A struct variant
+    /// with no fields rather than a unit variant, so that `deny_unknown_fields` refuses a stray
+    /// key under `- method: none` as it does under every other method (serde ignores extra keys
+    /// of a unit variant); it serialises the same, `{"method": "none"}`, so keys do not change.
+    None {},
     Pca(PcaParams),
     Umap(UmapParams),
     Phate(PhateParams),
@@ -80,7 +83,7 @@ impl Method {
     /// The method's tag, as results tables and keys name it.
     pub fn name(&self) -> &'static str {
         match self {
-            Method::None => "none",
+            Method::None {} => "none",
             Method::Pca(_) => "pca",
             Method::Umap(_) => "umap",
             Method::Phate(_) => "phate",
@@ -188,11 +191,11 @@ pub fn preprocess(x: &Matrix, p: &Preprocess) -> Result<Matrix, EmbedError> {
 /// Reduces `x` to `dims` dimensions with `method`; `seed` drives every random choice.
 pub fn embed(x: &Matrix, method: &Method, dims: usize, seed: u64) -> Result<Embedding, EmbedError> {
     x.validate()?;
-    if !matches!(method, Method::None) && dims == 0 {
+    if !matches!(method, Method::None {}) && dims == 0 {
         return Err(invalid("dims", dims, "≥ 1"));
     }
     match method {
-        Method::None => Ok(Embedding { rows: x.rows, dims: x.cols, data: x.data.clone(), info: serde_json::json!({}) }),
+        Method::None {} => Ok(Embedding { rows: x.rows, dims: x.cols, data: x.data.clone(), info: serde_json::json!({}) }),
         Method::Pca(p) => Ok(pca(x, dims, p, seed)?.into_embedding()),
         Method::Umap(p) => umap(x, dims, p, seed),
         Method::Phate(p) => phate(x, dims, p),

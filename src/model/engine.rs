@@ -219,7 +219,7 @@ impl Engine {
             self.rebuild_list()?;
         }
         self.compute_forces();
-        self.list_stale = self.move_cells();
+        self.list_stale = self.move_cells()?;
         self.step += 1;
         if self.step >= self.earliest_repolarisation {
             self.repolarise_due_cells();
@@ -254,21 +254,40 @@ impl Engine {
     }
 
     /// x ← x + (Δt/η)(P + F); returns whether some cell moved far enough to need a list rebuild.
-    fn move_cells(&mut self) -> bool {
+    /// A step longer than half the skin is refused: the list, rebuilt only after the step, could
+    /// already have missed a pair (a NaN move is reported as non-finite at the rebuild instead).
+    fn move_cells(&mut self) -> Result<bool, ModelError> {
         let k = self.mobility_step;
         let limit = self.rebuild_displacement_sq;
         let mut stale = false;
+        let mut longest_step_sq = 0.0f64;
         let cells = self.x.iter_mut().zip(self.y.iter_mut()).zip(self.polarity_x.iter().zip(&self.polarity_y));
         let kinetics = self.force.iter().zip(self.built_x.iter().zip(&self.built_y));
         for (((x, y), (px, py)), (&[fx, fy], (bx, by))) in cells.zip(kinetics) {
-            *x += k * (px + fx);
-            *y += k * (py + fy);
+            let (dx, dy) = (k * (px + fx), k * (py + fy));
+            *x += dx;
+            *y += dy;
+            longest_step_sq = longest_step_sq.max(dx * dx + dy * dy);
             let (ux, uy) = (*x - bx, *y - by);
             // A NaN also triggers a rebuild, where it is reported.
             let moved = ux * ux + uy * uy;
             stale |= moved > limit || moved.is_nan();
         }
-        stale
+        if longest_step_sq > limit {
+            return Err(self.unstable_step(limit));
+        }
+        Ok(stale)
+    }
+
+    /// The error for a step longer than √`limit`, naming the first cell that made it.
+    fn unstable_step(&self, limit: f64) -> ModelError {
+        let k = self.mobility_step;
+        let step_sq = |i: usize| {
+            let (dx, dy) = (k * (self.polarity_x[i] + self.force[i][0]), k * (self.polarity_y[i] + self.force[i][1]));
+            dx * dx + dy * dy
+        };
+        let cell = (0..self.x.len()).find(|&i| step_sq(i) > limit).unwrap_or(0);
+        ModelError::Unstable { step: self.step + 1, cell, moved: step_sq(cell).sqrt(), limit: limit.sqrt(), dt: self.params.dt }
     }
 
     fn repolarise_due_cells(&mut self) {

@@ -52,6 +52,27 @@ pub enum ModelError {
         dividing: usize,
     },
 
+    /// One step moved a cell further than half the neighbour list's skin: the list can then miss
+    /// a pair, so the integration no longer follows the model (an explicit Euler step that large
+    /// is also far outside its stable range).
+    #[error(
+        "the integration is unstable: cell {cell} moved {moved:.3e} in one step at step {step} (allowed < {limit}, \
+         half the neighbour list's skin; the model's cells move ~1e-4 per step). Lower dt (now {dt}), \
+         raise eta or lower the adhesion or propulsion"
+    )]
+    Unstable {
+        /// Step at which it was detected (the step that made the move).
+        step: u64,
+        /// Index of the cell.
+        cell: usize,
+        /// Its displacement in that step.
+        moved: f64,
+        /// The largest allowed displacement per step.
+        limit: f64,
+        /// The time step, the first parameter to change.
+        dt: f64,
+    },
+
     /// A position became NaN or infinite (only possible with extreme `dt`, `eta` or adhesion values).
     #[error("cell {cell} has a non-finite position at step {step}; reduce dt/eta or the adhesion strengths")]
     NonFinite {

@@ -115,6 +115,14 @@ const HEXAGONAL_PACKING_COVERAGE: f64 = 0.906_899_682_117_108_9;
 
 /// Largest population a simulation may hold (cell indices are stored as `u32`).
 pub const MAX_CELLS_LIMIT: usize = 10_000_000;
+/// Most positions (cells × recorded frames) one simulation may store. The simulate stage holds
+/// them three times while writing (frames, Arrow columns, Parquet pages): measured peak memory
+/// grows by ~96 bytes per position (20,000 and 80,000 cells, 21 frames: 47 and 168 MB), so
+/// this caps a run near 2.4 GB, leaving room for two jobs on a 24 GB machine. The paper's runs
+/// store 200 × 101.
+pub const MAX_STORED_POSITIONS: usize = 25_000_000;
+/// Peak memory per stored position, measured as above.
+const BYTES_PER_STORED_POSITION: u64 = 96;
 /// Largest number of cell types (types are stored as `u8`).
 pub const MAX_TYPES: usize = 256;
 
@@ -222,6 +230,7 @@ impl ModelParams {
                 ));
             }
         }
+        self.check_stored_positions()?;
         if let Some(p) = &self.proliferation {
             if p.cycle_steps == 0 {
                 return Err(ModelError::invalid("proliferation.cycle_steps", 0, ">= 1"));
@@ -240,6 +249,39 @@ impl ModelParams {
             if p.max_cells < self.n_cells || p.max_cells > MAX_CELLS_LIMIT {
                 return Err(ModelError::invalid("proliferation.max_cells", p.max_cells, format!("n_cells = {} ..= {MAX_CELLS_LIMIT}", self.n_cells)));
             }
+        }
+        Ok(())
+    }
+}
+
+impl ModelParams {
+    /// Frames the run records: step 0, every multiple of `snapshot_every`, and the last step.
+    pub fn recorded_frames(&self) -> u64 {
+        match self.steps.checked_div(self.snapshot_every) {
+            None => 1,
+            Some(multiples) => multiples + 1 + u64::from(!self.steps.is_multiple_of(self.snapshot_every)),
+        }
+    }
+
+    /// Refuses a run whose recorded positions would not fit the memory budget, before any work
+    /// (`steps: 10^15` would otherwise run until the machine runs out of memory).
+    fn check_stored_positions(&self) -> Result<(), ModelError> {
+        let population = self.proliferation.as_ref().map_or(self.n_cells, |p| p.max_cells.max(self.n_cells)) as u128;
+        let rows = population * u128::from(self.recorded_frames());
+        if rows > MAX_STORED_POSITIONS as u128 {
+            let field = if self.snapshot_every == 0 { "n_cells" } else { "snapshot_every" };
+            let value = if self.snapshot_every == 0 { self.n_cells.to_string() } else { self.snapshot_every.to_string() };
+            return Err(ModelError::invalid(
+                field,
+                value,
+                format!(
+                    "a run that stores at most {MAX_STORED_POSITIONS} positions (~{:.1} GB while writing, ~{BYTES_PER_STORED_POSITION} bytes each): \
+                     {} frames (steps = {}) × up to {population} cells would store {rows}. Raise snapshot_every or lower steps",
+                    (MAX_STORED_POSITIONS as u64 * BYTES_PER_STORED_POSITION) as f64 / 1e9,
+                    self.recorded_frames(),
+                    self.steps
+                ),
+            ));
         }
         Ok(())
     }
