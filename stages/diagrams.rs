@@ -6,7 +6,6 @@ use std::sync::Arc;
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 
-use celltopo::config::default_type_names;
 use celltopo::stage::diagrams::{DiagramsParams, FrameSelection, default_subset_names, resolve_subsets, run};
 use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
@@ -52,7 +51,7 @@ fn diagrams(args: Args) -> Result<ExitCode> {
     args.io.check(&[])?;
     let input = args.io.input.as_path();
     let mut positions = Table::read_any(input)?;
-    let mut cell_types = args.cell_types.clone();
+    let cell_types = args.cell_types.clone();
     if positions.column("cell_type")?.data_type() == &arrow_schema::DataType::Utf8 {
         // Names: map them to indices with --cell-types, refusing any other name.
         let names = positions.string_column("cell_type")?;
@@ -75,12 +74,16 @@ fn diagrams(args: Args) -> Result<ExitCode> {
         if largest > u8::MAX as u64 {
             bail!("{}: column `cell_type` holds {largest}; cell type indices go up to 255", input.display());
         }
-        let largest = largest as usize;
-        if largest >= cell_types.len() {
-            if args.cell_types != ["blue", "orange"] {
-                bail!("{}: cell_type {largest} has no name in --cell-types {}", input.display(), cell_types.join(","));
-            }
-            cell_types = default_type_names(largest + 1);
+        // A type index without a name is refused, not given an invented one: a 1-based file or
+        // a stray value would otherwise become an extra cell type silently.
+        if largest as usize >= cell_types.len() {
+            bail!(
+                "{}: column `cell_type` holds {largest}, but --cell-types names {} types ({}); allowed 0 ..= {}, or name every type with --cell-types",
+                input.display(),
+                cell_types.len(),
+                cell_types.join(","),
+                cell_types.len().saturating_sub(1)
+            );
         }
     }
     let frames: FrameSelection = args.frame.parse().map_err(|e| anyhow::anyhow!("--frame {e}"))?;

@@ -2,7 +2,7 @@
 
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Result, bail};
 use clap::Parser;
 
 use celltopo::config::default_type_names;
@@ -49,6 +49,9 @@ fn main() -> ExitCode {
 fn run(args: Args) -> Result<ExitCode> {
     args.io.check(&[])?;
     let input = args.io.input.as_path();
+    if args.types == 0 {
+        bail!("--types 0: allowed >= 1");
+    }
     let frames: FrameSelection = args.frame.parse().map_err(|e| anyhow::anyhow!("--frame {e}"))?;
     let names = default_type_names(args.types);
     let mut subset_names = vec!["all".to_string()];
@@ -62,7 +65,14 @@ fn run(args: Args) -> Result<ExitCode> {
         angular_bins: if args.authors_angular_bins { AngularBins::AuthorsLinspace } else { AngularBins::Centred },
     };
     let params = OrderparamsParams { frames, subsets, order };
-    let (batch, shapes) = orderparams(&Table::read_any(input)?, &params)?;
+    let positions = Table::read_any(input)?;
+    // A cell of a type beyond --types belongs to no per-type subset: refused, not left out.
+    if let Some(largest) = positions.u64_column("cell_type")?.into_iter().max()
+        && largest >= args.types as u64
+    {
+        bail!("{}: column `cell_type` holds {largest}; with --types {} allowed 0 ..= {} (raise --types)", input.display(), args.types, args.types - 1);
+    }
+    let (batch, shapes) = orderparams(&positions, &params)?;
     write_standalone(StageKind::Orderparams, &params, &[("positions", input)], &batch, &[(META_SHAPES, shapes)], &args.io.out)?;
     eprintln!("wrote {} ({} rows)", args.io.out.display(), batch.num_rows());
     Ok(ExitCode::SUCCESS)

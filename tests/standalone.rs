@@ -308,3 +308,27 @@ fn an_empty_input_file_is_named_as_empty() {
         assert!(!scratch.path().join("out.parquet").exists());
     }
 }
+
+#[test]
+fn a_cell_type_index_without_a_name_is_refused_not_invented_or_dropped() {
+    let scratch = Scratch::new();
+    // Types 0..=2 (three types) with the default two names; then a 1-based file (1, 2).
+    scratch.write("three.csv", "x,y,cell_type\n0,0,0\n1,0,1\n0,1,2\n");
+    let diagrams = run(env!("CARGO_BIN_EXE_diagrams"), &["--input", "three.csv", "--out", "d.parquet"], &scratch);
+    assert!(!diagrams.status.success(), "a third type was invented");
+    assert!(
+        stderr(&diagrams).contains("three.csv: column `cell_type` holds 2, but --cell-types names 2 types (blue,orange); allowed 0 ..= 1"),
+        "{}",
+        stderr(&diagrams)
+    );
+    let orderparams = run(env!("CARGO_BIN_EXE_orderparams"), &["--input", "three.csv", "--out", "o.parquet"], &scratch);
+    assert!(!orderparams.status.success(), "the third type's cell was left out");
+    assert!(stderr(&orderparams).contains("holds 2; with --types 2 allowed 0 ..= 1 (raise --types)"), "{}", stderr(&orderparams));
+    assert!(!scratch.path().join("d.parquet").exists() && !scratch.path().join("o.parquet").exists());
+    // Naming the third type (or raising --types) is the way through.
+    ok(env!("CARGO_BIN_EXE_diagrams"), &["--input", "three.csv", "--cell-types", "a,b,c", "--out", "d.parquet"], &scratch);
+    ok(env!("CARGO_BIN_EXE_orderparams"), &["--input", "three.csv", "--types", "3", "--out", "o.parquet"], &scratch);
+    let subsets: std::collections::BTreeSet<String> =
+        Table::read(&scratch.path().join("d.parquet")).unwrap().string_column("subset").unwrap().into_iter().collect();
+    assert!(subsets.contains("c") && subsets.contains("all"), "{subsets:?}");
+}

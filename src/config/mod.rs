@@ -166,8 +166,10 @@ impl SweepPoint {
 }
 
 /// Largest number of simulations one pipeline may declare; a typo such as a 10^4-long list is
-/// caught here rather than after hours of work.
-pub const MAX_SIMULATIONS: usize = 1_000_000;
+/// caught here rather than after hours of work. The task graph is held in memory whole: measured
+/// ~54 KB per simulation (`celltopo plan` peak RSS, 400 and 10,000 simulations: 31 and 547 MB),
+/// so this cap keeps planning near 5.4 GB and under a minute. (The paper's sweep is 1,536.)
+pub const MAX_SIMULATIONS: usize = 100_000;
 
 impl Pipeline {
     pub fn load(path: &Path) -> Result<Pipeline, ConfigError> {
@@ -369,7 +371,13 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
         .try_fold(1usize, |acc, n| acc.checked_mul(n))
         .unwrap_or(usize::MAX);
     if total > MAX_SIMULATIONS {
-        return Err(map.invalid("sweep", format!("{total} simulations"), format!("at most {MAX_SIMULATIONS}")));
+        return Err(map.invalid(
+            "sweep",
+            format!("{total} simulations"),
+            format!(
+                "at most {MAX_SIMULATIONS} (the task graph is held in memory, ~54 KB per simulation; split the sweep into several pipelines sharing one store)"
+            ),
+        ));
     }
     let adhesion_axis = adhesion_axis(sweep);
     let mut points = Vec::with_capacity(total);
@@ -521,7 +529,12 @@ mod tests {
         let values = format!("[{}]", (0..2000).map(|i| format!("{}", i as f64 * 1e-4)).collect::<Vec<_>>().join(", "));
         let text = format!("seed: 1\nsweep:\n  j_bb: {values}\n  j_oo: {values}\n  j_bo: {values}\n");
         let error = parse(&text).unwrap_err().to_string();
-        assert!(error.contains("`sweep` = 8000000000 simulations: allowed at most 1000000"), "{error}");
+        assert!(error.contains("`sweep` = 8000000000 simulations: allowed at most 100000"), "{error}");
+        // The cap itself: 1,000 × 100 × 1 points fit, twice that does not.
+        let list = |n: usize| format!("[{}]", (0..n).map(|i| format!("{}", i as f64 * 1e-4)).collect::<Vec<_>>().join(", "));
+        assert_eq!(parse(&format!("seed: 1\nsweep:\n  j_bb: {}\n  j_oo: {}\n  j_bo: [0]\n", list(1000), list(100))).unwrap().points.len(), 100_000);
+        let error = parse(&format!("seed: 1\nsweep:\n  j_bb: {}\n  j_oo: {}\n  j_bo: [0, 0.1]\n", list(1000), list(100))).unwrap_err().to_string();
+        assert!(error.contains("`sweep` = 200000 simulations: allowed at most 100000 (the task graph is held in memory"), "{error}");
     }
 
     #[test]
