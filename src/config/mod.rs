@@ -5,6 +5,7 @@
 //! keys are errors, and every error names `file:line:column`, the key, the value and the allowed
 //! range. Everything is validated before any work starts.
 
+mod messages;
 mod sections;
 mod source_map;
 
@@ -165,6 +166,32 @@ impl SweepPoint {
     }
 }
 
+/// A value of the wrong type (`n_cells: -5`, `dt: .nan`) as a located `Invalid` error that names
+/// its key, its value and what is allowed, like every range error; `None` for other errors. The
+/// key is found by the error's position in the document read as a tree of positions.
+fn wrong_scalar(error: &serde_saphyr::Error, text: &str, file: &str) -> Option<ConfigError> {
+    let allowed = match error.without_snippet() {
+        serde_saphyr::Error::InvalidScalar { ty, .. } => messages::scalar_kind(ty),
+        serde_saphyr::Error::NonFiniteFloat { .. } => "a finite number".to_string(),
+        _ => return None,
+    };
+    let location = error.location()?;
+    let (line, column) = (location.line(), location.column());
+    let tree: Spanned<Node> = serde_saphyr::from_str_with_options(text, positions_only()).ok()?;
+    let mut positions = HashMap::new();
+    collect_positions(&tree, "", &mut positions);
+    let key = positions.into_iter().filter(|(key, at)| *at == (line, column) && !key.is_empty()).map(|(key, _)| key).max_by_key(String::len)?;
+    Some(ConfigError::Invalid { file: file.into(), location: format!("{line}:{column}"), key, value: messages::scalar_at(text, line, column)?, allowed })
+}
+
+/// Parser options for reading the document as a tree of positions: a non-finite value passes as
+/// a string, since the typed parse and validation (not the position map) judge values.
+fn positions_only() -> serde_saphyr::Options {
+    let mut options = serde_saphyr::Options::default();
+    options.non_finite_float_policy = serde_saphyr::NonFiniteFloatPolicy::AsString;
+    options
+}
+
 /// Largest number of simulations one pipeline may declare; a typo such as a 10^4-long list is
 /// caught here rather than after hours of work. The task graph is held in memory whole: measured
 /// ~54 KB per simulation (`celltopo plan` peak RSS, 400 and 10,000 simulations: 31 and 547 MB),
@@ -197,15 +224,18 @@ impl Pipeline {
     pub fn parse(text: &str, file: &str, default_name: &str) -> Result<Pipeline, ConfigError> {
         let syntax = |e: serde_saphyr::Error| {
             let (line, column) = e.location().map(|l| (l.line(), l.column())).unwrap_or((0, 0));
-            let rendered = e.to_string().replace("<input>", file);
+            let rendered = e.render_with_formatter(&messages::PipelineMessages).replace("<input>", file);
             let first = rendered.lines().next().unwrap_or_default();
             // serde-saphyr's first line reads "error: line L column C: message"; keep the message.
             let message = first.split_once(&format!("line {line} column {column}: ")).map(|(_, m)| m).unwrap_or(first);
             let snippet: Vec<&str> = rendered.lines().skip(1).collect();
             ConfigError::Syntax { file: file.into(), line, column, message: format!("{message}\n{}", snippet.join("\n")) }
         };
-        let raw: RawPipeline = serde_saphyr::from_str(text).map_err(syntax)?;
-        let tree: Spanned<Node> = serde_saphyr::from_str(text).map_err(syntax)?;
+        let raw: RawPipeline = match serde_saphyr::from_str(text) {
+            Ok(raw) => raw,
+            Err(e) => return Err(wrong_scalar(&e, text, file).unwrap_or_else(|| syntax(e))),
+        };
+        let tree: Spanned<Node> = serde_saphyr::from_str_with_options(text, positions_only()).map_err(syntax)?;
         let mut positions = HashMap::new();
         collect_positions(&tree, "", &mut positions);
         let map = SourceMap { file: file.into(), positions };
@@ -573,7 +603,27 @@ mod tests {
         let error = parse("seed: 1\nsweep:\n  j_bb: []\n").unwrap_err().to_string();
         assert!(error.contains("`sweep.j_bb` = []: allowed a non-empty list"), "{error}");
         let error = parse("seed: 1\nsweep: {}\nsimulate:\n  dt: .nan\n").unwrap_err().to_string();
-        assert!(error.starts_with("p.yaml:4:7: non-finite float"), "{error}");
+        assert_eq!(error, "p.yaml:4:7: `simulate.dt` = NaN: allowed finite and > 0");
+    }
+
+    #[test]
+    fn parser_errors_speak_of_the_pipeline_not_of_the_parser() {
+        // A value of the wrong type: key, value and what is allowed, like a range error.
+        let error = parse("seed: 1\nsweep: {}\nsimulate:\n  n_cells: -5\n").unwrap_err().to_string();
+        assert_eq!(error, "p.yaml:4:12: `simulate.n_cells` = -5: allowed a whole number from 0 to 18446744073709551615");
+        let error = parse("seed: 1\nsweep:\n  j_bb: [0.25, wide]\n").unwrap_err().to_string();
+        assert_eq!(error, "p.yaml:3:16: `sweep.j_bb[1]` = wide: allowed a number");
+        // No parser advice, no debug output.
+        let error = parse("seed: 1\nsweep: {}\nseed: 2\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:3:1: `seed` is set twice in the same section; keep one"), "{error}");
+        let values = vec!["0.1"; 300_000].join(",");
+        let error = parse(&format!("seed: 1\nsweep:\n  j_bb: [{values}]\n")).unwrap_err().to_string();
+        assert!(error.contains("larger or more deeply nested than any pipeline needs"), "{error}");
+        for advice in ["DuplicateKeyPolicy", "Options", "Nodes {", "budget breached", "configured policy"] {
+            assert!(!error.contains(advice), "{error}");
+        }
+        let error = parse("seed: 1\nsweep: {}\nanalysis:\n  reductions:\n    - method: none\n      dims: 3\n").unwrap_err().to_string();
+        assert!(error.contains("unknown field `dims`: this takes no options"), "{error}");
     }
 
     #[test]
