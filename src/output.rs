@@ -62,17 +62,24 @@ pub fn file_kind(kind: fs::FileType) -> &'static str {
 /// The path an output named `out` is renamed onto: `out` itself, or the file a symbolic link
 /// at `out` points to. Refuses directories, devices, FIFOs, sockets and links to nothing.
 pub fn file_target(out: &Path) -> Result<PathBuf, OutputError> {
-    let target = match fs::symlink_metadata(out) {
-        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(out.to_path_buf()),
-        Err(e) => return Err(io_err(out)(e)),
-        Ok(meta) if meta.file_type().is_symlink() => link_target(out)?,
-        Ok(_) => out.to_path_buf(),
-    };
+    let Some(target) = existing_through_links(out)? else { return Ok(out.to_path_buf()) };
     match fs::metadata(&target) {
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(target),
         Err(e) => Err(io_err(&target)(e)),
         Ok(meta) if meta.file_type().is_file() => Ok(target),
         Ok(meta) => Err(OutputError::NotAFile { path: out.to_path_buf(), kind: file_kind(meta.file_type()) }),
+    }
+}
+
+/// What an output named `out` stands for once links are followed: `None` when nothing is
+/// there yet, `out` itself when it is not a link, else the link's final target (a link to
+/// nothing is refused, since renaming onto it would replace the link, not fill its target).
+fn existing_through_links(out: &Path) -> Result<Option<PathBuf>, OutputError> {
+    match fs::symlink_metadata(out) {
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(io_err(out)(e)),
+        Ok(meta) if meta.file_type().is_symlink() => link_target(out).map(Some),
+        Ok(_) => Ok(Some(out.to_path_buf())),
     }
 }
 
@@ -126,12 +133,7 @@ pub fn temporary_dir_in(dir: &Path, prefix: &str) -> Result<tempfile::TempDir, O
 /// folder it points to. An existing folder is replaced whole, so it must be empty or an earlier
 /// report (its `index.html` carries `marker`): `report --out ~` must not delete a home folder.
 pub fn folder_target(out: &Path, marker: &str) -> Result<PathBuf, OutputError> {
-    let target = match fs::symlink_metadata(out) {
-        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(out.to_path_buf()),
-        Err(e) => return Err(io_err(out)(e)),
-        Ok(meta) if meta.file_type().is_symlink() => link_target(out)?,
-        Ok(_) => out.to_path_buf(),
-    };
+    let Some(target) = existing_through_links(out)? else { return Ok(out.to_path_buf()) };
     let meta = fs::metadata(&target).map_err(io_err(&target))?;
     if !meta.is_dir() {
         return Err(OutputError::NotAFolder { path: out.to_path_buf(), kind: file_kind(meta.file_type()) });
