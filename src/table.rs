@@ -227,8 +227,9 @@ impl Table {
         })
     }
 
-    /// A column of any primitive numeric type, as f64, refusing nulls.
-    pub fn f64_column(&self, name: &str) -> Result<Vec<f64>, TableError> {
+    /// A column of any primitive numeric type with its values as f64 (a null's slot holds
+    /// whatever Arrow left there).
+    fn numeric_column(&self, name: &str) -> Result<(&ArrayRef, Vec<f64>), TableError> {
         let column = self.column(name)?;
         let cast = arrow_cast_f64(column).ok_or_else(|| TableError::WrongType {
             path: self.path.clone(),
@@ -236,8 +237,20 @@ impl Table {
             found: column.data_type().to_string(),
             expected: "a number".into(),
         })?;
+        Ok((column, cast))
+    }
+
+    /// A column of any primitive numeric type, as f64, refusing nulls.
+    pub fn f64_column(&self, name: &str) -> Result<Vec<f64>, TableError> {
+        let (column, values) = self.numeric_column(name)?;
         self.no_nulls(name, column)?;
-        Ok(cast)
+        Ok(values)
+    }
+
+    /// A column of any primitive numeric type, as f64, whose nulls stay `None`.
+    pub fn nullable_f64_column(&self, name: &str) -> Result<Vec<Option<f64>>, TableError> {
+        let (column, values) = self.numeric_column(name)?;
+        Ok(values.into_iter().enumerate().map(|(row, v)| column.is_valid(row).then_some(v)).collect())
     }
 
     /// A column of non-negative integers, as u64, refusing nulls, negatives and fractions.
@@ -402,6 +415,14 @@ pub fn vector_array(width: usize, values: Vec<f32>) -> Result<FixedSizeListArray
 /// An f64 column.
 pub fn f64_array(values: Vec<f64>) -> ArrayRef {
     Arc::new(Float64Array::from(values))
+}
+
+/// An in-memory table of nullable columns, for unit tests of the stages.
+#[cfg(test)]
+pub(crate) fn test_table(columns: Vec<(&str, ArrayRef)>) -> Table {
+    let fields: Vec<Field> = columns.iter().map(|(name, array)| Field::new(*name, array.data_type().clone(), true)).collect();
+    let batch = RecordBatch::try_new(Arc::new(arrow_schema::Schema::new(fields)), columns.into_iter().map(|(_, a)| a).collect()).expect("consistent columns");
+    Table { path: "test".into(), batch, metadata: Default::default() }
 }
 
 #[cfg(test)]

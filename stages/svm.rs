@@ -18,8 +18,10 @@ use celltopo::table::Table;
 /// lenient (confusions between --adjacent phases forgiven).
 /// Input: --input with an id column (`sim`, or --id) and a vector column (`embedding`, or
 /// --column), as `cluster` takes; --labels with `sim, phase` (Parquet or CSV; null = unlabelled).
-/// Output: `c, n_scored, folds, strict_accuracy, lenient_accuracy` (and the combination
-/// columns population … reduction, "-").
+/// Output: `c, n_scored, folds, strict_accuracy, lenient_accuracy, not_applicable` (and the
+/// combination columns population … reduction, "-"). Labels that cannot train a classifier
+/// (one phase, or a phase so rare that some fold trains without it) are not an error: the
+/// accuracies are null and `not_applicable` says why.
 /// Example:
 ///   svm --input embedding.parquet --labels labels.parquet --c 0.5,1,2 --adjacent iv-v,v-vi --out svm.parquet
 #[derive(Parser)]
@@ -89,5 +91,9 @@ fn run(args: Args) -> Result<ExitCode> {
     let batch = svm(&embedding, &labels, &params)?;
     write_standalone(StageKind::Svm, &params, &[("embedding", args.input.as_path()), ("labels", args.labels.as_path())], &batch, &[], &args.out)?;
     eprintln!("wrote {} ({} values of C)", args.out.display(), batch.num_rows());
+    let written = Table { path: args.out.clone(), batch, metadata: Default::default() };
+    if let Some(reason) = written.nullable_string_column("not_applicable")?.into_iter().flatten().next() {
+        eprintln!("the SVM is not applicable to these labels: {reason}");
+    }
     Ok(ExitCode::SUCCESS)
 }

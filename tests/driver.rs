@@ -315,3 +315,17 @@ fn gc_never_follows_a_symlinked_shard_out_of_the_store() {
     let left: Vec<_> = std::fs::read_dir(&outside).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left.len(), 1, "nothing written there either (no lock files): {left:?}");
 }
+
+#[test]
+fn a_sweep_of_one_phase_runs_and_reports_the_svm_as_not_applicable() {
+    let scratch = Scratch::new();
+    // One grid point, three replicates: every labelled simulation has the same phase.
+    scratch.write(
+        "pipeline.yaml",
+        &SMALL.replace("j_bb: [0.0, 0.25]", "j_bb: [0.0]").replace("j_bo: [0.0, 0.05]", "j_bo: [0.0]").replace("replicates: 2", "replicates: 3"),
+    );
+    scratch.ok(&["run", "--no-progress"]);
+    let results = std::fs::read_to_string(scratch.path().join("data/pipelines/pipeline/results.md")).unwrap();
+    assert!(results.contains("| constant | images | both | h0+h1 | none | n/a | n/a | n/a |"), "{results}");
+    assert!(results.contains("- constant / images / both / h0+h1 / none: all 3 labelled simulations are phase i; an SVM needs two phases"), "{results}");
+}

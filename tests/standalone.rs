@@ -2,6 +2,10 @@
 //! would call them: explicit paths, flags, clear errors.
 
 use std::process::Command;
+use std::sync::Arc;
+
+use arrow_array::{RecordBatch, StringArray};
+use arrow_schema::{DataType, Field, Schema};
 
 use crate::common::{Scratch, deterministic_files, stderr};
 use celltopo::table::Table;
@@ -331,4 +335,23 @@ fn a_cell_type_index_without_a_name_is_refused_not_invented_or_dropped() {
     let subsets: std::collections::BTreeSet<String> =
         Table::read(&scratch.path().join("d.parquet")).unwrap().string_column("subset").unwrap().into_iter().collect();
     assert!(subsets.contains("c") && subsets.contains("all"), "{subsets:?}");
+}
+
+#[test]
+fn the_svm_on_labels_of_one_phase_says_it_is_not_applicable_and_writes_its_table() {
+    let scratch = Scratch::new();
+    let sims: Vec<String> = (0..6).map(|i| format!("s{i}")).collect();
+    let schema = Schema::new(vec![
+        Field::new("sim", DataType::Utf8, false),
+        Field::new("embedding", DataType::FixedSizeList(Arc::new(Field::new("item", DataType::Float32, false)), 1), false),
+    ]);
+    let vectors = celltopo::table::vector_array(1, (0..6).map(|i| i as f32).collect()).unwrap();
+    let batch = RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(sims.clone())), Arc::new(vectors)]).unwrap();
+    celltopo::table::write_parquet(&scratch.path().join("embedding.parquet"), &batch, &Default::default()).unwrap();
+    scratch.write("labels.csv", &format!("sim,phase\n{}\n", sims.iter().map(|s| format!("{s},sorted")).collect::<Vec<_>>().join("\n")));
+    let output = run(env!("CARGO_BIN_EXE_svm"), &["--input", "embedding.parquet", "--labels", "labels.csv", "--folds", "3", "--out", "svm.parquet"], &scratch);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(stderr(&output).contains("not applicable to these labels: all 6 labelled simulations are phase sorted"), "{}", stderr(&output));
+    let svm = Table::read(&scratch.path().join("svm.parquet")).unwrap();
+    assert_eq!(svm.nullable_f64_column("lenient_accuracy").unwrap(), [None, None, None]);
 }

@@ -5,14 +5,14 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
-use arrow_array::{Float64Array, RecordBatch};
+use arrow_array::{Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
 
 use super::StageError;
 use super::score::{Breakdown, Combination};
 use crate::table::Table;
 
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// The paper's Tables S1–S6 (accuracy, precision, recall, F1 per combination).
 pub const PAPER_TABLES: &str = include_str!("../../reference/paper_tables_clustering.csv");
@@ -97,12 +97,14 @@ pub fn results(scores: &[&Path], svms: &[&Path]) -> Result<RecordBatch, StageErr
         for r in 0..paper_svm.num_rows() {
             paper_svm_rows.insert(key(&paper_svm, r)?, r);
         }
-        // (combination, C) → (strict, lenient)
-        let mut by_combination: BTreeMap<(Combination, String), (f64, f64)> = BTreeMap::new();
+        // (combination, C) → (strict, lenient), both `None` where the SVM was not applicable
+        let mut by_combination: BTreeMap<(Combination, String), (Option<f64>, Option<f64>)> = BTreeMap::new();
+        let mut not_applicable: BTreeMap<Combination, String> = BTreeMap::new();
         let mut penalties: Vec<String> = Vec::new();
         for path in svms {
             let t = Table::read(path)?;
-            let (c, strict, lenient) = (t.f64_column("c")?, t.f64_column("strict_accuracy")?, t.f64_column("lenient_accuracy")?);
+            let (c, strict, lenient) = (t.f64_column("c")?, t.nullable_f64_column("strict_accuracy")?, t.nullable_f64_column("lenient_accuracy")?);
+            let reasons = t.nullable_string_column("not_applicable")?;
             for r in 0..t.num_rows() {
                 let combination = Combination {
                     population: t.string_column("population")?[r].clone(),
@@ -115,15 +117,20 @@ pub fn results(scores: &[&Path], svms: &[&Path]) -> Result<RecordBatch, StageErr
                 if !penalties.contains(&penalty) {
                     penalties.push(penalty.clone());
                 }
+                if let Some(reason) = &reasons[r] {
+                    not_applicable.insert(combination.clone(), reason.clone());
+                }
                 by_combination.insert((combination, penalty), (strict[r], lenient[r]));
             }
         }
+        fields.push(Field::new("svm_not_applicable", DataType::Utf8, true));
+        columns.push(Arc::new(StringArray::from(combinations.iter().map(|c| not_applicable.get(c).cloned()).collect::<Vec<_>>())));
         for penalty in &penalties {
             let lookup = |c: &Combination| by_combination.get(&(c.clone(), penalty.clone())).copied();
             fields.push(Field::new(format!("svm_strict_c{penalty}"), DataType::Float64, true));
-            columns.push(Arc::new(Float64Array::from(combinations.iter().map(|c| lookup(c).map(|v| v.0)).collect::<Vec<_>>())));
+            columns.push(Arc::new(Float64Array::from(combinations.iter().map(|c| lookup(c).and_then(|v| v.0)).collect::<Vec<_>>())));
             fields.push(Field::new(format!("svm_lenient_c{penalty}"), DataType::Float64, true));
-            columns.push(Arc::new(Float64Array::from(combinations.iter().map(|c| lookup(c).map(|v| v.1)).collect::<Vec<_>>())));
+            columns.push(Arc::new(Float64Array::from(combinations.iter().map(|c| lookup(c).and_then(|v| v.1)).collect::<Vec<_>>())));
             let paper_column = format!("acc_C{penalty}");
             let paper_values = if paper_svm.has_column(&paper_column) { Some(paper_svm.f64_column(&paper_column)?) } else { None };
             let beside: Vec<Option<f64>> = combinations
@@ -299,20 +306,29 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
         };
         let lenient: Vec<Vec<Option<f64>>> = penalties.iter().map(|p| column(&format!("svm_lenient_c{p}"))).collect();
         let paper: Vec<Vec<Option<f64>>> = penalties.iter().map(|p| column(&format!("paper_svm_c{p}"))).collect();
+        let not_applicable = results.nullable_string_column("svm_not_applicable")?;
+        let mut reasons: Vec<String> = Vec::new();
         for r in 0..results.num_rows() {
-            if lenient.iter().all(|l| l.get(r).copied().flatten().is_none()) {
-                continue;
-            }
-            let accuracies: Vec<String> = (0..penalties.len())
-                .map(|k| match (lenient[k].get(r).copied().flatten(), paper[k].get(r).copied().flatten()) {
-                    (Some(v), Some(p)) => format!("{v:.2} ({p:.2})"),
-                    (Some(v), None) => format!("{v:.2}"),
-                    _ => "–".into(),
-                })
-                .collect();
+            let accuracies: Vec<String> = match &not_applicable[r] {
+                Some(reason) => {
+                    reasons.push(format!("- {} / {} / {} / {} / {}: {reason}", population[r], family[r], cells[r], feature[r], reduction[r]));
+                    vec!["n/a".into(); penalties.len()]
+                }
+                None if lenient.iter().all(|l| l.get(r).copied().flatten().is_none()) => continue,
+                None => (0..penalties.len())
+                    .map(|k| match (lenient[k].get(r).copied().flatten(), paper[k].get(r).copied().flatten()) {
+                        (Some(v), Some(p)) => format!("{v:.2} ({p:.2})"),
+                        (Some(v), None) => format!("{v:.2}"),
+                        _ => "–".into(),
+                    })
+                    .collect(),
+            };
             out.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", population[r], family[r], cells[r], feature[r], reduction[r], accuracies.join(" | ")));
         }
         out.push_str("\nSVM: stratified k-fold cross-validated accuracy on the labelled simulations, lenient scoring (confusions between `labels.adjacent` phases forgiven; none listed = strict); the paper's Tables S7–S8 in brackets.\n");
+        if !reasons.is_empty() {
+            out.push_str(&format!("\nSVM not applicable (n/a):\n{}\n", reasons.join("\n")));
+        }
     }
     Ok(out)
 }

@@ -260,12 +260,7 @@ pub fn run_task(task: &TaskSpec, out: &Path) -> Result<(), StageError> {
 mod tests {
     use super::*;
     use crate::stage::cluster::{ClusterParams, cluster};
-
-    fn table(columns: Vec<(&str, ArrayRef)>) -> Table {
-        let fields: Vec<Field> = columns.iter().map(|(name, array)| Field::new(*name, array.data_type().clone(), true)).collect();
-        let batch = RecordBatch::try_new(Arc::new(Schema::new(fields)), columns.into_iter().map(|(_, a)| a).collect()).expect("consistent columns");
-        Table { path: "test".into(), batch, metadata: Default::default() }
-    }
+    use crate::table::test_table as table;
 
     fn strings(values: &[&str]) -> ArrayRef {
         Arc::new(StringArray::from(values.to_vec()))
