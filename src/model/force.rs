@@ -8,8 +8,9 @@
 //! `g(s) = f(√s)/√s` as a function of the squared distance s = r²: no square root and no
 //! exponential per pair. The table is a piecewise cubic Hermite interpolant with exact values
 //! and derivatives at the knots (written here because no crate offers an allocation-free,
-//! branch-light lookup of this shape). Below `r_max / 4` — only reached by freshly placed
-//! daughters — `g` grows like 1/r and the exact formula is used instead.
+//! branch-light lookup of this shape). Below `r_max / 4`, where `g` grows like 1/r, a second
+//! table holds the smooth `f(r)` as a cubic in r, and `g = f(r)/r` costs one square root and one
+//! division.
 
 use super::params::ModelParams;
 
@@ -63,7 +64,12 @@ impl ForceLaw {
 /// arrays) keep the interpolation error below 3e-8 relative (measured in the unit tests).
 pub(crate) const TABLE_INTERVALS: usize = 512;
 
-/// Tabulated `g(s)` on `[s_lo, r_max²)`, zero beyond the cutoff, exact below `s_lo`.
+/// Number of intervals of the near-field table (r < r_max/4): 64 cubic pieces in r (2 KiB) keep
+/// its error below 1e-9 relative (measured in the unit tests).
+const NEAR_INTERVALS: usize = 64;
+
+/// Tabulated `g(s)`: on `[s_lo, r_max²)` as a cubic in s, below `s_lo` through `f(r)` as a cubic
+/// in r, zero beyond the cutoff.
 #[derive(Clone, Debug)]
 pub struct ForceTable {
     law: ForceLaw,
@@ -72,6 +78,10 @@ pub struct ForceTable {
     /// Polynomial coefficients per interval in the local variable u ∈ [0, 1); one extra,
     /// all-zero entry absorbs every s ≥ r_max² without a branch.
     coefficients: Vec<Piece>,
+    /// 1 / (the near-field table's interval in r).
+    near_inv_h: f64,
+    /// Cubic pieces of `f(r)` on `[0, r_max/4]`.
+    near: Vec<Piece>,
 }
 
 /// One cubic piece, aligned so that it never straddles two cache lines.
@@ -79,31 +89,45 @@ pub struct ForceTable {
 #[repr(align(32))]
 struct Piece([f64; 4]);
 
+/// The cubic Hermite pieces of a function on `intervals` equal intervals of width `h` from
+/// `start`: exact values and slopes at every knot, each piece a cubic in u ∈ [0, 1].
+fn hermite_pieces(start: f64, h: f64, intervals: usize, value: impl Fn(f64) -> f64, slope: impl Fn(f64) -> f64) -> Vec<Piece> {
+    let knot = |k: usize| start + k as f64 * h;
+    (0..intervals)
+        .map(|k| {
+            let (a, b) = (knot(k), knot(k + 1));
+            let (v0, v1) = (value(a), value(b));
+            let (d0, d1) = (h * slope(a), h * slope(b));
+            Piece([v0, d0, 3.0 * (v1 - v0) - 2.0 * d0 - d1, 2.0 * (v0 - v1) + d0 + d1])
+        })
+        .collect()
+}
+
 impl ForceTable {
     /// Builds the table for `law` with cutoff `r_max`.
     pub fn new(law: ForceLaw, r_max: f64) -> Self {
         let r_lo = r_max / 4.0;
         let s_lo = r_lo * r_lo;
         let h = (r_max * r_max - s_lo) / TABLE_INTERVALS as f64;
-        let knot = |k: usize| s_lo + k as f64 * h;
-        let mut coefficients = Vec::with_capacity(TABLE_INTERVALS + 1);
-        for k in 0..TABLE_INTERVALS {
-            let (s0, s1) = (knot(k), knot(k + 1));
-            let (g0, g1) = (law.over_distance(s0), law.over_distance(s1));
-            let (d0, d1) = (h * law.over_distance_slope(s0), h * law.over_distance_slope(s1));
-            coefficients.push(Piece([g0, d0, 3.0 * (g1 - g0) - 2.0 * d0 - d1, 2.0 * (g0 - g1) + d0 + d1]));
-        }
+        let mut coefficients = hermite_pieces(s_lo, h, TABLE_INTERVALS, |s| law.over_distance(s), |s| law.over_distance_slope(s));
         coefficients.push(Piece([0.0; 4]));
-        ForceTable { law, s_lo, inv_h: 1.0 / h, coefficients }
+        // Below r_max/4 g = f(r)/r grows like 1/r, which no cubic in s follows, but f itself is
+        // smooth there. Overlapping cells are common in dense clusters (the potential is
+        // attractive at every distance, so clusters collapse: 18 % of the listed pairs of an
+        // L = 10 run at J = 0.01/0.13/0.17), and two exponentials per such pair were 17 % of
+        // the run's time.
+        let near_h = r_lo / NEAR_INTERVALS as f64;
+        let near = hermite_pieces(0.0, near_h, NEAR_INTERVALS, |r| law.magnitude(r), |r| law.derivative(r));
+        ForceTable { law, s_lo, inv_h: 1.0 / h, coefficients, near_inv_h: 1.0 / near_h, near }
     }
 
-    /// `g(s)` for the squared distance `s`: tabulated for `r_max/4 ≤ r < r_max`, exact below,
-    /// 0 at and beyond the cutoff.
+    /// `g(s)` for the squared distance `s`: 0 at and beyond the cutoff and for coincident cells
+    /// (s = 0, no direction).
     #[inline(always)]
     pub fn over_distance(&self, s: f64) -> f64 {
         let t = (s - self.s_lo) * self.inv_h;
         if t < 0.0 {
-            return self.law.over_distance(s);
+            return self.near_over_distance(s);
         }
         // The clamp sends every s ≥ r_max² to the zero entry; `f64::min` also maps a NaN t to
         // TABLE_INTERVALS, so `clamped` is always in [0, TABLE_INTERVALS].
@@ -115,6 +139,21 @@ impl ForceTable {
         // SAFETY: k ≤ TABLE_INTERVALS and `coefficients` has TABLE_INTERVALS + 1 entries.
         let c = unsafe { &self.coefficients.get_unchecked(k).0 };
         c[0] + u * (c[1] + u * (c[2] + u * c[3]))
+    }
+
+    /// `g(s)` below `s_lo`: the near-field cubic of f(r), divided by r.
+    fn near_over_distance(&self, s: f64) -> f64 {
+        if s <= 0.0 {
+            return 0.0;
+        }
+        let r = s.sqrt();
+        // r < r_max/4, so t < NEAR_INTERVALS but for rounding; the last piece is valid up to
+        // u = 1, so the clamp loses nothing.
+        let t = r * self.near_inv_h;
+        let k = (t as usize).min(NEAR_INTERVALS - 1);
+        let u = t - k as f64;
+        let c = &self.near[k].0;
+        (c[0] + u * (c[1] + u * (c[2] + u * c[3]))) / r
     }
 
     /// (s_lo, 1/h, pointer to the coefficients: 4 per interval, TABLE_INTERVALS + 1 intervals,
@@ -194,6 +233,27 @@ mod tests {
         }
         eprintln!("worst table error: {worst:e} of the term scale, {worst_relative:e} of |g| (|r - 1.009| > 0.01)");
         assert!(worst <= 1e-6, "worst scaled error {worst}");
+    }
+
+    #[test]
+    fn near_field_table_follows_the_formula_to_1e_minus_9() {
+        let law = paper_law();
+        let table = ForceTable::new(law, 1.5);
+        let samples = 100_000;
+        let mut worst = 0.0_f64;
+        for i in 0..samples {
+            // Down to r = 1e-6: f(0) = 1/14 - 0.5 ≠ 0, so g is far from zero everywhere here.
+            let r = 1e-6 + (0.375 - 1e-6) * (i as f64 + 0.5) / samples as f64;
+            let exact = law.magnitude(r) / r;
+            let relative = (table.over_distance(r * r) - exact).abs() / exact.abs();
+            worst = worst.max(relative);
+        }
+        eprintln!("worst near-field error: {worst:e} of |g|");
+        assert!(worst <= 1e-9, "worst relative error {worst}");
+        // Either side of s_lo the two tables agree with each other as well as with the law.
+        let s_lo = 0.375_f64 * 0.375;
+        let (below, above) = (table.over_distance(s_lo * (1.0 - 1e-12)), table.over_distance(s_lo));
+        assert!((below - above).abs() <= 1e-8 * above.abs(), "{below} vs {above}");
     }
 
     #[test]

@@ -152,8 +152,7 @@ mod avx2 {
                 _mm256_storeu_pd(out.add(2 * p + 4), _mm256_permute2f128_pd::<0x31>(low, high));
                 let below_table = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(t, zero));
                 if below_table != 0 {
-                    // Overlapping cells (r < r_max/4, e.g. fresh daughters): the exact formula, as in
-                    // the scalar path.
+                    // Overlapping cells (r < r_max/4): the near-field table, as in the scalar path.
                     for lane in 0..4 {
                         if below_table & (1 << lane) != 0 {
                             pair_force[p + lane] = one_pair_force(list, p + lane, x, y, table);
