@@ -66,7 +66,7 @@ pub(crate) const TABLE_INTERVALS: usize = 512;
 
 /// Number of intervals of the near-field table (r < r_max/4): 64 cubic pieces in r (2 KiB) keep
 /// its error below 1e-9 relative (measured in the unit tests).
-const NEAR_INTERVALS: usize = 64;
+pub(crate) const NEAR_INTERVALS: usize = 64;
 
 /// Tabulated `g(s)`: on `[s_lo, r_max²)` as a cubic in s, below `s_lo` through `f(r)` as a cubic
 /// in r, zero beyond the cutoff.
@@ -82,6 +82,17 @@ pub struct ForceTable {
     near_inv_h: f64,
     /// Cubic pieces of `f(r)` on `[0, r_max/4]`.
     near: Vec<Piece>,
+}
+
+/// A [`ForceTable`] as the SIMD kernel reads it: the coefficient arrays hold 4 values per
+/// interval, each row 32-byte aligned; `coefficients` has TABLE_INTERVALS + 1 rows (the last all
+/// zero), `near` NEAR_INTERVALS.
+pub(crate) struct RawTable {
+    pub s_lo: f64,
+    pub inv_h: f64,
+    pub coefficients: *const f64,
+    pub near_inv_h: f64,
+    pub near: *const f64,
 }
 
 /// One cubic piece, aligned so that it never straddles two cache lines.
@@ -156,10 +167,15 @@ impl ForceTable {
         (c[0] + u * (c[1] + u * (c[2] + u * c[3]))) / r
     }
 
-    /// (s_lo, 1/h, pointer to the coefficients: 4 per interval, TABLE_INTERVALS + 1 intervals,
-    /// the last all zero) for the SIMD kernel, which must reproduce [`Self::over_distance`].
-    pub(crate) fn raw_parts(&self) -> (f64, f64, *const f64) {
-        (self.s_lo, self.inv_h, self.coefficients.as_ptr() as *const f64)
+    /// The table's numbers for the SIMD kernel, which must reproduce [`Self::over_distance`].
+    pub(crate) fn raw_parts(&self) -> RawTable {
+        RawTable {
+            s_lo: self.s_lo,
+            inv_h: self.inv_h,
+            coefficients: self.coefficients.as_ptr() as *const f64,
+            near_inv_h: self.near_inv_h,
+            near: self.near.as_ptr() as *const f64,
+        }
     }
 
     /// The exact law the table approximates.

@@ -9,7 +9,7 @@
 //! depend on the CPU's features. Written by hand (std::arch) because no stable portable-SIMD
 //! crate offers the table lookups this needs and auto-vectorisation does not produce them.
 
-use super::force::{ForceTable, TABLE_INTERVALS};
+use super::force::{ForceTable, NEAR_INTERVALS, TABLE_INTERVALS};
 use super::neighbours::VerletList;
 
 /// Which pass-1 implementation a simulation uses; chosen once per simulation.
@@ -100,10 +100,12 @@ mod avx2 {
     #[target_feature(enable = "avx2")]
     pub unsafe fn pair_forces(list: &VerletList, x: &[f64], y: &[f64], table: &ForceTable, pair_force: &mut [[f64; 2]]) -> usize {
         let groups = list.len() / 4;
-        let (s_lo, inv_h, coefficients) = table.raw_parts();
-        let s_lo = _mm256_set1_pd(s_lo);
-        let inv_h = _mm256_set1_pd(inv_h);
+        let table = table.raw_parts();
+        let s_lo = _mm256_set1_pd(table.s_lo);
+        let inv_h = _mm256_set1_pd(table.inv_h);
         let top = _mm256_set1_pd(TABLE_INTERVALS as f64);
+        let near_inv_h = _mm256_set1_pd(table.near_inv_h);
+        let near_top = _mm256_set1_pd((NEAR_INTERVALS - 1) as f64);
         let zero = _mm256_setzero_pd();
         let (xs, ys) = (x.as_ptr(), y.as_ptr());
         let (first, second, strength) = (list.first.as_ptr(), list.second.as_ptr(), list.strength.as_ptr());
@@ -112,8 +114,8 @@ mod avx2 {
         for group in 0..groups {
             let p = 4 * group;
             // SAFETY (whole block): p + 3 < list.len() ≤ every buffer's length; cell indices are
-            // < x.len() by the caller's contract; table indices are ≤ TABLE_INTERVALS (clamped
-            // below), whose four coefficients exist, 32-byte aligned (`Piece` is align(32)).
+            // < x.len() by the caller's contract; table indices are clamped below to the rows
+            // that exist (see `RawTable`).
             unsafe {
                 // Plain loads and inserts: measured faster here than vgatherdpd.
                 let i = [*first.add(p) as usize, *first.add(p + 1) as usize, *first.add(p + 2) as usize, *first.add(p + 3) as usize];
@@ -125,43 +127,61 @@ mod avx2 {
                 let dx = _mm256_add_pd(_mm256_sub_pd(xj, xi), _mm256_loadu_pd(shift_x.add(p)));
                 let dy = _mm256_add_pd(_mm256_sub_pd(yj, yi), _mm256_loadu_pd(shift_y.add(p)));
                 let s = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
-                let t = _mm256_mul_pd(_mm256_sub_pd(s, s_lo), inv_h);
+                let t = _mm256_sub_pd(s, s_lo);
+                let t = _mm256_mul_pd(t, inv_h);
                 // min(t, top) returns `top` for a NaN t, like f64::min in the scalar path; the max
                 // only keeps the index of below-table lanes valid (they are recomputed below).
                 let clamped = _mm256_max_pd(_mm256_min_pd(t, top), zero);
-                let k = _mm256_cvttpd_epi32(clamped);
-                let u = _mm256_sub_pd(t, _mm256_cvtepi32_pd(k));
-                // Each lane's cubic piece is one aligned 32-byte row [c0 c1 c2 c3]; a 4×4 transpose
-                // turns the four rows into coefficient vectors (cheaper here than four gathers).
-                let r0 = _mm256_load_pd(coefficients.add(4 * _mm_extract_epi32::<0>(k) as usize));
-                let r1 = _mm256_load_pd(coefficients.add(4 * _mm_extract_epi32::<1>(k) as usize));
-                let r2 = _mm256_load_pd(coefficients.add(4 * _mm_extract_epi32::<2>(k) as usize));
-                let r3 = _mm256_load_pd(coefficients.add(4 * _mm_extract_epi32::<3>(k) as usize));
-                let (t0, t1) = (_mm256_unpacklo_pd(r0, r1), _mm256_unpackhi_pd(r0, r1));
-                let (t2, t3) = (_mm256_unpacklo_pd(r2, r3), _mm256_unpackhi_pd(r2, r3));
-                let c0 = _mm256_permute2f128_pd::<0x20>(t0, t2);
-                let c1 = _mm256_permute2f128_pd::<0x20>(t1, t3);
-                let c2 = _mm256_permute2f128_pd::<0x31>(t0, t2);
-                let c3 = _mm256_permute2f128_pd::<0x31>(t1, t3);
-                let poly = _mm256_add_pd(c0, _mm256_mul_pd(u, _mm256_add_pd(c1, _mm256_mul_pd(u, _mm256_add_pd(c2, _mm256_mul_pd(u, c3))))));
-                let c = _mm256_mul_pd(_mm256_loadu_pd(strength.add(p)), poly);
+                let mut g = cubic(table.coefficients, clamped, t);
+                let below = _mm256_cmp_pd::<_CMP_LT_OQ>(t, zero);
+                if _mm256_movemask_pd(below) != 0 {
+                    // Overlapping cells (r < r_max/4), as `ForceTable::near_over_distance`: the
+                    // near-field cubic in r = √s, divided by r, and 0 for coincident cells.
+                    let r = _mm256_sqrt_pd(s);
+                    let near_t = _mm256_mul_pd(r, near_inv_h);
+                    let near = _mm256_div_pd(cubic(table.near, _mm256_min_pd(near_t, near_top), near_t), r);
+                    let near = _mm256_blendv_pd(near, zero, _mm256_cmp_pd::<_CMP_LE_OQ>(s, zero));
+                    g = _mm256_blendv_pd(g, near, below);
+                }
+                let c = _mm256_mul_pd(_mm256_loadu_pd(strength.add(p)), g);
                 let (gx, gy) = (_mm256_mul_pd(c, dx), _mm256_mul_pd(c, dy));
                 // Interleave to [gx0 gy0 gx1 gy1], [gx2 gy2 gx3 gy3].
                 let (low, high) = (_mm256_unpacklo_pd(gx, gy), _mm256_unpackhi_pd(gx, gy));
                 _mm256_storeu_pd(out.add(2 * p), _mm256_permute2f128_pd::<0x20>(low, high));
                 _mm256_storeu_pd(out.add(2 * p + 4), _mm256_permute2f128_pd::<0x31>(low, high));
-                let below_table = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(t, zero));
-                if below_table != 0 {
-                    // Overlapping cells (r < r_max/4): the near-field table, as in the scalar path.
-                    for lane in 0..4 {
-                        if below_table & (1 << lane) != 0 {
-                            pair_force[p + lane] = one_pair_force(list, p + lane, x, y, table);
-                        }
-                    }
-                }
             }
         }
         4 * groups
+    }
+
+    /// The cubic of each lane's table row: row k = trunc(`clamped`) of `coefficients`, evaluated
+    /// at u = t − k as c0 + u·(c1 + u·(c2 + u·c3)), the scalar path's operations in its order.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2; every lane of `clamped` must be a non-negative index of a row
+    /// of `coefficients` (4 values, 32-byte aligned).
+    #[target_feature(enable = "avx2")]
+    unsafe fn cubic(coefficients: *const f64, clamped: __m256d, t: __m256d) -> __m256d {
+        let k = _mm256_cvttpd_epi32(clamped);
+        let u = _mm256_sub_pd(t, _mm256_cvtepi32_pd(k));
+        // Each lane's cubic piece is one aligned 32-byte row [c0 c1 c2 c3]; a 4×4 transpose
+        // turns the four rows into coefficient vectors (cheaper here than four gathers).
+        // SAFETY: the rows exist and are aligned (the caller's contract).
+        let (r0, r1, r2, r3) = unsafe {
+            (
+                _mm256_load_pd(coefficients.add(4 * _mm_extract_epi32::<0>(k) as usize)),
+                _mm256_load_pd(coefficients.add(4 * _mm_extract_epi32::<1>(k) as usize)),
+                _mm256_load_pd(coefficients.add(4 * _mm_extract_epi32::<2>(k) as usize)),
+                _mm256_load_pd(coefficients.add(4 * _mm_extract_epi32::<3>(k) as usize)),
+            )
+        };
+        let (t0, t1) = (_mm256_unpacklo_pd(r0, r1), _mm256_unpackhi_pd(r0, r1));
+        let (t2, t3) = (_mm256_unpacklo_pd(r2, r3), _mm256_unpackhi_pd(r2, r3));
+        let c0 = _mm256_permute2f128_pd::<0x20>(t0, t2);
+        let c1 = _mm256_permute2f128_pd::<0x20>(t1, t3);
+        let c2 = _mm256_permute2f128_pd::<0x31>(t0, t2);
+        let c3 = _mm256_permute2f128_pd::<0x31>(t1, t3);
+        _mm256_add_pd(c0, _mm256_mul_pd(u, _mm256_add_pd(c1, _mm256_mul_pd(u, _mm256_add_pd(c2, _mm256_mul_pd(u, c3))))))
     }
 }
 
@@ -171,14 +191,16 @@ mod tests {
     use crate::model::ModelParams;
     use crate::model::force::ForceLaw;
 
-    /// Pairs covering every regime: overlapping (exact branch), tabulated, beyond the cutoff, across
-    /// the periodic edge, and a group remainder.
+    /// Pairs covering every regime: overlapping (the near-field table), coincident, tabulated,
+    /// beyond the cutoff, across the periodic edge, and a group remainder.
     fn sample() -> (VerletList, Vec<f64>, Vec<f64>) {
         let mut x = Vec::new();
         let mut y = Vec::new();
         let mut list = VerletList::default();
         for k in 0..41 {
-            let r = 0.02 + 0.043 * k as f64; // 0.02 … 1.74
+            // 0.02 … 1.74, but pair 21 (in the sixth group of four) is two coincident cells:
+            // no direction, zero force.
+            let r = if k == 21 { 0.0 } else { 0.02 + 0.043 * k as f64 };
             let a = 0.3 * k as f64;
             x.extend([0.0, r * a.cos()]);
             y.extend([0.0, r * a.sin()]);
@@ -205,8 +227,12 @@ mod tests {
         pair_forces(KernelKind::Scalar, &list, &x, &y, &table, &mut forces);
         for p in 0..list.len() {
             let [gx, gy] = forces[p];
-            let (dx, dy) = (x[2 * p + 1] + list.shift_x[p], y[2 * p + 1]);
+            let (dx, dy) = (x[2 * p + 1] - x[2 * p] + list.shift_x[p], y[2 * p + 1] - y[2 * p]);
             let r = dx.hypot(dy);
+            if r == 0.0 {
+                assert_eq!((gx, gy), (0.0, 0.0), "coincident cells");
+                continue;
+            }
             let magnitude = if r < 1.5 { list.strength[p] * ((-r / 14.0).exp() / 14.0 - 0.5 * (-2.0 * r).exp()) } else { 0.0 };
             let (ex, ey) = (magnitude * dx / r, magnitude * dy / r);
             assert!(
