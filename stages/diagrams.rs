@@ -51,7 +51,7 @@ fn diagrams(args: Args) -> Result<ExitCode> {
     args.io.check(&[])?;
     let input = args.io.input.as_path();
     let mut positions = Table::read_any(input)?;
-    let cell_types = args.cell_types.clone();
+    let cell_types = &args.cell_types;
     if positions.column("cell_type")?.data_type() == &arrow_schema::DataType::Utf8 {
         // Names: map them to indices with --cell-types, refusing any other name.
         let names = positions.string_column("cell_type")?;
@@ -90,8 +90,8 @@ fn diagrams(args: Args) -> Result<ExitCode> {
     if !args.threshold.is_finite() || args.threshold <= 0.0 {
         bail!("--threshold {}: allowed a finite value > 0", args.threshold);
     }
-    let subset_names = args.subsets.clone().unwrap_or_else(|| default_subset_names(&cell_types));
-    let subsets = resolve_subsets(&subset_names, &cell_types).map_err(|e| anyhow::anyhow!("--subsets{e}"))?;
+    let subset_names = args.subsets.clone().unwrap_or_else(|| default_subset_names(cell_types));
+    let subsets = resolve_subsets(&subset_names, cell_types).map_err(|e| anyhow::anyhow!("--subsets{e}"))?;
     let params = DiagramsParams { frames, max_dim: args.max_dim, threshold: args.threshold, torus_half_width: args.torus_half_width, subsets };
     let batch = run(&positions, &params)?;
     write_standalone(StageKind::Diagrams, &params, &[("positions", input)], &batch, &[], &args.io.out)?;

@@ -252,9 +252,7 @@ impl ModelParams {
         }
         Ok(())
     }
-}
 
-impl ModelParams {
     /// Frames the run records: step 0, every multiple of `snapshot_every`, and the last step.
     pub fn recorded_frames(&self) -> u64 {
         match self.steps.checked_div(self.snapshot_every) {
