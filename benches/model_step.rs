@@ -6,7 +6,8 @@
 //! subset, default all) picks the sections. Two other modes serve `benches/peers/model_lammps.py`:
 //! `-- --state L J_BB J_OO J_BO SEED STEPS [WARMUP]` prints the state after WARMUP steps and
 //! STEPS steps later as JSON, and `-- --time L J_BB J_OO J_BO SEED STEPS [WARMUP]` prints the
-//! timing of STEPS steps after an untimed warm-up as JSON.
+//! timing of STEPS steps after an untimed warm-up as JSON (`MODEL_KERNEL=scalar|avx2|avx512`
+//! picks the pair kernel, default the fastest this CPU has).
 //!
 //! Times are the thread's CPU time (from /proc/thread-self/schedstat, wall time where that is
 //! missing), so a shared machine inflates them less than wall time would.
@@ -185,6 +186,18 @@ fn table(scale: f64, parts: &str) {
     }
 }
 
+/// The kernel named by `MODEL_KERNEL` (scalar, avx2, avx512), or None for the detected one.
+fn kernel_from_env() -> Option<KernelKind> {
+    let name = std::env::var("MODEL_KERNEL").ok()?;
+    let kind = match name.as_str() {
+        "scalar" => KernelKind::Scalar,
+        "avx2" => KernelKind::Avx2,
+        "avx512" => KernelKind::Avx512,
+        other => panic!("MODEL_KERNEL={other}: expected scalar, avx2 or avx512"),
+    };
+    Some(kind)
+}
+
 /// Parses `L J_BB J_OO J_BO SEED STEPS [WARMUP]` into (parameters for WARMUP + STEPS steps, seed, warm-up).
 fn case_args(args: &[String]) -> (ModelParams, u64, u64) {
     let v: Vec<f64> = args.iter().map(|a| a.parse().expect("numeric argument")).collect();
@@ -223,7 +236,7 @@ fn main() {
         }
         Some("--time") => {
             let (p, seed, warmup) = case_args(&args[1..]);
-            let m = measure_after("", &p, seed, None, warmup);
+            let m = measure_after("", &p, seed, kernel_from_env(), warmup);
             println!(
                 "{{\"cpu_s\": {}, \"wall_s\": {}, \"steps\": {}, \"n\": {}, \"pairs_per_step\": {}, \"kernel\": \"{:?}\"}}",
                 m.cpu_s,

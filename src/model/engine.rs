@@ -142,15 +142,15 @@ impl Engine {
         self.kernel
     }
 
-    /// Chooses the pair-force kernel (for benchmarks; both give bit-identical results). Fails with
+    /// Chooses the pair-force kernel (for benchmarks; all give bit-identical results). Fails with
     /// [`ModelError::Invalid`] if this CPU cannot run it.
     pub fn set_kernel(&mut self, kind: KernelKind) -> Result<(), ModelError> {
-        #[cfg(target_arch = "x86_64")]
-        let available = kind == KernelKind::Scalar || std::arch::is_x86_feature_detected!("avx2");
-        #[cfg(not(target_arch = "x86_64"))]
-        let available = kind == KernelKind::Scalar;
-        if !available {
-            return Err(ModelError::invalid("kernel", format!("{kind:?}"), "a kernel this CPU supports (Scalar, or Avx2 on x86-64 with AVX2)"));
+        if !kind.available() {
+            return Err(ModelError::invalid(
+                "kernel",
+                format!("{kind:?}"),
+                "a kernel this CPU supports (Scalar; on x86-64 Avx2 with AVX2, Avx512 with AVX-512F)",
+            ));
         }
         self.kernel = kind;
         Ok(())
