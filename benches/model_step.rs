@@ -6,7 +6,7 @@
 //! subset, default all) picks the sections. Two other modes serve `benches/peers/model_lammps.py`:
 //! `-- --state L J_BB J_OO J_BO SEED STEPS [WARMUP]` prints the state after WARMUP steps and
 //! STEPS steps later as JSON, and `-- --time L J_BB J_OO J_BO SEED STEPS [WARMUP]` prints the
-//! timing of STEPS steps after an untimed warm-up as JSON (`MODEL_KERNEL=scalar|avx2|avx512`
+//! timing of STEPS steps after an untimed warm-up as JSON (`MODEL_KERNEL=scalar|avx2`
 //! picks the pair kernel, default the fastest this CPU has).
 //!
 //! Times are the thread's CPU time (from /proc/thread-self/schedstat, wall time where that is
@@ -186,14 +186,13 @@ fn table(scale: f64, parts: &str) {
     }
 }
 
-/// The kernel named by `MODEL_KERNEL` (scalar, avx2, avx512), or None for the detected one.
+/// The kernel named by `MODEL_KERNEL` (scalar, avx2), or None for the detected one.
 fn kernel_from_env() -> Option<KernelKind> {
     let name = std::env::var("MODEL_KERNEL").ok()?;
     let kind = match name.as_str() {
         "scalar" => KernelKind::Scalar,
         "avx2" => KernelKind::Avx2,
-        "avx512" => KernelKind::Avx512,
-        other => panic!("MODEL_KERNEL={other}: expected scalar, avx2 or avx512"),
+        other => panic!("MODEL_KERNEL={other}: expected scalar or avx2"),
     };
     Some(kind)
 }

@@ -142,15 +142,11 @@ impl Engine {
         self.kernel
     }
 
-    /// Chooses the pair-force kernel (for benchmarks; all give bit-identical results). Fails with
+    /// Chooses the pair-force kernel (for benchmarks; both give bit-identical results). Fails with
     /// [`ModelError::Invalid`] if this CPU cannot run it.
     pub fn set_kernel(&mut self, kind: KernelKind) -> Result<(), ModelError> {
         if !kind.available() {
-            return Err(ModelError::invalid(
-                "kernel",
-                format!("{kind:?}"),
-                "a kernel this CPU supports (Scalar; on x86-64 Avx2 with AVX2, Avx512 with AVX-512F)",
-            ));
+            return Err(ModelError::invalid("kernel", format!("{kind:?}"), "a kernel this CPU supports (Scalar, or Avx2 on x86-64 with AVX2 and FMA)"));
         }
         self.kernel = kind;
         Ok(())

@@ -149,7 +149,8 @@ impl ForceTable {
         let u = t - k as f64;
         // SAFETY: k ≤ TABLE_INTERVALS and `coefficients` has TABLE_INTERVALS + 1 entries.
         let c = unsafe { &self.coefficients.get_unchecked(k).0 };
-        c[0] + u * (c[1] + u * (c[2] + u * c[3]))
+        // Fused, as the AVX2 kernel's `vfmadd` (one exact rounding each, so the bits agree).
+        u.mul_add(u.mul_add(u.mul_add(c[3], c[2]), c[1]), c[0])
     }
 
     /// `g(s)` below `s_lo`: the near-field cubic of f(r), divided by r.
@@ -164,7 +165,7 @@ impl ForceTable {
         let k = (t as usize).min(NEAR_INTERVALS - 1);
         let u = t - k as f64;
         let c = &self.near[k].0;
-        (c[0] + u * (c[1] + u * (c[2] + u * c[3]))) / r
+        u.mul_add(u.mul_add(u.mul_add(c[3], c[2]), c[1]), c[0]) / r
     }
 
     /// The table's numbers for the SIMD kernel, which must reproduce [`Self::over_distance`].

@@ -1,13 +1,16 @@
 //! The pair-force kernel: the hot loop of the step, in two passes.
 //!
 //! Pass 1 evaluates the force vector of every listed pair into per-pair buffers; it has no
-//! dependencies between pairs, so on x86-64 CPUs it runs eight pairs at a time with AVX-512 or
-//! four with AVX2. Pass 2 scatters the pair forces onto the cells in list order (Newton's third
-//! law: +g on i, −g on j), scalar.
+//! dependencies between pairs, so on x86-64 CPUs with AVX2 it runs four pairs at a time (an
+//! AVX-512 kernel of eight pairs measured 1.09–1.20× slower on this project's Skylake-class
+//! machine, BENCHMARKS.md). Pass 2 scatters the pair forces onto the cells in list order
+//! (Newton's third law: +g on i, −g on j), scalar.
 //!
-//! Every pass-1 path performs the same IEEE operations in the same order (separate multiply and
-//! add, never fused), so the vector paths are bit-identical to the portable one: results do not
-//! depend on the CPU's features. Written by hand (std::arch) because no stable portable-SIMD
+//! Both pass-1 paths perform the same IEEE operations in the same order, so the AVX2 path is
+//! bit-identical to the portable one: results do not depend on the CPU's features. The table's
+//! cubic is evaluated with three fused multiply-adds in both (`f64::mul_add` and `vfmadd`: an
+//! IEEE fma is rounded once, exactly, wherever it runs; measured 0.91× the time of separate
+//! multiplies and adds, BENCHMARKS.md); everything else is separate multiplies and adds. Written by hand (std::arch) because no stable portable-SIMD
 //! crate offers the table lookups this needs and auto-vectorisation does not produce them.
 
 use super::force::{ForceTable, NEAR_INTERVALS, TABLE_INTERVALS};
@@ -18,10 +21,8 @@ use super::neighbours::VerletList;
 pub enum KernelKind {
     /// Portable scalar code.
     Scalar,
-    /// Four pairs per iteration with AVX2 (x86-64 only, detected at run time).
+    /// Four pairs per iteration with AVX2 and FMA (x86-64 only, detected at run time).
     Avx2,
-    /// Eight pairs per iteration with AVX-512F (x86-64 only, detected at run time).
-    Avx512,
 }
 
 impl KernelKind {
@@ -32,7 +33,7 @@ impl KernelKind {
         if cfg!(debug_assertions) {
             return KernelKind::Scalar;
         }
-        [KernelKind::Avx512, KernelKind::Avx2].into_iter().find(|kind| kind.available()).unwrap_or(KernelKind::Scalar)
+        if KernelKind::Avx2.available() { KernelKind::Avx2 } else { KernelKind::Scalar }
     }
 
     /// Whether this CPU can run the kernel.
@@ -40,9 +41,7 @@ impl KernelKind {
         match self {
             KernelKind::Scalar => true,
             #[cfg(target_arch = "x86_64")]
-            KernelKind::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
-            #[cfg(target_arch = "x86_64")]
-            KernelKind::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            KernelKind::Avx2 => std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma"),
             #[cfg(not(target_arch = "x86_64"))]
             _ => false,
         }
@@ -60,12 +59,9 @@ pub(crate) fn pair_forces(kind: KernelKind, list: &VerletList, x: &[f64], y: &[f
     assert!(list.is_empty() || (list.max_index as usize) < x.len(), "pair list refers to a missing cell");
     let done = match kind {
         #[cfg(target_arch = "x86_64")]
-        // SAFETY (both): a vector kernel is only selected after run-time detection of its CPU
-        // feature (`KernelKind::available`); the index bounds its unchecked loads rely on were
-        // asserted above.
+        // SAFETY: Avx2 is only selected after run-time detection of AVX2 and FMA (`KernelKind::available`);
+        // the index bounds the unchecked loads rely on were asserted above.
         KernelKind::Avx2 => unsafe { avx2::pair_forces(list, x, y, table, pair_force) },
-        #[cfg(target_arch = "x86_64")]
-        KernelKind::Avx512 => unsafe { avx512::pair_forces(list, x, y, table, pair_force) },
         _ => 0,
     };
     for (p, out) in pair_force.iter_mut().enumerate().take(n_pairs).skip(done) {
@@ -73,7 +69,7 @@ pub(crate) fn pair_forces(kind: KernelKind, list: &VerletList, x: &[f64], y: &[f
     }
 }
 
-/// The force vector of pair p, portable version (the reference for the vector paths).
+/// The force vector of pair p, portable version (the reference for the AVX2 path).
 #[inline(always)]
 fn one_pair_force(list: &VerletList, p: usize, x: &[f64], y: &[f64], table: &ForceTable) -> [f64; 2] {
     let (i, j) = (list.first[p] as usize, list.second[p] as usize);
@@ -111,9 +107,9 @@ mod avx2 {
     /// Pass 1 on whole groups of four pairs; returns how many pairs it did (the caller does the rest).
     ///
     /// # Safety
-    /// The CPU must support AVX2, every index in `list` must be < `x.len()` = `y.len()`, and
+    /// The CPU must support AVX2 and FMA, every index in `list` must be < `x.len()` = `y.len()`, and
     /// `pair_force` must hold at least `list.len()` values.
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     pub unsafe fn pair_forces(list: &VerletList, x: &[f64], y: &[f64], table: &ForceTable, pair_force: &mut [[f64; 2]]) -> usize {
         let groups = list.len() / 4;
         let table = table.raw_parts();
@@ -171,12 +167,12 @@ mod avx2 {
     }
 
     /// The cubic of each lane's table row: row k = trunc(`clamped`) of `coefficients`, evaluated
-    /// at u = t − k as c0 + u·(c1 + u·(c2 + u·c3)), the scalar path's operations in its order.
+    /// at u = t − k as fma(u, fma(u, fma(u, c3, c2), c1), c0), the scalar path's operations.
     ///
     /// # Safety
-    /// The CPU must support AVX2; every lane of `clamped` must be a non-negative index of a row
+    /// The CPU must support AVX2 and FMA; every lane of `clamped` must be a non-negative index of a row
     /// of `coefficients` (4 values, 32-byte aligned).
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     unsafe fn cubic(coefficients: *const f64, clamped: __m256d, t: __m256d) -> __m256d {
         let k = _mm256_cvttpd_epi32(clamped);
         let u = _mm256_sub_pd(t, _mm256_cvtepi32_pd(k));
@@ -197,117 +193,7 @@ mod avx2 {
         let c1 = _mm256_permute2f128_pd::<0x20>(t1, t3);
         let c2 = _mm256_permute2f128_pd::<0x31>(t0, t2);
         let c3 = _mm256_permute2f128_pd::<0x31>(t1, t3);
-        _mm256_add_pd(c0, _mm256_mul_pd(u, _mm256_add_pd(c1, _mm256_mul_pd(u, _mm256_add_pd(c2, _mm256_mul_pd(u, c3))))))
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-mod avx512 {
-    use super::*;
-    use std::arch::x86_64::*;
-
-    /// Pass 1 on whole groups of eight pairs, the AVX2 kernel's operations at twice the width;
-    /// returns how many pairs it did (the caller does the rest).
-    ///
-    /// # Safety
-    /// The CPU must support AVX-512F, every index in `list` must be < `x.len()` = `y.len()` (and
-    /// so < 2³¹, the gathers' signed offsets), and `pair_force` must hold at least `list.len()`
-    /// values.
-    #[target_feature(enable = "avx512f")]
-    pub unsafe fn pair_forces(list: &VerletList, x: &[f64], y: &[f64], table: &ForceTable, pair_force: &mut [[f64; 2]]) -> usize {
-        let groups = list.len() / 8;
-        let table = table.raw_parts();
-        let s_lo = _mm512_set1_pd(table.s_lo);
-        let inv_h = _mm512_set1_pd(table.inv_h);
-        let top = _mm512_set1_pd(TABLE_INTERVALS as f64);
-        let near_inv_h = _mm512_set1_pd(table.near_inv_h);
-        let near_top = _mm512_set1_pd((NEAR_INTERVALS - 1) as f64);
-        let zero = _mm512_setzero_pd();
-        // Lane k of gx and gy to places 2k and 2k + 1 of the output: [gx0 gy0 … gx3 gy3] and
-        // [gx4 gy4 … gx7 gy7] (indices 8–15 select the second operand, gy).
-        let interleave_low = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0);
-        let interleave_high = _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4);
-        let (xs, ys) = (x.as_ptr(), y.as_ptr());
-        let (first, second, strength) = (list.first.as_ptr(), list.second.as_ptr(), list.strength.as_ptr());
-        let (shift_x, shift_y) = (list.shift_x.as_ptr(), list.shift_y.as_ptr());
-        let out = pair_force.as_mut_ptr() as *mut f64;
-        for group in 0..groups {
-            let p = 8 * group;
-            // SAFETY (whole block): p + 7 < list.len() ≤ every buffer's length; cell indices are
-            // < x.len() by the caller's contract; table indices are clamped below to the rows
-            // that exist (see `RawTable`).
-            unsafe {
-                // Plain loads, as in the AVX2 kernel: vgatherdpd measured 2× slower here.
-                let i: [usize; 8] = std::array::from_fn(|lane| *first.add(p + lane) as usize);
-                let j: [usize; 8] = std::array::from_fn(|lane| *second.add(p + lane) as usize);
-                let load = |base: *const f64, cells: &[usize; 8]| {
-                    _mm512_set_pd(
-                        *base.add(cells[7]),
-                        *base.add(cells[6]),
-                        *base.add(cells[5]),
-                        *base.add(cells[4]),
-                        *base.add(cells[3]),
-                        *base.add(cells[2]),
-                        *base.add(cells[1]),
-                        *base.add(cells[0]),
-                    )
-                };
-                let (xi, yi, xj, yj) = (load(xs, &i), load(ys, &i), load(xs, &j), load(ys, &j));
-                let dx = _mm512_add_pd(_mm512_sub_pd(xj, xi), _mm512_loadu_pd(shift_x.add(p)));
-                let dy = _mm512_add_pd(_mm512_sub_pd(yj, yi), _mm512_loadu_pd(shift_y.add(p)));
-                let s = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
-                let t = _mm512_mul_pd(_mm512_sub_pd(s, s_lo), inv_h);
-                // As in the AVX2 kernel: min(t, top) is `top` for a NaN t, the max keeps the index
-                // of below-table lanes valid (they are recomputed below).
-                let clamped = _mm512_max_pd(_mm512_min_pd(t, top), zero);
-                let mut g = cubic(table.coefficients, clamped, t);
-                let below = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(t, zero);
-                if below != 0 {
-                    // Overlapping cells (r < r_max/4), as `ForceTable::near_over_distance`.
-                    let r = _mm512_sqrt_pd(s);
-                    let near_t = _mm512_mul_pd(r, near_inv_h);
-                    let near = _mm512_div_pd(cubic(table.near, _mm512_min_pd(near_t, near_top), near_t), r);
-                    let near = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_LE_OQ>(s, zero), near, zero);
-                    g = _mm512_mask_blend_pd(below, g, near);
-                }
-                let c = _mm512_mul_pd(_mm512_loadu_pd(strength.add(p)), g);
-                let (gx, gy) = (_mm512_mul_pd(c, dx), _mm512_mul_pd(c, dy));
-                _mm512_storeu_pd(out.add(2 * p), _mm512_permutex2var_pd(gx, interleave_low, gy));
-                _mm512_storeu_pd(out.add(2 * p + 8), _mm512_permutex2var_pd(gx, interleave_high, gy));
-            }
-        }
-        8 * groups
-    }
-
-    /// [`super::avx2`]'s cubic at eight lanes: row k = trunc(`clamped`), u = t − k,
-    /// c0 + u·(c1 + u·(c2 + u·c3)).
-    ///
-    /// # Safety
-    /// The CPU must support AVX-512F; every lane of `clamped` must be a non-negative index of a
-    /// row of `coefficients` (4 values, 32-byte aligned).
-    #[target_feature(enable = "avx512f")]
-    unsafe fn cubic(coefficients: *const f64, clamped: __m512d, t: __m512d) -> __m512d {
-        let k = _mm512_cvttpd_epi32(clamped);
-        let u = _mm512_sub_pd(t, _mm512_cvtepi32_pd(k));
-        let mut rows = [0i32; 8];
-        // SAFETY: `rows` holds eight i32.
-        unsafe { _mm256_storeu_si256(rows.as_mut_ptr().cast(), k) };
-        // Eight aligned 32-byte rows [c0 c1 c2 c3], lane l's row in half l / 4 of register l % 4,
-        // then an 8×4 transpose into coefficient vectors (vgatherdpd measured 2× slower here).
-        // SAFETY: the rows exist and are aligned (the caller's contract).
-        let row = |lane: usize| unsafe { _mm256_load_pd(coefficients.add(4 * rows[lane] as usize)) };
-        let pair = |low: usize| _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(row(low)), row(low + 4));
-        let (z0, z1, z2, z3) = (pair(0), pair(1), pair(2), pair(3));
-        // 128-bit lane by lane: [r0.c0 r1.c0][r0.c2 r1.c2][r4.c0 r5.c0][r4.c2 r5.c2] and so on.
-        let (even01, odd01) = (_mm512_unpacklo_pd(z0, z1), _mm512_unpackhi_pd(z0, z1));
-        let (even23, odd23) = (_mm512_unpacklo_pd(z2, z3), _mm512_unpackhi_pd(z2, z3));
-        let first_halves = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
-        let second_halves = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
-        let c0 = _mm512_permutex2var_pd(even01, first_halves, even23);
-        let c1 = _mm512_permutex2var_pd(odd01, first_halves, odd23);
-        let c2 = _mm512_permutex2var_pd(even01, second_halves, even23);
-        let c3 = _mm512_permutex2var_pd(odd01, second_halves, odd23);
-        _mm512_add_pd(c0, _mm512_mul_pd(u, _mm512_add_pd(c1, _mm512_mul_pd(u, _mm512_add_pd(c2, _mm512_mul_pd(u, c3))))))
+        _mm256_fmadd_pd(u, _mm256_fmadd_pd(u, _mm256_fmadd_pd(u, c3, c2), c1), c0)
     }
 }
 
@@ -318,8 +204,7 @@ mod tests {
     use crate::model::force::ForceLaw;
 
     /// Pairs covering every regime: overlapping (the near-field table), coincident, tabulated,
-    /// beyond the cutoff, across the periodic edge, and a remainder after the groups of four and
-    /// of eight.
+    /// beyond the cutoff, across the periodic edge, and a group remainder.
     fn sample() -> (VerletList, Vec<f64>, Vec<f64>) {
         let mut x = Vec::new();
         let mut y = Vec::new();
@@ -369,23 +254,21 @@ mod tests {
         }
     }
 
+    #[cfg(target_arch = "x86_64")]
     #[test]
-    fn vector_kernels_are_bit_identical_to_scalar() {
+    fn avx2_kernel_is_bit_identical_to_scalar() {
+        if !KernelKind::Avx2.available() {
+            eprintln!("AVX2 and FMA not available: nothing to compare");
+            return;
+        }
         let (list, x, y) = sample();
         let table = ForceTable::new(ForceLaw::new(&ModelParams::default()), 1.5);
         let n = list.len();
-        let mut scalar = vec![[0.0; 2]; n];
+        let (mut scalar, mut simd) = (vec![[0.0; 2]; n], vec![[0.0; 2]; n]);
         pair_forces(KernelKind::Scalar, &list, &x, &y, &table, &mut scalar);
-        for kind in [KernelKind::Avx2, KernelKind::Avx512] {
-            if !kind.available() {
-                eprintln!("{kind:?} not available on this CPU: nothing to compare");
-                continue;
-            }
-            let mut simd = vec![[0.0; 2]; n];
-            pair_forces(kind, &list, &x, &y, &table, &mut simd);
-            for p in 0..n {
-                assert_eq!(scalar[p].map(f64::to_bits), simd[p].map(f64::to_bits), "{kind:?}, pair {p}");
-            }
+        pair_forces(KernelKind::Avx2, &list, &x, &y, &table, &mut simd);
+        for p in 0..n {
+            assert_eq!(scalar[p].map(f64::to_bits), simd[p].map(f64::to_bits), "pair {p}");
         }
     }
 

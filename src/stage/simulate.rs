@@ -15,7 +15,7 @@ use crate::canonical::Key;
 use crate::model::{ModelParams, simulate};
 
 /// Bump when the model's output for the same parameters and seed changes.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// The parameters of one simulation task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
