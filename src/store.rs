@@ -9,9 +9,17 @@
 //! objects/ab/<key>.lock      per-key lock file (no global lock)
 //! ```
 //! Publishing is atomic: the artifact is written to a temporary file in its final directory,
-//! fsynced, renamed into place, and the record is written the same way *last*. A record therefore
-//! never exists without its complete artifact, and a crash at any instant leaves either no
+//! renamed into place, and the record is written the same way *last*. A record therefore never
+//! exists without its complete artifact, and a killed process at any instant leaves either no
 //! artifact (an unrecorded file is ignored and overwritten) or a complete one.
+//!
+//! A power loss or kernel crash is a different matter: what reached the page cache but not the
+//! disk is lost, renames included. [`Durability`] chooses how publishing deals with it: `Strict`
+//! fsyncs artifact, directory and record at every publish, so the guarantee above holds for
+//! power loss too; `Batch` defers all of it to one `syncfs` at the end of the run
+//! ([`Store::sync_published`]), and until then writes no stat fingerprint for what it published,
+//! so that every lookup of such an artifact re-hashes it against its record: after a power loss
+//! a record whose bytes did not reach the disk reads as corrupt and is recomputed, never trusted.
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Read, Write};
@@ -173,9 +181,23 @@ pub struct KeyLock {
     _file: File,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Store {
     root: PathBuf,
+    durability: Durability,
+    /// Keys published under `Batch` since the last [`Store::sync_published`]: never fingerprinted
+    /// before it.
+    unsynced: std::sync::Mutex<std::collections::BTreeSet<Key>>,
+}
+
+/// How publishing protects the store against power loss (see the module's documentation).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Durability {
+    /// Four fsyncs per publish (artifact, its directory, record, its directory).
+    #[default]
+    Strict,
+    /// One `syncfs` per run; a power loss costs the run's unsynced work, never a wrong artifact.
+    Batch,
 }
 
 impl Store {
@@ -184,7 +206,37 @@ impl Store {
         let root = root.into();
         let objects = root.join("objects");
         fs::create_dir_all(&objects).map_err(io_err(&objects))?;
-        Ok(Store { root })
+        Ok(Store { root, durability: Durability::Strict, unsynced: Default::default() })
+    }
+
+    /// The same store, publishing with `durability`.
+    pub fn with_durability(self, durability: Durability) -> Store {
+        Store { durability, ..self }
+    }
+
+    /// Under `Batch`, makes everything published since the last call durable with one `syncfs`
+    /// of the store's filesystem, then writes the published artifacts' stat fingerprints (until
+    /// then each lookup of them re-hashed). Nothing to do under `Strict`.
+    pub fn sync_published(&self) -> Result<(), StoreError> {
+        let keys = std::mem::take(&mut *self.unsynced.lock().expect("no panic while holding the list"));
+        if keys.is_empty() {
+            return Ok(());
+        }
+        let synced = File::open(&self.root).and_then(|root| {
+            // SAFETY: syncfs takes an open file descriptor, which `root` holds for the call.
+            if unsafe { libc::syncfs(std::os::fd::AsRawFd::as_raw_fd(&root)) } == 0 { Ok(()) } else { Err(io::Error::last_os_error()) }
+        });
+        if let Err(source) = synced {
+            // Still unsynced: they stay unfingerprinted.
+            self.unsynced.lock().expect("no panic while holding the list").extend(keys);
+            return Err(io_err(&self.root)(source));
+        }
+        for key in keys {
+            if let Ok(meta) = fs::metadata(self.artifact_path(&key)) {
+                self.remember_fingerprint(&key, &meta);
+            }
+        }
+        Ok(())
     }
 
     pub fn root(&self) -> &Path {
@@ -391,7 +443,11 @@ impl Store {
         if let Some(reason) = footer_disagrees(&file, key) {
             return Ok(Some(reason));
         }
-        self.remember_fingerprint(key, &meta);
+        // What was hashed may so far live only in the page cache (a killed `Batch` run published
+        // it): on the disk before a fingerprint vouches for it (a no-op for a synced file).
+        if file.sync_all().is_ok() {
+            self.remember_fingerprint(key, &meta);
+        }
         Ok(None)
     }
 
@@ -401,7 +457,12 @@ impl Store {
     }
 
     /// Best effort: the fingerprint is only a cache, so failing to write it costs a re-hash later.
+    /// An artifact published under `Batch` and not yet synced gets none: its bytes may not be on
+    /// the disk yet, and a fingerprint that outlived a power loss would vouch for them.
     fn remember_fingerprint(&self, key: &Key, artifact: &fs::Metadata) {
+        if self.unsynced.lock().expect("no panic while holding the list").contains(key) {
+            return;
+        }
         let Ok(record) = fs::metadata(self.record_path(key)) else { return };
         let taken_ns = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as i128);
         let fingerprint = Fingerprint { artifact: FileStat::of(artifact), record: FileStat::of(&record), taken_ns };
@@ -409,13 +470,14 @@ impl Store {
         let _ = write_atomically(&self.fingerprint_path(key), &bytes, false);
     }
 
-    /// Moves a finished temporary artifact into place and records it. The caller holds the key's
-    /// lock. Returns the record.
+    /// Moves a finished temporary artifact into place and records it, as durably as the store's
+    /// [`Durability`] says. The caller holds the key's lock. Returns the record.
     pub fn publish(&self, preimage: &Preimage, temporary: &Path, run: &RunInfo) -> Result<Record, StoreError> {
         let key = preimage.key().map_err(|e| StoreError::BadRecord { path: temporary.to_path_buf(), message: e.to_string() })?;
-        let file = File::open(temporary).map_err(io_err(temporary))?;
-        file.sync_all().map_err(io_err(temporary))?;
-        drop(file);
+        let strict = self.durability == Durability::Strict;
+        if strict {
+            File::open(temporary).and_then(|file| file.sync_all()).map_err(io_err(temporary))?;
+        }
         let (digest, _) = hash_file(temporary)?;
         let final_path = self.artifact_path(&key);
         // A directory where the artifact belongs (corrupt, see `verify_bytes`) would make the
@@ -424,16 +486,22 @@ impl Store {
             fs::remove_dir_all(&final_path).map_err(io_err(&final_path))?;
         }
         fs::rename(temporary, &final_path).map_err(io_err(&final_path))?;
-        sync_dir(&self.shard(&key))?;
+        if strict {
+            sync_dir(&self.shard(&key))?;
+        }
         let meta = fs::metadata(&final_path).map_err(io_err(&final_path))?;
         let record = Record { format: RECORD_FORMAT.into(), key, preimage: preimage.clone(), artifact: digest };
         let mut text = serde_json::to_vec_pretty(&record).expect("records serialise");
         text.push(b'\n');
-        write_atomically(&self.record_path(&key), &text, true)?;
+        write_atomically(&self.record_path(&key), &text, strict)?;
         let mut run_text = serde_json::to_vec_pretty(run).expect("run info serialises");
         run_text.push(b'\n');
         write_atomically(&self.run_info_path(&key), &run_text, false)?;
-        self.remember_fingerprint(&key, &meta);
+        if strict {
+            self.remember_fingerprint(&key, &meta);
+        } else {
+            self.unsynced.lock().expect("no panic while holding the list").insert(key);
+        }
         Ok(record)
     }
 
@@ -614,6 +682,32 @@ mod tests {
         assert_eq!(store.recorded_keys().unwrap(), vec![record.key]);
         let leftovers: Vec<_> = store.object_files().unwrap().into_iter().filter(|(_, n)| n.starts_with(".tmp-")).collect();
         assert!(leftovers.is_empty(), "{leftovers:?}");
+    }
+
+    #[test]
+    fn batch_durability_trusts_no_stat_fingerprint_until_the_sync() {
+        let dir = tempfile::tempdir().unwrap();
+        let strict = Store::open(dir.path()).unwrap();
+        let key = publish(&strict, 1).key;
+        assert!(strict.fingerprint_path(&key).exists(), "strict: fingerprinted at publish");
+
+        let batch = Store::open(dir.path()).unwrap().with_durability(Durability::Batch);
+        let key = publish(&batch, 2).key;
+        // Until the sync, a power loss could leave this record without its bytes on disk: every
+        // lookup must re-hash (no fingerprint to trust), and it still finds the artifact valid.
+        assert!(!batch.fingerprint_path(&key).exists(), "batch: no fingerprint before the sync");
+        assert_eq!(batch.lookup(&key).unwrap(), Lookup::Valid);
+        assert!(!batch.fingerprint_path(&key).exists(), "batch: a lookup's re-hash fingerprints nothing unsynced");
+        let path = batch.artifact_path(&key);
+        let bytes = fs::read(&path).unwrap();
+        fs::write(&path, vec![0u8; bytes.len()]).unwrap();
+        assert!(matches!(batch.lookup(&key).unwrap(), Lookup::Corrupt { reason } if reason.contains("bytes differ")), "zeroed bytes of the same length");
+        fs::write(&path, &bytes).unwrap();
+
+        batch.sync_published().unwrap();
+        assert!(batch.fingerprint_path(&key).exists(), "batch: fingerprinted after the sync");
+        assert_eq!(batch.lookup(&key).unwrap(), Lookup::Valid);
+        batch.sync_published().unwrap(); // nothing left to sync: a no-op
     }
 
     #[test]

@@ -55,15 +55,20 @@ fn writer_properties(metadata: &BTreeMap<String, String>) -> WriterProperties {
         .build()
 }
 
-/// Writes `batch` to `path` (overwriting) with `metadata` in the footer, fsynced.
+/// Writes `batch` to `path` (overwriting) with `metadata` in the footer, not fsynced: a store
+/// task's output is made durable by the driver's publish (as the store's `Durability` says), a
+/// standalone output by [`write_parquet_atomically`].
 pub fn write_parquet(path: &Path, batch: &RecordBatch, metadata: &BTreeMap<String, String>) -> Result<(), TableError> {
+    write_parquet_file(path, batch, metadata).map(drop)
+}
+
+fn write_parquet_file(path: &Path, batch: &RecordBatch, metadata: &BTreeMap<String, String>) -> Result<File, TableError> {
     let io = |source| TableError::Io { path: path.to_path_buf(), source };
     let file = File::create(path).map_err(io)?;
     let mut writer = ArrowWriter::try_new(file, batch.schema(), Some(writer_properties(metadata)))
         .map_err(|source| TableError::Parquet { path: path.to_path_buf(), source })?;
     writer.write(batch).map_err(|source| TableError::Parquet { path: path.to_path_buf(), source })?;
-    let file = writer.into_inner().map_err(|source| TableError::Parquet { path: path.to_path_buf(), source })?;
-    file.sync_all().map_err(|source| TableError::Io { path: path.to_path_buf(), source })
+    writer.into_inner().map_err(|source| TableError::Parquet { path: path.to_path_buf(), source })
 }
 
 /// Writes to a temporary file beside `path` and renames it into place, so a standalone stage
@@ -76,7 +81,8 @@ pub fn write_parquet_atomically(path: &Path, batch: &RecordBatch, metadata: &BTr
         _ => Path::new("."),
     };
     let temporary = crate::output::temporary_file_in(dir, ".tmp-", ".parquet")?;
-    write_parquet(temporary.path(), batch, metadata)?;
+    let file = write_parquet_file(temporary.path(), batch, metadata)?;
+    file.sync_all().map_err(|source| TableError::Io { path: temporary.path().to_path_buf(), source })?;
     temporary.persist(path).map_err(|e| TableError::Io { path: path.to_path_buf(), source: e.error })?;
     Ok(())
 }

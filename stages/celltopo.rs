@@ -11,7 +11,7 @@ use celltopo::exec::{self, RunOptions};
 use celltopo::export::Workflow;
 use celltopo::pipeline::{Graph, TaskState, plan};
 use celltopo::stage::{StageKind, run_task_file};
-use celltopo::store::Store;
+use celltopo::store::{Durability, Store};
 use celltopo::{archive, catalog, gc};
 
 /// Simulations of mixed cell populations → persistent homology → unsupervised classification.
@@ -55,6 +55,12 @@ enum Command {
         /// Never draw the progress bar.
         #[arg(long)]
         no_progress: bool,
+        /// How publishing guards against power loss: `strict` fsyncs every artifact and record
+        /// as it is published; `batch` does one syncfs at the end of the run (2.6 ms less per
+        /// task on the development machine's disk, BENCHMARKS.md; a power loss mid-run costs
+        /// that run's work, never a wrong artifact; a killed run loses nothing in either mode).
+        #[arg(long, value_enum, default_value_t = Durability::Strict)]
+        durability: Durability,
     },
     /// Show what would run, and (with --explain) why.
     Plan {
@@ -191,8 +197,9 @@ fn main() -> ExitCode {
 fn run() -> Result<ExitCode> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { target, jobs, shard, verbose, no_progress } => {
+        Command::Run { target, jobs, shard, verbose, no_progress, durability } => {
             let (graph, store) = load(&target)?;
+            let store = store.with_durability(durability);
             let only_points = shard.as_deref().map(|s| parse_shard(s, graph.pipeline.points.len())).transpose()?;
             let options = RunOptions {
                 jobs: jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),

@@ -158,17 +158,50 @@ fn two_concurrent_runs_both_succeed_with_identical_results() {
 
 #[test]
 fn kill_9_at_any_moment_loses_nothing_and_changes_nothing() {
+    kills_lose_nothing("strict");
+}
+
+/// `--durability batch` leaves fsyncs to the end of the run; a killed process must still lose
+/// and change nothing (the page cache survives it), and the artifacts it published unsynced
+/// (without stat fingerprints) must verify and be reused.
+#[test]
+fn kill_9_under_batch_durability_loses_nothing_and_changes_nothing() {
+    kills_lose_nothing("batch");
+}
+
+/// Files under `dir` (one level of shards) whose names end with `suffix`, temporaries excluded.
+fn walkdir_count(dir: &std::path::Path, suffix: &str) -> usize {
+    let shards = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_dir());
+    shards
+        .flat_map(|shard| std::fs::read_dir(shard).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()))
+        .filter(|name| name.ends_with(suffix) && !name.starts_with(".tmp-"))
+        .count()
+}
+
+fn kills_lose_nothing(durability: &str) {
     let reference = Scratch::new();
     reference.write("pipeline.yaml", SMALL);
     reference.ok(&["run", "--no-progress"]);
     let expected = deterministic_files(&reference.path().join("data"));
+    let fingerprints_missing = |scratch: &Scratch| {
+        let objects = scratch.path().join("data/objects");
+        walkdir_count(&objects, ".parquet") - walkdir_count(&objects, ".stat")
+    };
+
+    // Uninterrupted, the mode changes no byte, and a completed run leaves every artifact
+    // fingerprinted (batch: at its sync), so the next run's lookups are stat calls.
+    let fresh = Scratch::new();
+    fresh.write("pipeline.yaml", SMALL);
+    fresh.ok(&["run", "--no-progress", "--durability", durability]);
+    assert!(deterministic_files(&fresh.path().join("data")) == expected, "{durability}: artifacts differ from a strict run");
+    assert_eq!(fingerprints_missing(&fresh), 0, "{durability}: artifacts without a fingerprint after the run");
 
     let scratch = Scratch::new();
     scratch.write("pipeline.yaml", SMALL);
     // Fixed delays spread over the run: before the first publish, mid-run, near the end.
     for delay_ms in [5u64, 40, 90, 150, 230, 330, 460, 620, 800, 1000] {
         let mut child = std::process::Command::new(DRIVER)
-            .args(["run", "--no-progress", "--jobs", "2"])
+            .args(["run", "--no-progress", "--jobs", "2", "--durability", durability])
             .current_dir(scratch.path())
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::null())
@@ -182,10 +215,11 @@ fn kill_9_at_any_moment_loses_nothing_and_changes_nothing() {
             scratch.ok(&["verify"]);
         }
     }
-    scratch.ok(&["run", "--no-progress"]);
+    scratch.ok(&["run", "--no-progress", "--durability", durability]);
     let found = deterministic_files(&scratch.path().join("data"));
     assert_eq!(found.keys().collect::<Vec<_>>(), expected.keys().collect::<Vec<_>>());
-    assert!(found == expected, "artifacts after kills differ from an uninterrupted run");
+    assert!(found == expected, "{durability}: artifacts after kills differ from an uninterrupted run");
+    assert_eq!(fingerprints_missing(&scratch), 0, "{durability}: artifacts without a fingerprint after the runs");
     let leftovers = scratch.ok(&["gc", "--dry-run"]);
     assert!(leftovers.contains("would remove 0 artifacts"), "{leftovers}");
 }

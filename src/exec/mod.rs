@@ -157,6 +157,8 @@ pub fn run(graph: &Graph, store: &Store, options: &RunOptions) -> Result<RunSumm
     bar.finish_and_clear();
 
     let schedule = schedule.into_inner().expect("no worker panics while holding the schedule");
+    // Under `--durability batch`, what this run published becomes durable here, failures or not.
+    store.sync_published()?;
     let mut complete: Vec<bool> = states.iter().map(|s| *s == TaskState::Cached).collect();
     for &index in schedule.ran.iter().chain(&schedule.finished_elsewhere) {
         complete[index] = true;
