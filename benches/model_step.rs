@@ -7,7 +7,8 @@
 //! `-- --state L J_BB J_OO J_BO SEED STEPS [WARMUP]` prints the state after WARMUP steps and
 //! STEPS steps later as JSON, and `-- --time L J_BB J_OO J_BO SEED STEPS [WARMUP]` prints the
 //! timing of STEPS steps after an untimed warm-up as JSON (`MODEL_KERNEL=scalar|avx2`
-//! picks the pair kernel, default the fastest this CPU has).
+//! picks the pair kernel, default the fastest this CPU has), with the core's clock measured
+//! right after (`clock_ghz`, a dependent-addition chain) and the CPU time per pair in cycles.
 //!
 //! Times are the thread's CPU time (from /proc/thread-self/schedstat, wall time where that is
 //! missing), so a shared machine inflates them less than wall time would.
@@ -205,6 +206,40 @@ fn case_args(args: &[String]) -> (ModelParams, u64, u64) {
     (params(v[0], 200, v[1], v[2], v[3], warmup + v[5] as u64), v[4] as u64, warmup)
 }
 
+/// The clock this thread's core runs at, measured as a chain of 10^9 dependent integer additions
+/// (one cycle each on every x86-64 core; written in asm so that the compiler cannot fold it) per
+/// second of CPU time. Turns a measured time into cycles without hardware counters, which this
+/// VM does not expose.
+fn core_clock_hz() -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let iterations: u64 = 100_000_000;
+        let before = cpu_seconds();
+        let wall = Instant::now();
+        let mut additions: u64 = 0;
+        // SAFETY: register arithmetic only.
+        unsafe {
+            std::arch::asm!(
+                "2:",
+                "add {a}, 1", "add {a}, 1", "add {a}, 1", "add {a}, 1", "add {a}, 1",
+                "add {a}, 1", "add {a}, 1", "add {a}, 1", "add {a}, 1", "add {a}, 1",
+                "dec {n}",
+                "jnz 2b",
+                a = inout(reg) additions,
+                n = inout(reg) iterations => _,
+                options(nomem, nostack),
+            );
+        }
+        let seconds = match (before, cpu_seconds()) {
+            (Some(a), Some(b)) => b - a,
+            _ => wall.elapsed().as_secs_f64(),
+        };
+        additions as f64 / seconds
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    f64::NAN
+}
+
 fn json_list(values: &[f64]) -> String {
     serde_json::to_string(values).expect("finite values")
 }
@@ -236,14 +271,17 @@ fn main() {
         Some("--time") => {
             let (p, seed, warmup) = case_args(&args[1..]);
             let m = measure_after("", &p, seed, kernel_from_env(), warmup);
+            let clock_hz = core_clock_hz();
             println!(
-                "{{\"cpu_s\": {}, \"wall_s\": {}, \"steps\": {}, \"n\": {}, \"pairs_per_step\": {}, \"kernel\": \"{:?}\"}}",
+                "{{\"cpu_s\": {}, \"wall_s\": {}, \"steps\": {}, \"n\": {}, \"pairs_per_step\": {}, \"kernel\": \"{:?}\", \"clock_ghz\": {:.3}, \"cycles_per_pair\": {:.2}}}",
                 m.cpu_s,
                 m.wall_s,
                 m.steps,
                 m.n_end,
                 m.pair_evaluations as f64 / m.steps as f64,
-                m.kernel
+                m.kernel,
+                clock_hz * 1e-9,
+                m.cpu_s * clock_hz / m.pair_evaluations.max(1) as f64,
             );
         }
         _ => {

@@ -256,20 +256,23 @@ impl Engine {
         let k = self.mobility_step;
         let limit = self.rebuild_displacement_sq;
         let mut stale = false;
-        let mut longest_step_sq = 0.0f64;
+        // A flag rather than the longest step: `f64::max` is a chain of five dependent
+        // instructions per cell (its NaN rule) and was the bottleneck of dispersed states; an OR of
+        // comparisons has no such chain. Both ignore a NaN step, which the rebuild reports.
+        let mut too_long = false;
         let cells = self.x.iter_mut().zip(self.y.iter_mut()).zip(self.polarity_x.iter().zip(&self.polarity_y));
         let kinetics = self.force.iter().zip(self.built_x.iter().zip(&self.built_y));
         for (((x, y), (px, py)), (&[fx, fy], (bx, by))) in cells.zip(kinetics) {
             let (dx, dy) = (k * (px + fx), k * (py + fy));
             *x += dx;
             *y += dy;
-            longest_step_sq = longest_step_sq.max(dx * dx + dy * dy);
+            too_long |= dx * dx + dy * dy > limit;
             let (ux, uy) = (*x - bx, *y - by);
             // A NaN also triggers a rebuild, where it is reported.
             let moved = ux * ux + uy * uy;
             stale |= moved > limit || moved.is_nan();
         }
-        if longest_step_sq > limit {
+        if too_long {
             return Err(self.unstable_step(limit));
         }
         Ok(stale)
