@@ -100,6 +100,16 @@ pub(crate) struct RawTable {
 #[repr(align(32))]
 struct Piece([f64; 4]);
 
+impl Piece {
+    /// c0 + u·(c1 + u·(c2 + u·c3)) in three fused multiply-adds, as the AVX2 kernel's `vfmadd`
+    /// (each rounded once, exactly, so the two kernels' bits agree).
+    #[inline(always)]
+    fn at(&self, u: f64) -> f64 {
+        let c = &self.0;
+        u.mul_add(u.mul_add(u.mul_add(c[3], c[2]), c[1]), c[0])
+    }
+}
+
 /// The cubic Hermite pieces of a function on `intervals` equal intervals of width `h` from
 /// `start`: exact values and slopes at every knot, each piece a cubic in u ∈ [0, 1].
 fn hermite_pieces(start: f64, h: f64, intervals: usize, value: impl Fn(f64) -> f64, slope: impl Fn(f64) -> f64) -> Vec<Piece> {
@@ -148,9 +158,7 @@ impl ForceTable {
         let k = unsafe { clamped.to_int_unchecked::<u32>() } as usize;
         let u = t - k as f64;
         // SAFETY: k ≤ TABLE_INTERVALS and `coefficients` has TABLE_INTERVALS + 1 entries.
-        let c = unsafe { &self.coefficients.get_unchecked(k).0 };
-        // Fused, as the AVX2 kernel's `vfmadd` (one exact rounding each, so the bits agree).
-        u.mul_add(u.mul_add(u.mul_add(c[3], c[2]), c[1]), c[0])
+        unsafe { self.coefficients.get_unchecked(k) }.at(u)
     }
 
     /// `g(s)` below `s_lo`: the near-field cubic of f(r), divided by r.
@@ -164,8 +172,7 @@ impl ForceTable {
         let t = r * self.near_inv_h;
         let k = (t as usize).min(NEAR_INTERVALS - 1);
         let u = t - k as f64;
-        let c = &self.near[k].0;
-        u.mul_add(u.mul_add(u.mul_add(c[3], c[2]), c[1]), c[0]) / r
+        self.near[k].at(u) / r
     }
 
     /// The table's numbers for the SIMD kernel, which must reproduce [`Self::over_distance`].

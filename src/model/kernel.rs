@@ -10,8 +10,9 @@
 //! bit-identical to the portable one: results do not depend on the CPU's features. The table's
 //! cubic is evaluated with three fused multiply-adds in both (`f64::mul_add` and `vfmadd`: an
 //! IEEE fma is rounded once, exactly, wherever it runs; measured 0.91× the time of separate
-//! multiplies and adds, BENCHMARKS.md); everything else is separate multiplies and adds. Written by hand (std::arch) because no stable portable-SIMD
-//! crate offers the table lookups this needs and auto-vectorisation does not produce them.
+//! multiplies and adds, BENCHMARKS.md); everything else is separate multiplies and adds.
+//! Written by hand (std::arch) because no stable portable-SIMD crate offers the table lookups
+//! this needs and auto-vectorisation does not produce them.
 
 use super::force::{ForceTable, NEAR_INTERVALS, TABLE_INTERVALS};
 use super::neighbours::VerletList;
