@@ -12,7 +12,9 @@ use super::{StageError, StageKind, TaskSpec};
 use crate::embed::{Matrix, Method, Preprocess, embed_blocks, preprocess};
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 1;
+/// Bump when the embedding of the same input and parameters changes. 2: the autoencoder's Adam
+/// update in PyTorch's form (one square root, one division) and its sums in 16 partial sums.
+pub const VERSION: u32 = 2;
 
 /// The footer key holding the reduction's name and each block's fit diagnostics.
 pub const META_INFO: &str = "celltopo.info";
