@@ -1,10 +1,11 @@
 //! Classifies the final frames extracted by `benches/peers/phases_agreement.py` and scores the labels
 //! against the paper's non-conflicting constant-population claims (paper_phase_claims.csv).
 //!
-//! Usage: cargo run --release --example phases_agreement -- DATA_DIR [CLAIMS_CSV] [--csv OUT]
-//!   DATA_DIR   has index.csv and frames/ (from benches/peers/phases_agreement.py)
-//!   CLAIMS_CSV default reference/paper_phase_claims.csv of this crate, else /work/main/reference/
-//!   --csv OUT  also writes one row per simulation (labels, reason and all measures)
+//! Usage: cargo run --release --example phases_agreement -- DATA_DIR [CLAIMS_CSV] [--csv OUT] [--params JSON]
+//!   DATA_DIR      has index.csv and frames/ (from benches/peers/phases_agreement.py)
+//!   CLAIMS_CSV    default reference/paper_phase_claims.csv of this crate, else /work/main/reference/
+//!   --csv OUT     also writes one row per simulation (labels, reason and all measures)
+//!   --params JSON annotator thresholds that differ from the defaults, e.g. '{"domain_shell": 0}'
 //!
 //! Prints, per J_BO slice, n / agreed / fraction, separately for the calibration slices
 //! (J_BO ∈ {0.00, 0.05, 0.13}: the only ones any threshold may have been revisited on) and the
@@ -76,15 +77,18 @@ fn main() -> Result<(), Box<dyn Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut positional = Vec::new();
     let mut csv_out: Option<PathBuf> = None;
+    let mut params = PhaseParams::default();
     let mut it = args.iter();
     while let Some(a) = it.next() {
         if a == "--csv" {
             csv_out = Some(PathBuf::from(it.next().ok_or("--csv needs a path")?));
+        } else if a == "--params" {
+            params = serde_json::from_str(it.next().ok_or("--params needs a JSON object")?)?;
         } else {
             positional.push(a.clone());
         }
     }
-    let data = PathBuf::from(positional.first().ok_or("usage: phases_agreement DATA_DIR [CLAIMS_CSV] [--csv OUT]")?);
+    let data = PathBuf::from(positional.first().ok_or("usage: phases_agreement DATA_DIR [CLAIMS_CSV] [--csv OUT] [--params JSON]")?);
     let claims_path = positional.get(1).map(PathBuf::from).unwrap_or_else(|| {
         let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/paper_phase_claims.csv");
         if local.exists() { local } else { PathBuf::from("/work/main/reference/paper_phase_claims.csv") }
@@ -99,7 +103,6 @@ fn main() -> Result<(), Box<dyn Error>> {
         }
     }
 
-    let params = PhaseParams::default();
     let mut results = Vec::new();
     for row in read_table(&data.join("index.csv"))? {
         let frame = read_table(&data.join(field(&row, "file")?))?;

@@ -18,7 +18,8 @@ const ORANGE: u8 = 1;
 /// `gas_tail`); a *cluster* is a connected component of the contact graph (all types) with at
 /// least `min_cluster_size` cells;
 /// a cluster is *mixed* when it holds at least `mixed_min_per_type` cells of each type; a
-/// *domain* is a connected component of same-type contacts inside a mixed cluster.
+/// *domain* is a connected component of same-type *shell contacts* (contacts in which one cell
+/// is among the other's `domain_shell` nearest, see there) inside a mixed cluster.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Measures {
@@ -36,8 +37,8 @@ pub struct Measures {
     pub packed_fraction: f64,
     /// Number of contacts with a packed end (the contacts every measure below uses).
     pub contacts: usize,
-    /// Fraction of blue cells in same-type components (blue–blue contacts only) of at least
-    /// `min_cluster_size`: how much blue aggregates with itself.
+    /// Fraction of blue cells in same-type components (blue–blue shell contacts, as for domains)
+    /// of at least `min_cluster_size`: how much blue aggregates with itself.
     pub blue_self_clustered: f64,
     /// The same for orange.
     pub orange_self_clustered: f64,
@@ -197,7 +198,9 @@ pub fn measure(points: &[[f64; 2]], cell_type: &[u8], half_width: f64, params: &
     let packed: Vec<bool> = (0..n).map(|i| all_contacts.degree(i) >= packed_min_contacts).collect();
     let graph = all_contacts.retain(|i, j| packed[i] || packed[j]);
     let same_type = |i: usize, j: usize| cell_type[i] == cell_type[j];
-    let domains = Components::find(&graph, n, same_type);
+    let shell = FirstShell::new(&all_contacts, n, params.domain_shell);
+    let same_domain = |i: usize, j: usize| same_type(i, j) && shell.holds(i, j);
+    let domains = Components::find(&graph, n, same_domain);
     let clusters = Components::find(&graph, n, |_, _| true);
 
     let count_of = |t: u8| cell_type.iter().filter(|&&c| c == t).count();
@@ -300,7 +303,7 @@ pub fn measure(points: &[[f64; 2]], cell_type: &[u8], half_width: f64, params: &
             let radius = if size == 1 {
                 0.0
             } else {
-                match unwrapper.unwrap(points, &periodic, &graph, root, same_type) {
+                match unwrapper.unwrap(points, &periodic, &graph, root, same_domain) {
                     Some(cells) => {
                         if size >= 3 {
                             elongation_weighted += elongation(&cells) * size as f64;
@@ -389,6 +392,34 @@ pub fn measure(points: &[[f64; 2]], cell_type: &[u8], half_width: f64, params: &
         blue_nearest: blue.nearest,
         orange_nearest: orange.nearest,
     })
+}
+
+/// Each cell's `k` nearest contacts (by distance, then index), so that a domain joins only
+/// cells of one shell; `k` = 0 keeps every contact.
+struct FirstShell {
+    k: usize,
+    nearest: Vec<Vec<usize>>,
+}
+
+impl FirstShell {
+    fn new(contacts: &ContactGraph, n: usize, k: usize) -> Self {
+        let nearest = (0..n)
+            .map(|i| {
+                if k == 0 {
+                    return Vec::new();
+                }
+                let mut row: Vec<(usize, f64)> = contacts.of(i).collect();
+                row.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+                row.into_iter().take(k).map(|(j, _)| j).collect()
+            })
+            .collect();
+        Self { k, nearest }
+    }
+
+    /// Whether the contact i–j is in the first shell of either cell.
+    fn holds(&self, i: usize, j: usize) -> bool {
+        self.k == 0 || self.nearest[i].contains(&j) || self.nearest[j].contains(&i)
+    }
 }
 
 /// Per-type summary of the domains inside mixed clusters (see the `Measures` fields).

@@ -32,6 +32,18 @@ pub struct PhaseParams {
     /// cluster have 8–16). The threshold is the gas's Poisson tail, so it follows any density
     /// without a new calibration; 0 turns the filter off (every contact counts).
     pub gas_tail: f64,
+    /// Same-type cells in contact join one domain only when one of them is among the other's
+    /// `domain_shell` nearest contacts (default 6; 0: every contact joins). Why 6: it is the
+    /// first shell of a close packing in the plane. At the paper's stated density (L = 20) a
+    /// cluster's first shell is all that lies within `contact_distance`, so the rule changes
+    /// little there; in the reference code's dense box (L = 10) large clusters are compressed
+    /// (15–45 contacts per cell) and 1.5 reaches the second and third shells, joining orange
+    /// cells that sit in separate blue cages into one domain. Measured (docs/results.md,
+    /// section 5; `examples/phases_agreement.rs` with `--params '{"domain_shell": 0}'` for the
+    /// old rule): agreement with the paper's claims on the calibration slices 131 → 140 of 163
+    /// at L = 10 and 152 → 153 at L = 20, on the held-out slice J_BO = 0.25 at L = 20 19 → 20 of
+    /// 24; a shell of 4 or 8 did no better in a prototype.
+    pub domain_shell: usize,
     /// Smallest connected component that counts as a cluster (default 3). Why: the paper's
     /// "individually dispersed" cells are single cells; a pair is the most a chance encounter of
     /// two free cells produces, so components of size 1–2 are "dispersed" and 3 or more a cluster.
@@ -114,6 +126,7 @@ impl Default for PhaseParams {
         PhaseParams {
             contact_distance: 1.5,
             gas_tail: 0.25,
+            domain_shell: 6,
             min_cluster_size: 3,
             clustered_min_fraction: 0.5,
             mixed_min_per_type: 3,

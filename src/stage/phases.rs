@@ -16,8 +16,9 @@ use crate::stage::diagrams::{FrameSelection, frames};
 use crate::table::{self, Table};
 
 /// Bump when the phases of the same positions and parameters change. (3: the density-aware
-/// contact filter and the rules for separate clusters that touch or overlap.)
-pub const VERSION: u32 = 3;
+/// contact filter and the rules for separate clusters that touch or overlap. 4: domains joined
+/// by first-shell contacts only, `PhaseParams::domain_shell`.)
+pub const VERSION: u32 = 4;
 
 /// Parameters of a `phases` task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
