@@ -3,13 +3,15 @@
 //! `cargo bench --bench topology_rips` runs built-in clouds (clustered and uniform, N = 200,
 //! 1000, 2000, 3000) and prints a table. `benches/peers/topology_vs_peers.py` instead calls the built
 //! binary once per cloud file, `topology_rips --points FILE.csv --repeat R`, which prints one
-//! JSON line, so that peak RSS is measured per cloud in a fresh process.
+//! JSON line, so that peak RSS is measured per cloud in a fresh process. `--torus L` computes the
+//! same file's diagrams on the periodic box [-L, L)² instead (the metric of the `steady` stage,
+//! which runs one such filtration per stored frame).
 //! Peak RSS is the process high-water mark (VmHWM from /proc/self/status). Besides wall time,
 //! the process CPU time per run is reported: on a shared machine it is the steadier number.
 
 use std::time::Instant;
 
-use celltopo::topology::{RipsOptions, rips_persistence};
+use celltopo::topology::{Metric, RipsOptions, rips_persistence};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -17,7 +19,11 @@ fn main() {
     let repeat: usize = value_after("--repeat").and_then(|r| r.parse().ok()).unwrap_or(3);
     if let Some(path) = value_after("--points") {
         let points = read_csv(&path);
-        let timing = time_cloud(&points, repeat);
+        let metric = match value_after("--torus") {
+            Some(half_width) => Metric::Torus { half_width: half_width.parse().expect("--torus takes the box half-width") },
+            None => Metric::Euclidean,
+        };
+        let timing = time_cloud(&points, repeat, metric);
         println!(
             "{{\"n\":{},\"median_ms\":{:.3},\"median_cpu_ms\":{:.3},\"peak_rss_kb\":{},\"h0\":{},\"h1\":{}}}",
             points.len(),
@@ -34,7 +40,7 @@ fn main() {
     for shape in ["clustered", "uniform"] {
         for n in [200usize, 1000, 2000, 3000] {
             let points = synthetic_cloud(shape, n, 0x5eed_0000 + n as u64);
-            let t = time_cloud(&points, repeat);
+            let t = time_cloud(&points, repeat, Metric::Euclidean);
             println!("| {shape} | {n} | {:.1} | {:.1} | {} | {} | {:.1} |", t.wall_ms, t.cpu_ms, t.h0_bars, t.h1_bars, peak_rss_kb() as f64 / 1024.0);
         }
     }
@@ -47,8 +53,8 @@ struct Timing {
     h1_bars: usize,
 }
 
-fn time_cloud(points: &[[f64; 2]], repeat: usize) -> Timing {
-    let options = RipsOptions::default();
+fn time_cloud(points: &[[f64; 2]], repeat: usize, metric: Metric) -> Timing {
+    let options = RipsOptions { metric, ..RipsOptions::default() };
     let mut wall = Vec::new();
     let mut cpu = Vec::new();
     let mut counts = (0, 0);
