@@ -1,4 +1,7 @@
-//! Ward linkage (n = 1,536 × 60 and × 600) and RBF-SVM 5-fold CV (n = 1,536) timings.
+//! Ward linkage (n = 1,536 × 60 and × 600) and RBF-SVM 5-fold CV (n = 1,536) timings, and the
+//! `svm` stage's widest shape (n = 256 × 40,000, three penalties on the same five folds), each
+//! penalty and fold fitted on its own (the stage before 2026-12-18) against one call of
+//! `cross_validate_svm_penalties`, which computes the pairwise products once.
 //!
 //! Run via `benches/peers/cluster_vs_scipy.py` to get scipy/sklearn timings on the same data
 //! in the same run (it sets CELLTOPO_BENCH_DATA); on its own (`cargo bench --bench
@@ -7,9 +10,10 @@
 use std::time::Instant;
 
 use celltopo::cluster::{cut_maxclust, ward_linkage};
-use celltopo::score::{Gamma, SvmParams, cross_validate_svm_on_folds, stratified_folds};
+use celltopo::score::{Gamma, SvmModel, SvmParams, cross_validate_svm_on_folds, cross_validate_svm_penalties, stratified_folds};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use serde::Deserialize;
 
 const N: usize = 1536;
@@ -48,11 +52,11 @@ fn best_of<T>(mut work: impl FnMut() -> T) -> (f64, T) {
     (best, result.expect("at least one repeat"))
 }
 
-/// 12 blobs with uniform noise, used only when no peer data is given.
-fn generated(dim: usize) -> (Vec<Vec<f64>>, Vec<u32>) {
+/// `n` points in 12 blobs with uniform noise, used only when no peer data is given.
+fn generated(n: usize, dim: usize) -> (Vec<Vec<f64>>, Vec<u32>) {
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
     let centres: Vec<Vec<f64>> = (0..CLASSES).map(|_| (0..dim).map(|_| rng.random_range(-1.0..1.0)).collect()).collect();
-    let labels: Vec<u32> = (0..N as u32).map(|i| i / (N as u32 / CLASSES)).collect();
+    let labels: Vec<u32> = (0..n as u32).map(|i| i / (n as u32).div_ceil(CLASSES)).collect();
     let points = labels.iter().map(|&l| centres[l as usize].iter().map(|c| c + rng.random_range(-3.0..3.0)).collect()).collect();
     (points, labels)
 }
@@ -73,7 +77,7 @@ fn main() {
                 (points, dataset.labels.clone(), Some((dataset, dir.clone())))
             }
             None => {
-                let (points, labels) = generated(dim);
+                let (points, labels) = generated(N, dim);
                 (points, labels, None)
             }
         };
@@ -110,5 +114,38 @@ fn main() {
         };
         println!("{:<45} {:>10.4}  {check}", format!("SVM 5-fold C=1 n={N} d={dim}"), seconds);
     }
+
+    // The box study's widest svm task: 256 labelled simulations, images of both types (2 ×
+    // 20,000 features), C ∈ {0.5, 1, 2}, 5 folds.
+    let (points, labels) = generated(256, 40_000);
+    let folds = stratified_folds(&labels, 5, 0).expect("valid");
+    let penalties: Vec<SvmParams> = [0.5, 1.0, 2.0].iter().map(|&c| SvmParams { c, ..params }).collect();
+    let (separate, predicted) = best_of(|| {
+        penalties
+            .iter()
+            .map(|p| {
+                folds
+                    .par_iter()
+                    .map(|test| {
+                        let train: Vec<usize> = (0..points.len()).filter(|i| !test.contains(i)).collect();
+                        let train_x: Vec<Vec<f64>> = train.iter().map(|&i| points[i].clone()).collect();
+                        let train_y: Vec<u32> = train.iter().map(|&i| labels[i]).collect();
+                        let test_x: Vec<Vec<f64>> = test.iter().map(|&i| points[i].clone()).collect();
+                        SvmModel::fit(&train_x, &train_y, p).expect("fit").predict_many(&test_x).expect("predict")
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect::<Vec<_>>()
+    });
+    let (shared, results) = best_of(|| cross_validate_svm_penalties(&points, &labels, &penalties, &folds, &[]).expect("valid"));
+    let same = results.iter().zip(&predicted).all(|(r, p)| r.folds.iter().map(|f| &f.predicted).eq(p.iter()));
+    println!("{:<45} {:>10.4}", "SVM 5-fold × 3 C n=256 d=40000, per fit", separate);
+    println!(
+        "{:<45} {:>10.4}  {:.1}× faster, {}",
+        "SVM 5-fold × 3 C n=256 d=40000, shared",
+        shared,
+        separate / shared,
+        if same { "same predictions" } else { "PREDICTIONS DIFFER" }
+    );
     println!();
 }

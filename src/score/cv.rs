@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::ScoreError;
 use super::folds::stratified_folds;
 use super::metrics::{ClassificationScores, classification_scores};
-use super::svm::{SvmModel, SvmParams, validate_matrix};
+use super::svm::{PairwiseProducts, SvmModel, SvmParams, validate_matrix};
 
 /// Result of one fold.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -77,6 +77,21 @@ pub fn cross_validate_svm_on_folds(
     test_sets: &[Vec<usize>],
     adjacent: &[(u32, u32)],
 ) -> Result<SvmCvResult, ScoreError> {
+    Ok(cross_validate_svm_penalties(x, y, std::slice::from_ref(params), test_sets, adjacent)?.remove(0))
+}
+
+/// [`cross_validate_svm_on_folds`] for several parameter sets (the paper's three penalties C)
+/// on the same folds, one result per entry of `params`. The pairwise dot products and squared
+/// distances that every fold's Gram matrix and prediction kernels are made of are computed once
+/// for all folds and parameter sets (the expensive part for wide features: n² · d), and each
+/// fit then gives the same bits as fitting its fold on its own.
+pub fn cross_validate_svm_penalties(
+    x: &[Vec<f64>],
+    y: &[u32],
+    params: &[SvmParams],
+    test_sets: &[Vec<usize>],
+    adjacent: &[(u32, u32)],
+) -> Result<Vec<SvmCvResult>, ScoreError> {
     validate_matrix(x)?;
     if x.len() != y.len() {
         return Err(ScoreError::LengthMismatch { field: "y", expected: x.len(), found: y.len() });
@@ -104,31 +119,36 @@ pub fn cross_validate_svm_on_folds(
         return Err(ScoreError::InvalidFold { fold: test_sets.len(), reason: format!("sample {missing} is in no test set") });
     }
 
-    let folds = test_sets
-        .par_iter()
-        .enumerate()
-        .map(|(fold, test_set)| {
-            let train: Vec<usize> = (0..n).filter(|&i| fold_of[i] != fold).collect();
-            let train_x: Vec<Vec<f64>> = train.iter().map(|&i| x[i].clone()).collect();
-            let train_y: Vec<u32> = train.iter().map(|&i| y[i]).collect();
-            let model = SvmModel::fit(&train_x, &train_y, params)?;
-            let test_x: Vec<Vec<f64>> = test_set.iter().map(|&i| x[i].clone()).collect();
-            let predicted = model.predict_many(&test_x)?;
-            let truth: Vec<u32> = test_set.iter().map(|&i| y[i]).collect();
-            let metrics = classification_scores(&truth, &predicted)?;
-            Ok(FoldResult {
-                test_indices: test_set.clone(),
-                strict_accuracy: metrics.accuracy,
-                lenient_accuracy: lenient_accuracy(&truth, &predicted, adjacent)?,
-                predicted,
-                metrics,
+    let products = PairwiseProducts::new(x);
+    params
+        .iter()
+        .map(|params| {
+            let folds = test_sets
+                .par_iter()
+                .enumerate()
+                .map(|(fold, test_set)| {
+                    let train: Vec<usize> = (0..n).filter(|&i| fold_of[i] != fold).collect();
+                    let train_x: Vec<Vec<f64>> = train.iter().map(|&i| x[i].clone()).collect();
+                    let train_y: Vec<u32> = train.iter().map(|&i| y[i]).collect();
+                    let model = SvmModel::fit_rows(&products, &train, &train_x, &train_y, params)?;
+                    let predicted = model.predict_rows(&products, &train, test_set);
+                    let truth: Vec<u32> = test_set.iter().map(|&i| y[i]).collect();
+                    let metrics = classification_scores(&truth, &predicted)?;
+                    Ok(FoldResult {
+                        test_indices: test_set.clone(),
+                        strict_accuracy: metrics.accuracy,
+                        lenient_accuracy: lenient_accuracy(&truth, &predicted, adjacent)?,
+                        predicted,
+                        metrics,
+                    })
+                })
+                .collect::<Result<Vec<FoldResult>, ScoreError>>()?;
+            let count = folds.len() as f64;
+            Ok(SvmCvResult {
+                mean_strict_accuracy: folds.iter().map(|f| f.strict_accuracy).sum::<f64>() / count,
+                mean_lenient_accuracy: folds.iter().map(|f| f.lenient_accuracy).sum::<f64>() / count,
+                folds,
             })
         })
-        .collect::<Result<Vec<FoldResult>, ScoreError>>()?;
-    let count = folds.len() as f64;
-    Ok(SvmCvResult {
-        mean_strict_accuracy: folds.iter().map(|f| f.strict_accuracy).sum::<f64>() / count,
-        mean_lenient_accuracy: folds.iter().map(|f| f.lenient_accuracy).sum::<f64>() / count,
-        folds,
-    })
+        .collect()
 }

@@ -44,7 +44,7 @@ mod matching;
 mod metrics;
 mod svm;
 
-pub use cv::{FoldResult, SvmCvResult, cross_validate_svm, cross_validate_svm_on_folds, lenient_accuracy};
+pub use cv::{FoldResult, SvmCvResult, cross_validate_svm, cross_validate_svm_on_folds, cross_validate_svm_penalties, lenient_accuracy};
 pub use folds::stratified_folds;
 pub use matching::{MajorityVoteScores, Scores, score_clustering};
 pub use metrics::{ClassificationScores, adjusted_rand_index, classification_scores, normalized_mutual_info};

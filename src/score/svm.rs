@@ -145,6 +145,18 @@ impl SvmModel {
     /// Trains the one-vs-one RBF C-SVC on rows `x` with labels `y` (at least two
     /// distinct labels).
     pub fn fit(x: &[Vec<f64>], y: &[u32], params: &SvmParams) -> Result<Self, ScoreError> {
+        Self::fit_with(x, y, params, None)
+    }
+
+    /// [`fit`](Self::fit) on rows `rows` (ascending) of the matrix that `products` was computed
+    /// from, `x` holding exactly those rows: the Gram matrix comes from the shared products, so
+    /// that the folds and penalties of one cross-validation compute them once. The same model,
+    /// bit for bit, as `fit(x, y, params)`.
+    pub(super) fn fit_rows(products: &PairwiseProducts, rows: &[usize], x: &[Vec<f64>], y: &[u32], params: &SvmParams) -> Result<Self, ScoreError> {
+        Self::fit_with(x, y, params, Some((products, rows)))
+    }
+
+    fn fit_with(x: &[Vec<f64>], y: &[u32], params: &SvmParams, shared: Option<(&PairwiseProducts, &[usize])>) -> Result<Self, ScoreError> {
         params.validate()?;
         let dimension = validate_matrix(x)?;
         if y.len() != x.len() {
@@ -160,7 +172,10 @@ impl SvmModel {
             Gamma::Scale => scale_gamma(x, dimension),
             Gamma::Value(value) => value,
         };
-        let gram = Gram::new(x, gamma);
+        let gram = match shared {
+            Some((products, rows)) => Gram::from_products(products, rows, gamma),
+            None => Gram::new(x, gamma),
+        };
         let members: Vec<Vec<usize>> = classes.iter().map(|&c| (0..y.len()).filter(|&i| y[i] == c).collect()).collect();
 
         let class_pairs: Vec<(usize, usize)> = (0..classes.len()).flat_map(|i| (i + 1..classes.len()).map(move |j| (i, j))).collect();
@@ -246,6 +261,26 @@ impl SvmModel {
             .collect()
     }
 
+    /// Predicted labels of rows `test_rows` of the matrix `products` was computed from, for a
+    /// model fitted with [`fit_rows`](Self::fit_rows) on `train_rows`: the kernel values come
+    /// from the shared squared distances (summed in the same coordinate order as
+    /// [`decision_values_many`](Self::decision_values_many) sums them, so the same bits).
+    pub(super) fn predict_rows(&self, products: &PairwiseProducts, train_rows: &[usize], test_rows: &[usize]) -> Vec<u32> {
+        self.decision_values_rows(products, train_rows, test_rows).iter().map(|decisions| self.vote(decisions)).collect()
+    }
+
+    /// The decision values behind [`predict_rows`](Self::predict_rows).
+    fn decision_values_rows(&self, products: &PairwiseProducts, train_rows: &[usize], test_rows: &[usize]) -> Vec<Vec<f64>> {
+        test_rows
+            .par_iter()
+            .map(|&test| {
+                let distances = &products.squared_distances[test * products.n..(test + 1) * products.n];
+                let kernel: Vec<f64> = train_rows.iter().map(|&train| (-self.gamma * distances[train]).exp()).collect();
+                self.decisions_from_kernel(&kernel)
+            })
+            .collect()
+    }
+
     /// Predicted label of `point` by one-vs-one voting (ties: lowest class).
     pub fn predict(&self, point: &[f64]) -> Result<u32, ScoreError> {
         Ok(self.vote(&self.decision_values(point)?))
@@ -315,6 +350,70 @@ impl Gram {
         }
         let diagonal = (0..n).map(|i| rbf(i, i, dot(&x[i], &x[i]))).collect();
         Self { n, values, diagonal }
+    }
+
+    /// The Gram matrix of rows `rows` (ascending) from shared products: the same values as
+    /// [`Gram::new`] on those rows.
+    fn from_products(products: &PairwiseProducts, rows: &[usize], gamma: f64) -> Self {
+        let n = rows.len();
+        let rbf = |a: usize, b: usize| (-gamma * (products.squares[a] + products.squares[b] - 2.0 * products.dots[a * products.n + b])).exp();
+        let mut values = vec![0f32; n * n];
+        values.par_chunks_mut(n).zip(rows).for_each(|(row, &a)| {
+            for (value, &b) in row.iter_mut().zip(rows) {
+                *value = rbf(a, b) as f32;
+            }
+        });
+        let diagonal = rows.iter().map(|&a| rbf(a, a)).collect();
+        Self { n, values, diagonal }
+    }
+}
+
+/// Dot products and squared distances of every pair of rows of one matrix, each summed in
+/// coordinate order as libsvm sums them (so the same bits as the per-fit computations), and
+/// every row's squared norm: what the Gram matrices and prediction kernels of all folds and
+/// penalties of a cross-validation are made of, computed once.
+pub(super) struct PairwiseProducts {
+    n: usize,
+    squares: Vec<f64>,
+    dots: Vec<f64>,
+    squared_distances: Vec<f64>,
+}
+
+impl PairwiseProducts {
+    pub(super) fn new(x: &[Vec<f64>]) -> Self {
+        let n = x.len();
+        let squares: Vec<f64> = x.iter().map(|row| dot(row, row)).collect();
+        let packed = LanePacked::new(x);
+        // Upper triangle by tiles of rows (each block of LANES columns reused by the tile),
+        // mirrored below: the products commute exactly, and a − b rounds to −(b − a).
+        let mut dots = vec![0.0; n * n];
+        let mut squared_distances = vec![0.0; n * n];
+        dots.par_chunks_mut(n * TILE).zip(squared_distances.par_chunks_mut(n * TILE)).enumerate().for_each(|(tile, (dot_rows, distance_rows))| {
+            let first_row = tile * TILE;
+            for block in first_row / LANES..packed.blocks {
+                for (offset, (dot_row, distance_row)) in dot_rows.chunks_mut(n).zip(distance_rows.chunks_mut(n)).enumerate() {
+                    let i = first_row + offset;
+                    if (block + 1) * LANES <= i {
+                        continue;
+                    }
+                    let (block_dots, block_distances) = (packed.dots(&x[i], block), packed.squared_distances(&x[i], block));
+                    for lane in 0..LANES {
+                        let j = block * LANES + lane;
+                        if j >= i && j < n {
+                            dot_row[j] = block_dots[lane];
+                            distance_row[j] = block_distances[lane];
+                        }
+                    }
+                }
+            }
+        });
+        for i in 0..n {
+            for j in 0..i {
+                dots[i * n + j] = dots[j * n + i];
+                squared_distances[i * n + j] = squared_distances[j * n + i];
+            }
+        }
+        Self { n, squares, dots, squared_distances }
     }
 }
 
@@ -490,4 +589,39 @@ fn select_working_set(
         return None;
     }
     gmin_index.map(|j| (i, j))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// The shared products give the per-fit Gram matrix and prediction kernels bit for bit, on
+    /// a training subset that is not a prefix and a width that leaves a remainder of lanes.
+    #[test]
+    fn shared_products_give_the_per_fit_gram_and_decisions() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let x: Vec<Vec<f64>> = (0..37).map(|i| (0..11).map(|k| (i % 3) as f64 + rng.random_range(-1.0..1.0) * (k + 1) as f64).collect()).collect();
+        let y: Vec<u32> = (0..37).map(|i| (i % 3) as u32).collect();
+        let products = PairwiseProducts::new(&x);
+        let train: Vec<usize> = (0..37).filter(|i| i % 5 != 2).collect();
+        let test: Vec<usize> = (0..37).filter(|i| i % 5 == 2).collect();
+        let train_x: Vec<Vec<f64>> = train.iter().map(|&i| x[i].clone()).collect();
+        let train_y: Vec<u32> = train.iter().map(|&i| y[i]).collect();
+
+        let gamma = 0.07;
+        let (alone, shared) = (Gram::new(&train_x, gamma), Gram::from_products(&products, &train, gamma));
+        let bits32 = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let bits64 = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits32(&alone.values), bits32(&shared.values));
+        assert_eq!(bits64(&alone.diagonal), bits64(&shared.diagonal));
+
+        let params = SvmParams::default();
+        let model = SvmModel::fit(&train_x, &train_y, &params).expect("fit");
+        assert_eq!(model, SvmModel::fit_rows(&products, &train, &train_x, &train_y, &params).expect("fit"));
+        let test_x: Vec<Vec<f64>> = test.iter().map(|&i| x[i].clone()).collect();
+        let expected = model.decision_values_many(&test_x).expect("decisions");
+        let found = model.decision_values_rows(&products, &train, &test);
+        assert_eq!(expected.iter().map(|d| bits64(d)).collect::<Vec<_>>(), found.iter().map(|d| bits64(d)).collect::<Vec<_>>());
+    }
 }

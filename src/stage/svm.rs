@@ -50,19 +50,15 @@ pub fn svm(embedding: &Table, labels: &Table, params: &SvmTaskParams) -> Result<
     let folds = params.folds.min(x.len());
     let test_sets = if folds >= 2 { crate::score::stratified_folds(&y, folds, params.seed)? } else { Vec::new() };
     let not_applicable = why_not_applicable(&y, &names, &test_sets);
-    let (mut cs, mut strict, mut lenient) = (Vec::new(), Vec::new(), Vec::new());
-    for &penalty in &params.c {
-        cs.push(penalty);
-        if not_applicable.is_some() {
-            strict.push(None);
-            lenient.push(None);
-            continue;
-        }
-        let svm_params = crate::score::SvmParams { c: penalty, ..Default::default() };
-        let result = crate::score::cross_validate_svm_on_folds(&x, &y, &svm_params, &test_sets, &adjacent)?;
-        strict.push(Some(result.mean_strict_accuracy));
-        lenient.push(Some(result.mean_lenient_accuracy));
-    }
+    let cs = params.c.clone();
+    let (strict, lenient): (Vec<Option<f64>>, Vec<Option<f64>>) = if not_applicable.is_some() {
+        (vec![None; cs.len()], vec![None; cs.len()])
+    } else {
+        // All penalties on the same folds in one call, which computes the pairwise products once.
+        let svm_params: Vec<crate::score::SvmParams> = cs.iter().map(|&c| crate::score::SvmParams { c, ..Default::default() }).collect();
+        let results = crate::score::cross_validate_svm_penalties(&x, &y, &svm_params, &test_sets, &adjacent)?;
+        results.iter().map(|r| (Some(r.mean_strict_accuracy), Some(r.mean_lenient_accuracy))).unzip()
+    };
     let n = cs.len();
     let text = |v: &str| -> ArrayRef { Arc::new(StringArray::from(vec![v; n])) };
     let schema = Schema::new(vec![
