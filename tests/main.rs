@@ -8,6 +8,7 @@ mod phases_support;
 
 mod architecture;
 mod archive;
+mod cluster_mixture;
 mod cluster_ward;
 mod driver;
 mod embed_api;

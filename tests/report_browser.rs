@@ -23,10 +23,11 @@ fn the_report_opens_in_chromium_and_every_figure_decodes() {
     let report = python_script("check_report.py", &[folder.as_os_str(), screenshot.as_os_str()]);
     let checked: usize = report.split_whitespace().next().unwrap().parse().unwrap();
     // 2 contact sheets; the annotator-vs-paper confusion; 2 accuracy charts (one per reduction); the 2-d PCA embedding coloured by
-    // phase, J_BB, J_OO and J_BO; 1 confusion matrix; 4 representatives × 9 figures (positions,
+    // phase, J_BB, J_OO and J_BO, with the Gaussian fit per phase and the distances to the
+    // phases' centres; 1 confusion matrix; 4 representatives × 9 figures (positions,
     // diagram, 2 images, curves, RDF, ADF, linear and log time-lapse strips), 1 animation and
     // the steady-state pair (share steady per slice, median largest cluster over time).
-    assert_eq!(checked, 2 + 1 + 2 + 4 + 1 + 4 * 9 + 1 + 2, "{report}");
+    assert_eq!(checked, 2 + 1 + 2 + (4 + 2) + 1 + 4 * 9 + 1 + 2, "{report}");
     let page = std::fs::read_to_string(folder.join("index.html")).unwrap();
     for heading in [
         "Phase diagrams",

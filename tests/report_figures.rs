@@ -256,6 +256,46 @@ fn scatter_colours_phases_by_numeral_whatever_the_point_order() {
 }
 
 #[test]
+fn scatter_ellipses_are_dashed_outlines_in_their_phase_colour() {
+    let points = [[0.0, 0.0], [0.2, 0.1], [5.0, 5.0]];
+    let labels = ColourBy::Categorical(["iv", "iv", "i"].map(String::from).to_vec());
+    let plain = decode(&scatter_png(&points, labels.clone(), "PCA").unwrap());
+    let ellipse = Ellipse { category: "iv".into(), centre: [0.1, 0.05], semi_axes: [2.0, 1.0], angle: 0.5 };
+    let with = decode(&scatter_with_ellipses_png(&points, labels.clone(), std::slice::from_ref(&ellipse), "PCA").unwrap());
+    assert_eq!((with.width, with.height), (plain.width, plain.height));
+    // The outline is drawn in the pure phase colour (points are blended with white): a ring of
+    // 2-pixel dashes adds hundreds of such pixels; phase i's count is unchanged but for scaling.
+    let (before, after) = (plain.count(phase_colour(3)), with.count(phase_colour(3)));
+    assert!(after > before + 200, "phase iv's colour: {before} pixels without the ellipse, {after} with");
+    // Dashed, not solid: along the ellipse the colour comes and goes.
+    assert!(after < before + 2000, "a solid ring would colour more: {after}");
+    let bad = |e: Ellipse, colour: ColourBy| scatter_with_ellipses_png(&points, colour, &[e], "").unwrap_err().to_string();
+    assert!(bad(Ellipse { category: "ix".into(), ..ellipse.clone() }, labels.clone()).contains("ellipse category"));
+    assert!(bad(Ellipse { angle: f64::NAN, ..ellipse.clone() }, labels.clone()).contains("ellipses"));
+    assert!(bad(ellipse, ColourBy::Continuous(vec![0.0, 1.0, 2.0], "J_BB".into())).contains("continuous"));
+}
+
+#[test]
+fn swarm_box_draws_every_group_in_its_phase_colour() {
+    let groups = vec![("i".to_string(), vec![0.5, 0.6, 0.6, 0.6, 2.0]), ("x".to_string(), vec![1.0, 1.5]), ("mixed".to_string(), vec![])];
+    let image = decode(&swarm_box_png(&groups, "UMAP: distance to the phase's centre", "distance").unwrap());
+    assert_not_blank(&image);
+    // Points blend 0.8 of the colour with white; find any pixel near phase i's and x's colours.
+    let near = |target: (u8, u8, u8)| {
+        let blend = |c: u8| (0.8 * f64::from(c) + 0.2 * 255.0).round() as i32;
+        let want = (blend(target.0), blend(target.1), blend(target.2));
+        image
+            .rgb
+            .chunks_exact(3)
+            .any(|p| (i32::from(p[0]) - want.0).abs() <= 2 && (i32::from(p[1]) - want.1).abs() <= 2 && (i32::from(p[2]) - want.2).abs() <= 2)
+    };
+    assert!(near(phase_colour(0)) && near(phase_colour(9)), "both phases' points drawn");
+    assert!(!near(phase_colour(3)), "no phase iv here");
+    assert!(swarm_box_png(&[], "", "").unwrap_err().to_string().contains("groups length"));
+    assert!(swarm_box_png(&[("i".into(), vec![f64::NAN])], "", "").is_err());
+}
+
+#[test]
 fn bar_chart_draws_both_series_and_skips_missing_values() {
     let groups: Vec<String> = vec!["H0 blue".into(), "H1 both".into()];
     let series = vec![("ours".to_string(), vec![0.9, 0.7]), ("paper".to_string(), vec![0.85, f64::NAN])];
@@ -298,6 +338,11 @@ fn every_figure_is_byte_for_byte_deterministic() {
         Box::new(|| heatmap_png(&[0.1, 0.2, 0.3, 0.4], 2, 2, "h", "x", "y").unwrap()),
         Box::new(|| curves_png(&[0.0, 1.0], &[("a".into(), vec![0.0, 1.0])], "c", "x").unwrap()),
         Box::new(|| scatter_png(&[[0.0, 1.0], [1.0, 0.0]], ColourBy::Categorical(vec!["i".into(), "ii".into()]), "s").unwrap()),
+        Box::new(|| {
+            let ellipse = Ellipse { category: "i".into(), centre: [0.0, 1.0], semi_axes: [0.5, 0.2], angle: 0.3 };
+            scatter_with_ellipses_png(&[[0.0, 1.0], [1.0, 0.0]], ColourBy::Categorical(vec!["i".into(), "ii".into()]), &[ellipse], "e").unwrap()
+        }),
+        Box::new(|| swarm_box_png(&[("i".into(), vec![0.1, 0.2, 0.2, 0.5]), ("ii".into(), vec![])], "w", "d").unwrap()),
         Box::new(|| bar_chart_png(&groups, &[("ours".into(), vec![0.5])], "b", "acc").unwrap()),
         Box::new(|| confusion_png(&[vec![3]], &labels, &labels, "m").unwrap()),
     ];

@@ -11,11 +11,16 @@
 //!   its behaviour with tied heights: the cut is a height threshold, so when several
 //!   merges share the height at which the k-th cluster would appear, all of them are
 //!   applied and **fewer than k clusters** come out (scipy does the same).
+//! * [`fit_mixture`] fits a Gaussian mixture by EM with scikit-learn's `GaussianMixture`
+//!   semantics (full covariances, started from given components; `mixture.rs`), for the
+//!   report's per-phase Gaussian fits of 2-d embeddings.
 
 mod cut;
+mod mixture;
 mod ward;
 
 pub use cut::cut_maxclust;
+pub use mixture::{Component, Mixture, MixtureParams, components_from_labels, ellipse_2d, fit_mixture};
 pub use ward::{Linkage, ward_linkage};
 
 /// Errors of the `cluster` module.
@@ -39,4 +44,25 @@ pub enum ClusterError {
     /// A linkage matrix that does not describe a valid dendrogram.
     #[error("linkage: merge {merge} is invalid: {reason}")]
     InvalidLinkage { merge: usize, reason: String },
+    /// Labels and points differ in number.
+    #[error("labels: {labels} given for {points} points, one per point is needed")]
+    LabelCount { points: usize, labels: usize },
+    /// A label outside `0..k`.
+    #[error("labels: row {row} is {label}, allowed: 0..{k}")]
+    LabelOutOfRange { row: usize, label: usize, k: usize },
+    /// A mixture component with no point to start from.
+    #[error("labels: component {component} has no point; every component in 0..k needs at least one")]
+    EmptyComponent { component: usize },
+    /// EM settings out of range.
+    #[error("mixture: max_iter {max_iter}, tol {tol}, reg_covar {reg_covar}; allowed: max_iter >= 1, tol and reg_covar finite and >= 0")]
+    InvalidMixtureParams { max_iter: usize, tol: f64, reg_covar: f64 },
+    /// A component whose mean or covariance does not match the points' dimension.
+    #[error("component {component}: mean must have {dimension} values and covariance {dimension} x {dimension}")]
+    ComponentShape { component: usize, dimension: usize },
+    /// A component weight that is not a positive finite number.
+    #[error("component {component}: weight {weight}, allowed: finite and > 0")]
+    ComponentWeight { component: usize, weight: f64 },
+    /// A covariance that is not positive definite (raise reg_covar).
+    #[error("component {component}: covariance is not positive definite; raise reg_covar")]
+    NotPositiveDefinite { component: usize },
 }

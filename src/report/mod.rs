@@ -14,7 +14,9 @@
 //! - [`diagram_png`]: persistence diagram;
 //! - [`heatmap_png`]: H1 persistence image;
 //! - [`curves_png`]: H0 persistence image as a curve, persistence curves, RDF/ADF;
-//! - [`scatter_png`]: 2-D embeddings coloured by phase or by a parameter;
+//! - [`scatter_png`], [`scatter_with_ellipses_png`]: 2-D embeddings coloured by phase or by a
+//!   parameter, optionally with each phase's fitted Gaussian drawn as a dashed ellipse;
+//! - [`swarm_box_png`]: beeswarm and box plot per group (distances to a phase's centre);
 //! - [`bar_chart_png`]: accuracy bars, ours beside the paper's;
 //! - [`confusion_png`]: confusion matrices.
 
@@ -29,6 +31,7 @@ pub mod html;
 mod palette;
 mod scatter;
 mod snapshot;
+mod swarm;
 pub use bars::bar_chart_png;
 pub use confusion::confusion_png;
 pub use curves::curves_png;
@@ -36,5 +39,6 @@ pub use diagram::diagram_png;
 pub use error::ReportError;
 pub use heatmap::heatmap_png;
 pub use palette::{PHASE_PALETTE, Rgb, cell_type_colour, phase_colour, phase_colour_index, viridis};
-pub use scatter::{ColourBy, scatter_png};
+pub use scatter::{ColourBy, Ellipse, scatter_png, scatter_with_ellipses_png};
 pub use snapshot::{DISC_RADIUS, SheetCell, Snapshot, TITLE_BAND_PX, animation_png, contact_sheet_png, snapshot_png, strip_png};
+pub use swarm::{percentile, swarm_box_png};

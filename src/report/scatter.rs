@@ -1,5 +1,6 @@
 //! 2-D embeddings (UMAP, PHATE, PCA, AE) coloured by phase or by a parameter (Figs 4/7).
 
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -36,8 +37,44 @@ fn ordered_categories(labels: &[String]) -> Vec<&str> {
     categories
 }
 
+/// A dashed ellipse drawn over a categorical scatter in its category's colour: a Gaussian's
+/// contour (the report's per-phase mixture fits).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ellipse {
+    pub category: String,
+    pub centre: [f64; 2],
+    /// Semi-axes, the first along `angle`.
+    pub semi_axes: [f64; 2],
+    /// Radians from the x axis.
+    pub angle: f64,
+}
+
+impl Ellipse {
+    /// Points on the ellipse, closed (the first repeated at the end).
+    fn outline(&self, segments: usize) -> Vec<(f64, f64)> {
+        let (sin, cos) = self.angle.sin_cos();
+        (0..=segments)
+            .map(|i| {
+                let t = std::f64::consts::TAU * i as f64 / segments as f64;
+                let (u, v) = (self.semi_axes[0] * t.cos(), self.semi_axes[1] * t.sin());
+                (self.centre[0] + u * cos - v * sin, self.centre[1] + u * sin + v * cos)
+            })
+            .collect()
+    }
+}
+
+/// Segments of a drawn ellipse: smooth at the plot's size.
+const ELLIPSE_SEGMENTS: usize = 96;
+
 /// Scatter plot of a 2-D embedding, axes "dimension 1" and "dimension 2".
 pub fn scatter_png(points: &[[f32; 2]], colour_by: ColourBy, title: &str) -> Result<Vec<u8>, ReportError> {
+    scatter_with_ellipses_png(points, colour_by, &[], title)
+}
+
+/// [`scatter_png`] with dashed `ellipses` over the points, each in its category's colour; the axes
+/// grow to show them whole. Ellipses need categorical colouring, and every ellipse's category
+/// must be among the points' labels.
+pub fn scatter_with_ellipses_png(points: &[[f32; 2]], colour_by: ColourBy, ellipses: &[Ellipse], title: &str) -> Result<Vec<u8>, ReportError> {
     if points.is_empty() {
         return Err(ReportError::invalid("points length", 0, "at least 1"));
     }
@@ -54,8 +91,21 @@ pub fn scatter_png(points: &[[f32; 2]], colour_by: ColourBy, title: &str) -> Res
     if colour_count != points.len() {
         return Err(ReportError::invalid("colour_by length", colour_count, format!("{} (one per point)", points.len())));
     }
-    let (x_low, x_high) = padded_range(points.iter().map(|p| f64::from(p[0])), 0.05);
-    let (y_low, y_high) = padded_range(points.iter().map(|p| f64::from(p[1])), 0.05);
+    let outlines: Vec<Vec<(f64, f64)>> = ellipses.iter().map(|e| e.outline(ELLIPSE_SEGMENTS)).collect();
+    if let Some(i) = ellipses.iter().position(|e| !(e.centre.iter().chain(&e.semi_axes).all(|v| v.is_finite()) && e.angle.is_finite())) {
+        return Err(ReportError::invalid("ellipses", format!("{:?} at index {i}", ellipses[i]), "finite centre, semi-axes and angle"));
+    }
+    let categories = match &colour_by {
+        ColourBy::Categorical(labels) => ordered_categories(labels),
+        ColourBy::Continuous(..) if ellipses.is_empty() => Vec::new(),
+        ColourBy::Continuous(..) => return Err(ReportError::invalid("ellipses", ellipses.len(), "none with continuous colouring")),
+    };
+    if let Some(e) = ellipses.iter().find(|e| !categories.contains(&e.category.as_str())) {
+        return Err(ReportError::invalid("ellipse category", &e.category, "one of the points' labels"));
+    }
+    let along = |axis: usize| points.iter().map(move |p| f64::from(p[axis])).chain(outlines.iter().flatten().map(move |q| if axis == 0 { q.0 } else { q.1 }));
+    let (x_low, x_high) = padded_range(along(0), 0.05);
+    let (y_low, y_high) = padded_range(along(1), 0.05);
     let mut canvas = Canvas::new(PLOT_WIDTH_PX + LEGEND_WIDTH_PX, HEIGHT_PX)?;
     canvas.draw(|area| {
         let (plot_area, legend_area) = area.split_horizontally(PLOT_WIDTH_PX);
@@ -77,7 +127,6 @@ pub fn scatter_png(points: &[[f32; 2]], colour_by: ColourBy, title: &str) -> Res
         let at = |p: &[f32; 2]| (f64::from(p[0]), f64::from(p[1]));
         match &colour_by {
             ColourBy::Categorical(labels) => {
-                let categories = ordered_categories(labels);
                 let mut fallback_rank = 0;
                 let mut legend = Vec::with_capacity(categories.len());
                 let mut colours = Vec::with_capacity(categories.len());
@@ -102,6 +151,10 @@ pub fn scatter_png(points: &[[f32; 2]], colour_by: ColourBy, title: &str) -> Res
                     let style = rgb(colour).mix(0.85).filled();
                     let members = points.iter().zip(labels).filter(|(_, label)| label == category);
                     chart.draw_series(members.map(|(p, _)| Circle::new(at(p), POINT_RADIUS_PX, style)))?;
+                }
+                for (ellipse, outline) in ellipses.iter().zip(&outlines) {
+                    let index = categories.iter().position(|c| *c == ellipse.category).expect("checked above");
+                    chart.draw_series(std::iter::once(DashedPathElement::new(outline.clone(), 6, 4, rgb(colours[index]).stroke_width(2))))?;
                 }
                 // Drawn beside the plot rather than inside it, so the legend never hides points.
                 for (row, (category, colour)) in legend.iter().enumerate() {

@@ -17,7 +17,7 @@ use crate::report::{self, SheetCell, Snapshot};
 use crate::stage::diagrams::{Cloud, FrameSelection, frames};
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// Parameters of the report task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -359,6 +359,7 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
         .collect::<Result<_, StageError>>()?;
     let row_of: BTreeMap<&str, usize> = sims.iter().enumerate().map(|(r, s)| (s.as_str(), r)).collect();
     let mut figures = Vec::new();
+    let mut notes = Vec::new();
     for path in paths {
         let table = Table::read(path)?;
         let method = table
@@ -377,9 +378,32 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
         let phases: Vec<String> = embedded.iter().map(|s| labels.get(s).cloned().unwrap_or_else(|| "unlabelled".into())).collect();
         let f = files.add(
             format!("figures/embedding_{method}_phase.png"),
-            report::scatter_png(&points, report::ColourBy::Categorical(phases), &format!("{name}: coloured by phase")),
+            report::scatter_png(&points, report::ColourBy::Categorical(phases.clone()), &format!("{name}: coloured by phase")),
         )?;
         figures.push(figure(f, format!("2-d {name} embedding, coloured by ground-truth phase")));
+        match phase_gaussians(&points, &phases) {
+            // A mixture that cannot be fitted (a degenerate embedding) costs its two figures, not
+            // the report; the page says why they are missing.
+            Err(e) => notes.push(format!("The Gaussian fit per phase of the {name} embedding is not drawn: {e}.")),
+            Ok(None) => {}
+            Ok(Some((ellipses, distances))) => {
+                let f = files.add(
+                    format!("figures/embedding_{method}_gmm.png"),
+                    report::scatter_with_ellipses_png(
+                        &points,
+                        report::ColourBy::Categorical(phases.clone()),
+                        &ellipses,
+                        &format!("{name}: Gaussian fit per phase"),
+                    ),
+                )?;
+                figures.push(figure(f, format!("2-d {name} embedding with a Gaussian mixture fitted by EM from one component per phase (scikit-learn's GaussianMixture, full covariances); dashed: each component's unit-standard-deviation ellipse (the paper's SI GMM figures)")));
+                let f = files.add(
+                    format!("figures/embedding_{method}_centre_distance.png"),
+                    report::swarm_box_png(&distances, &format!("{name}: distance to the phase's centre"), "distance (embedding units)"),
+                )?;
+                figures.push(figure(f, format!("Each simulation's distance to the mean of its phase's fitted Gaussian in the 2-d {name} embedding; box: 25th–75th percentile, line: median. Misclassified simulations tend to lie far from their centre (the paper's Results)")));
+            }
+        }
         for (parameter, column) in &parameters {
             let colour: Vec<f64> = embedded.iter().map(|s| row_of.get(s.as_str()).map_or(f64::NAN, |&r| column[r])).collect();
             let label = parameter.to_uppercase();
@@ -395,8 +419,52 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
         blocks: vec![
             Block::Paragraph("Each reduction applied jointly to the whole feature set (`analysis.scatter`, default: both cell types' H0 and H1 persistence images) down to 2 dimensions, one point per simulation (the paper's Figs 4/7).".into()),
             Block::Figures(figures),
-        ],
+        ]
+        .into_iter()
+        .chain(notes.into_iter().map(Block::Paragraph))
+        .collect(),
     })
+}
+
+/// Each phase's unit-standard-deviation ellipse, and per phase the distances of its simulations
+/// to its centre.
+type PhaseGaussians = (Vec<report::Ellipse>, Vec<(String, Vec<f64>)>);
+
+/// The per-phase Gaussian fits of one 2-d embedding: a mixture with one component per labelled
+/// phase, started at each phase's mean and covariance and refined by EM
+/// ([`crate::cluster::fit_mixture`]); returns each component's unit-standard-deviation ellipse
+/// and, per phase, its simulations' distances to their component's mean. `None` when no
+/// simulation is labelled.
+fn phase_gaussians(points: &[[f32; 2]], phases: &[String]) -> Result<Option<PhaseGaussians>, crate::cluster::ClusterError> {
+    let mut names: Vec<&str> = phases.iter().map(String::as_str).filter(|p| *p != "unlabelled").collect();
+    names.sort_by_key(|name| (report::phase_colour_index(name).unwrap_or(usize::MAX), *name));
+    names.dedup();
+    if names.is_empty() {
+        return Ok(None);
+    }
+    let (coordinates, labels): (Vec<Vec<f64>>, Vec<usize>) = points
+        .iter()
+        .zip(phases)
+        .filter_map(|(p, phase)| names.iter().position(|n| n == phase).map(|label| (vec![f64::from(p[0]), f64::from(p[1])], label)))
+        .unzip();
+    let params = crate::cluster::MixtureParams::default();
+    let init = crate::cluster::components_from_labels(&coordinates, &labels, names.len(), params.reg_covar)?;
+    let fit = crate::cluster::fit_mixture(&coordinates, &init, &params)?;
+    let ellipses = fit
+        .components
+        .iter()
+        .zip(&names)
+        .filter_map(|(component, name)| {
+            let (major, minor, angle) = crate::cluster::ellipse_2d(component, 1.0)?;
+            Some(report::Ellipse { category: name.to_string(), centre: [component.mean[0], component.mean[1]], semi_axes: [major, minor], angle })
+        })
+        .collect();
+    let mut distances: Vec<(String, Vec<f64>)> = names.iter().map(|n| (n.to_string(), Vec::new())).collect();
+    for (point, &label) in coordinates.iter().zip(&labels) {
+        let mean = &fit.components[label].mean;
+        distances[label].1.push((point[0] - mean[0]).hypot(point[1] - mean[1]));
+    }
+    Ok(Some((ellipses, distances)))
 }
 
 /// The confusion matrix of the best-scoring combination of each feature family.
@@ -692,12 +760,32 @@ fn folder_holds_exactly(folder: &Path, files: &[(&str, &[u8])]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::{linear_picks, log_picks};
+    use super::{linear_picks, log_picks, phase_gaussians};
 
     #[test]
     fn linear_picks_include_both_ends() {
         assert_eq!(linear_picks(101, 6), vec![0, 20, 40, 60, 80, 100]);
         assert_eq!(linear_picks(3, 6), vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn phase_gaussians_centre_each_phase_and_measure_distances_to_it() {
+        // Two phases, each the corners of a square of side 2 (mean at the centre, covariance
+        // the identity), far apart, plus an unlabelled point that no component sees.
+        let square = |x: f32, y: f32| [[x, y], [x + 2.0, y], [x, y + 2.0], [x + 2.0, y + 2.0]];
+        let points: Vec<[f32; 2]> = square(10.0, 10.0).into_iter().chain(square(0.0, 0.0)).chain([[50.0, 50.0]]).collect();
+        let phases: Vec<String> = ["iv", "iv", "iv", "iv", "i", "i", "i", "i", "unlabelled"].map(String::from).into();
+        let (ellipses, distances) = phase_gaussians(&points, &phases).unwrap().unwrap();
+        // Phases in numeral order, whatever the order of the points.
+        assert_eq!(ellipses.iter().map(|e| e.category.as_str()).collect::<Vec<_>>(), ["i", "iv"]);
+        for (ellipse, centre) in ellipses.iter().zip([[1.0, 1.0], [11.0, 11.0]]) {
+            assert!((ellipse.centre[0] - centre[0]).abs() < 1e-9 && (ellipse.centre[1] - centre[1]).abs() < 1e-9, "{ellipse:?}");
+            assert!(ellipse.semi_axes.iter().all(|a| (a - 1.0).abs() < 1e-6), "unit covariance: {ellipse:?}");
+        }
+        assert_eq!(distances.iter().map(|(name, d)| (name.as_str(), d.len())).collect::<Vec<_>>(), [("i", 4), ("iv", 4)]);
+        assert!(distances.iter().flat_map(|(_, d)| d).all(|d| (d - 2f64.sqrt()).abs() < 1e-9));
+        let nobody: Vec<String> = vec!["unlabelled".into(); points.len()];
+        assert!(phase_gaussians(&points, &nobody).unwrap().is_none());
     }
 
     #[test]
