@@ -26,8 +26,13 @@ fn the_report_opens_in_chromium_and_every_figure_decodes() {
     // phase, J_BB, J_OO and J_BO, with the Gaussian fit per phase and the distances to the
     // phases' centres; 1 confusion matrix; 4 representatives × 9 figures (positions,
     // diagram, 2 images, curves, RDF, ADF, linear and log time-lapse strips), 1 animation and
-    // the steady-state pair (share steady per slice, median largest cluster over time).
-    assert_eq!(checked, 2 + 1 + 2 + (4 + 2) + 1 + 4 * 9 + 1 + 2, "{report}");
+    // the steady-state pair (share steady per slice, median largest cluster over time); and one
+    // sheet of misclassified simulations if the best combination misclassifies any (the printed
+    // one-to-one table, its first row for this single family, says whether it does).
+    let one_to_one = run.lines().find(|l| l.starts_with("| constant | images | both |")).unwrap_or_else(|| panic!("no results row: {run}"));
+    let best = one_to_one.split('|').skip(5).filter_map(|cell| cell.split_whitespace().next()?.parse::<f64>().ok()).fold(0.0, f64::max);
+    let misclassified_sheets = usize::from(best < 0.995);
+    assert_eq!(checked, 2 + 1 + 2 + (4 + 2) + 1 + 4 * 9 + 1 + 2 + misclassified_sheets, "{report}");
     let page = std::fs::read_to_string(folder.join("index.html")).unwrap();
     for heading in [
         "Phase diagrams",
@@ -35,6 +40,7 @@ fn the_report_opens_in_chromium_and_every_figure_decodes() {
         "2-D embeddings",
         "Classification scores",
         "Confusion matrices",
+        if misclassified_sheets == 1 { "Misclassified simulations" } else { "Representative simulations" },
         "Representative simulations",
         "Steady state",
     ] {

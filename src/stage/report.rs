@@ -167,6 +167,10 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
         if let Some(section) = confusion_section(&results, &mut files)? {
             sections.push(section);
         }
+        let half_width_of: BTreeMap<&str, f64> = sims.iter().map(String::as_str).zip(half_width.iter().copied()).collect();
+        if let Some(section) = misclassified_section(&results, &finals, &half_width_of, &mut files)? {
+            sections.push(section);
+        }
     }
 
     sections.push(representatives_section(inputs, params, &finals, &time_lapses, &catalog, &labels, &mut files)?);
@@ -475,19 +479,8 @@ fn confusion_section(results: &Table, files: &mut Files) -> Result<Option<Sectio
     let get = |name: &str| results.string_column(name);
     let (family, cells, feature, reduction, confusion) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("confusion")?);
     let accuracy = results.f64_column("accuracy")?;
-    let mut best: BTreeMap<&str, usize> = BTreeMap::new();
-    for r in 0..results.num_rows() {
-        if accuracy[r].is_nan() {
-            continue;
-        }
-        // Ties go to the first row, so the choice is deterministic.
-        let entry = best.entry(family[r].as_str()).or_insert(r);
-        if accuracy[r] > accuracy[*entry] {
-            *entry = r;
-        }
-    }
     let mut figures = Vec::new();
-    for (fam, r) in best {
+    for (fam, r) in best_rows(&family, &accuracy) {
         let parsed: serde_json::Value =
             serde_json::from_str(&confusion[r]).map_err(|e| StageError::Input { path: results.path.clone(), message: format!("confusion of row {r}: {e}") })?;
         let phases: Vec<String> = parsed["phases"].as_array().map(|a| a.iter().filter_map(|p| p.as_str().map(String::from)).collect()).unwrap_or_default();
@@ -504,6 +497,85 @@ fn confusion_section(results: &Table, files: &mut Files) -> Result<Option<Sectio
             .push(figure(f, format!("Confusion matrix of the best {fam} combination: true phase (rows) against the phase of the matched cluster (columns)")));
     }
     Ok(Some(Section { heading: "Confusion matrices".into(), blocks: vec![Block::Figures(figures)] }))
+}
+
+/// The row of each feature family with the highest one-to-one accuracy; ties go to the first
+/// row, so the choice is deterministic.
+fn best_rows<'a>(family: &'a [String], accuracy: &[f64]) -> BTreeMap<&'a str, usize> {
+    let mut best: BTreeMap<&str, usize> = BTreeMap::new();
+    for r in 0..family.len() {
+        if accuracy[r].is_nan() {
+            continue;
+        }
+        let entry = best.entry(family[r].as_str()).or_insert(r);
+        if accuracy[r] > accuracy[*entry] {
+            *entry = r;
+        }
+    }
+    best
+}
+
+/// Misclassified simulations shown per family (the best combination's first ones, in simulation
+/// order): enough to see what the errors look like without a sheet per simulation.
+const MISCLASSIFIED_SHOWN: usize = 8;
+
+/// For the best combination of each family, the final frames of the simulations it gets wrong,
+/// each beside a correctly classified simulation of its true phase and of the phase it was
+/// classified as (the paper's discussion of misclassified conditions at phase boundaries).
+fn misclassified_section(
+    results: &Table,
+    finals: &BTreeMap<String, FrameColumns>,
+    half_width_of: &BTreeMap<&str, f64>,
+    files: &mut Files,
+) -> Result<Option<Section>, StageError> {
+    if !results.has_column("breakdown") {
+        return Ok(None);
+    }
+    let get = |name: &str| results.string_column(name);
+    let (family, cells, feature, reduction, breakdowns) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("breakdown")?);
+    let accuracy = results.f64_column("accuracy")?;
+    let columns = ["misclassified".to_string(), "a correct one of its phase".to_string(), "a correct one of the phase it got".to_string()];
+    let mut figures = Vec::new();
+    for (fam, r) in best_rows(&family, &accuracy) {
+        let breakdown: super::score::Breakdown = serde_json::from_str(&breakdowns[r])
+            .map_err(|e| StageError::Input { path: results.path.clone(), message: format!("breakdown of row {r}: {e}") })?;
+        let example_of: BTreeMap<&str, &str> =
+            breakdown.phases.iter().filter_map(|p| p.correct_example.as_deref().map(|sim| (p.phase.as_str(), sim))).collect();
+        let shown: Vec<&super::score::Misclassified> = breakdown.misclassified.iter().take(MISCLASSIFIED_SHOWN).collect();
+        if shown.is_empty() {
+            continue;
+        }
+        let snapshot = |sim: &str, label: String| {
+            let (x, y, t) = finals.get(sim)?;
+            let half_width = *half_width_of.get(sim)?;
+            Some(SheetCell { snapshot: Snapshot { x, y, cell_type: t, half_width, title: String::new() }, label: Some(label) })
+        };
+        let mut rows = Vec::new();
+        let mut sheet = Vec::new();
+        for m in &shown {
+            rows.push(format!("{} → {}", m.phase, m.predicted));
+            sheet.push(snapshot(&m.sim, m.phase.clone()));
+            sheet.push(example_of.get(m.phase.as_str()).and_then(|sim| snapshot(sim, m.phase.clone())));
+            sheet.push(example_of.get(m.predicted.as_str()).and_then(|sim| snapshot(sim, m.predicted.clone())));
+        }
+        let title = format!(
+            "{fam}, {} {}, {}: {} of {} misclassified",
+            cells[r],
+            feature[r],
+            super::results::reduction_display(&reduction[r]),
+            shown.len(),
+            breakdown.misclassified.len()
+        );
+        let f = files.add(format!("figures/misclassified_{fam}.png"), report::contact_sheet_png(&rows, &columns, &sheet, &title, 120))?;
+        figures.push(figure(
+            f,
+            format!("The best {fam} combination's misclassified simulations (rows: true phase → the phase of its matched cluster), each beside a correctly classified simulation of its true phase and of the phase it was given; an empty panel: no such simulation"),
+        ));
+    }
+    if figures.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(Section { heading: "Misclassified simulations".into(), blocks: vec![Block::Figures(figures)] }))
 }
 
 /// Positions, diagrams, images, curves and order parameters of a few simulations (Figs S11–S13).

@@ -14,7 +14,7 @@ use crate::labels::phase_order;
 use crate::score::score_clustering;
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 
 /// What one row of the experiment grid is.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
@@ -60,6 +60,19 @@ pub struct Breakdown {
     pub slices: Vec<SliceScore>,
     pub phases: Vec<PhaseSpread>,
     pub clusters: Vec<ClusterContent>,
+    /// Every scored simulation the one-to-one matching gets wrong, in simulation order (the
+    /// report shows their snapshots).
+    #[serde(default)]
+    pub misclassified: Vec<Misclassified>,
+}
+
+/// A simulation whose cluster stands for another phase than its own.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Misclassified {
+    pub sim: String,
+    pub phase: String,
+    /// The phase its cluster is matched to, or "unmatched".
+    pub predicted: String,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -81,6 +94,9 @@ pub struct PhaseSpread {
     pub recall: f64,
     /// `(cluster, simulations of this phase in it)`, largest first.
     pub clusters: Vec<(u32, usize)>,
+    /// The first simulation of this phase (in simulation order) that is classified right.
+    #[serde(default)]
+    pub correct_example: Option<String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -223,7 +239,8 @@ fn breakdown(
             let hits = truth.iter().zip(&scores.predicted).filter(|&(&x, &p)| x == t && p == t).count();
             let mut spread: Vec<(u32, usize)> = table.iter().filter(|((tt, _), _)| *tt == t).map(|((_, c), &n)| (*c, n)).collect();
             spread.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
-            PhaseSpread { phase: names[t as usize].clone(), n, recall: hits as f64 / n as f64, clusters: spread }
+            let correct_example = (0..sims.len()).filter(|&i| truth[i] == t && scores.predicted[i] == t).map(|i| sims[i].clone()).min();
+            PhaseSpread { phase: names[t as usize].clone(), n, recall: hits as f64 / n as f64, clusters: spread, correct_example }
         })
         .collect();
     let matched: BTreeMap<u32, u32> = scores.matching.iter().copied().collect();
@@ -244,7 +261,13 @@ fn breakdown(
             }
         })
         .collect();
-    Breakdown { slices, phases, clusters }
+    let name = |label: u32| names.get(label as usize).cloned().unwrap_or_else(|| "unmatched".into());
+    let mut misclassified: Vec<Misclassified> = (0..sims.len())
+        .filter(|&i| scores.predicted[i] != truth[i])
+        .map(|i| Misclassified { sim: sims[i].clone(), phase: name(truth[i]), predicted: name(scores.predicted[i]) })
+        .collect();
+    misclassified.sort_by(|a, b| a.sim.cmp(&b.sim));
+    Breakdown { slices, phases, clusters, misclassified }
 }
 
 /// Runs a `score` task file from the driver.
@@ -319,5 +342,15 @@ mod tests {
         assert_eq!(shared.phases, [("i".to_string(), 2), ("ii".to_string(), 2)]);
         assert_eq!(shared.unlabelled, 1);
         assert_eq!(breakdown.clusters.iter().find(|x| x.cluster as u64 == c[5]).unwrap().unlabelled, 1);
+        // The wrong half is listed with what it got, the right half gives each phase's example:
+        // if the shared cluster stands for i, c and d (phase ii) are wrong and ii has no correct
+        // example; f's cluster is unmatched but f is unlabelled, so it is not listed.
+        let (wrong, right) = if per_slice == [1.0, 0.0] { (("ii", ["c", "d"]), ("i", "a")) } else { (("i", ["a", "b"]), ("ii", "c")) };
+        let listed: Vec<(&str, &str)> = breakdown.misclassified.iter().map(|m| (m.sim.as_str(), m.phase.as_str())).collect();
+        assert_eq!(listed, [(wrong.1[0], wrong.0), (wrong.1[1], wrong.0)]);
+        assert!(breakdown.misclassified.iter().all(|m| m.predicted == right.0), "{:?}", breakdown.misclassified);
+        let example = |phase: &str| breakdown.phases.iter().find(|p| p.phase == phase).unwrap().correct_example.clone();
+        assert_eq!(example(right.0).as_deref(), Some(right.1));
+        assert_eq!(example(wrong.0), None);
     }
 }
