@@ -56,7 +56,7 @@ fn main() {
     println!("| figure                                           | ms / call | PNG bytes |");
     println!("|--------------------------------------------------|-----------|-----------|");
     time("snapshot_png, 200 cells, 400 px", 20, || snapshot_png(&snapshot, 400).unwrap());
-    time("contact_sheet_png, 10 × 10 × 200 cells, 160 px", 3, || contact_sheet_png(&values, &values, &cells, "J_BO = 0.1", 160).unwrap());
+    time("contact_sheet_png, 10 × 10 × 200 cells, 160 px", 3, || contact_sheet_png(&values, &values, PHASE_DIAGRAM_AXES, &cells, "J_BO = 0.1", 160).unwrap());
     time("strip_png, 8 frames, 160 px", 10, || strip_png(&frames, 160, "time lapse").unwrap());
     time("animation_png, 8 frames, 300 px", 5, || animation_png(&frames, 300, 400).unwrap());
     time("diagram_png, 400 pairs", 20, || diagram_png(&pairs, 4.0, "diagram").unwrap());

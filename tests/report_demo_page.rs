@@ -61,7 +61,7 @@ fn write_demo(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
             (i != 7).then(|| SheetCell { snapshot: Snapshot { x, y, cell_type: t, half_width, title: String::new() }, label: Some(labels[i].to_string()) })
         })
         .collect();
-    let sheet = write("contact_sheet.png", contact_sheet_png(&rows, &cols, &cells, "Final snapshots, J_BO = 0.05", 160)?)?;
+    let sheet = write("contact_sheet.png", contact_sheet_png(&rows, &cols, PHASE_DIAGRAM_AXES, &cells, "Final snapshots, J_BO = 0.05", 160)?)?;
 
     let (x, y, t) = &configurations[1];
     let single = write("snapshot.png", snapshot_png(&Snapshot { x, y, cell_type: t, half_width, title: "J_BB = 0.25, J_OO = 0.05".into() }, 400)?)?;

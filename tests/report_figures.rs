@@ -110,7 +110,7 @@ fn contact_sheet_shows_snapshots_labels_and_missing_cells() {
     let cols: Vec<String> = vec!["0.01".into(), "0.05".into()];
     let cell = |label: &str| Some(SheetCell { snapshot: snapshot(&x, &y, &t), label: Some(label.into()) });
     let cells = vec![cell("iv"), None, cell("i"), cell("mixed")];
-    let bytes = contact_sheet_png(&rows, &cols, &cells, "J_BO = 0.1", 120).unwrap();
+    let bytes = contact_sheet_png(&rows, &cols, PHASE_DIAGRAM_AXES, &cells, "J_BO = 0.1", 120).unwrap();
     let image = decode(&bytes);
     assert_not_blank(&image);
     // Three snapshots of one blue cell each: a disc of radius 0.5 · (116 px / 20) ≈ 2.9 px has
@@ -119,10 +119,10 @@ fn contact_sheet_shows_snapshots_labels_and_missing_cells() {
     assert!(image.contains(phase_colour(3)), "tag of phase iv");
     assert!(image.contains(phase_colour(0)), "tag of phase i");
     assert!(image.contains((235, 235, 235)), "grey panel of the missing cell");
-    assert_eq!(bytes, contact_sheet_png(&rows, &cols, &cells, "J_BO = 0.1", 120).unwrap());
+    assert_eq!(bytes, contact_sheet_png(&rows, &cols, PHASE_DIAGRAM_AXES, &cells, "J_BO = 0.1", 120).unwrap());
 
     let too_few = &cells[..3];
-    let message = contact_sheet_png(&rows, &cols, too_few, "", 120).unwrap_err().to_string();
+    let message = contact_sheet_png(&rows, &cols, PHASE_DIAGRAM_AXES, too_few, "", 120).unwrap_err().to_string();
     assert!(message.contains("cells length") && message.contains('4'), "{message}");
 }
 

@@ -147,11 +147,29 @@ const SHEET_MARGIN: i32 = 12;
 /// Blank pixels between neighbouring panels, split over both sides.
 const SHEET_GAP: i32 = 4;
 
-/// Phase-diagram contact sheet: row `r`, column `c` shows `cells[r * cols.len() + c]` (a grey
-/// panel where it is `None`). Rows are labelled with the J_BB values `rows`, columns with the
-/// J_OO values `cols`; each panel is `cell_px` square and carries its phase label, if any, in the
-/// top-left corner. The snapshots' own titles are not drawn (the row and column say it all).
-pub fn contact_sheet_png(rows: &[String], cols: &[String], cells: &[Option<SheetCell>], title: &str, cell_px: u32) -> Result<Vec<u8>, ReportError> {
+/// The names of a contact sheet's two axes, drawn above the row labels and the column labels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SheetAxes<'a> {
+    pub rows: &'a str,
+    pub columns: &'a str,
+}
+
+/// The phase diagram's axes: J_BB down, J_OO across.
+pub const PHASE_DIAGRAM_AXES: SheetAxes<'static> = SheetAxes { rows: "J_BB", columns: "J_OO" };
+
+/// Contact sheet: row `r`, column `c` shows `cells[r * cols.len() + c]` (a grey panel where it is
+/// `None`). Rows are labelled with `rows`, columns with `cols`, under the axis names `axes`
+/// (for a phase diagram, [`PHASE_DIAGRAM_AXES`] and the J values); each panel is `cell_px`
+/// square and carries its phase label, if any, in the top-left corner. The snapshots' own titles
+/// are not drawn (the row and column say it all).
+pub fn contact_sheet_png(
+    rows: &[String],
+    cols: &[String],
+    axes: SheetAxes,
+    cells: &[Option<SheetCell>],
+    title: &str,
+    cell_px: u32,
+) -> Result<Vec<u8>, ReportError> {
     check_panel_px("cell_px", cell_px)?;
     if rows.is_empty() || cols.is_empty() {
         return Err(ReportError::invalid("rows × cols", format!("{} × {}", rows.len(), cols.len()), "at least 1 × 1"));
@@ -181,8 +199,8 @@ pub fn contact_sheet_png(rows: &[String], cols: &[String], cells: &[Option<Sheet
     canvas.draw(|area| {
         let columns_centre = SHEET_LEFT + cols.len() as i32 * cell / 2;
         area.draw(&Text::new(title.to_string(), (width / 2, SHEET_TITLE_Y), centred(20.0)))?;
-        area.draw(&Text::new("J_OO", (columns_centre, SHEET_AXIS_NAME_Y), centred(16.0)))?;
-        area.draw(&Text::new("J_BB", (SHEET_LEFT / 2, SHEET_COLUMN_LABEL_Y), centred(16.0)))?;
+        area.draw(&Text::new(axes.columns.to_string(), (columns_centre, SHEET_AXIS_NAME_Y), centred(16.0)))?;
+        area.draw(&Text::new(axes.rows.to_string(), (SHEET_LEFT / 2, SHEET_COLUMN_LABEL_Y), centred(16.0)))?;
         for (c, value) in cols.iter().enumerate() {
             let x = SHEET_LEFT + c as i32 * cell + cell / 2;
             area.draw(&Text::new(value.clone(), (x, SHEET_COLUMN_LABEL_Y), centred(14.0)))?;

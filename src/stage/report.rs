@@ -17,7 +17,7 @@ use crate::report::{self, SheetCell, Snapshot};
 use crate::stage::diagrams::{Cloud, FrameSelection, frames};
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// Parameters of the report task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -137,7 +137,10 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
             let title = format!("J_BO = {slice}");
             let names_r: Vec<String> = rows.iter().map(|v| number(*v)).collect();
             let names_c: Vec<String> = cols.iter().map(|v| number(*v)).collect();
-            let f = files.add(format!("figures/sheet_{slice_index:02}.png"), report::contact_sheet_png(&names_r, &names_c, &cells, &title, 120))?;
+            let f = files.add(
+                format!("figures/sheet_{slice_index:02}.png"),
+                report::contact_sheet_png(&names_r, &names_c, report::PHASE_DIAGRAM_AXES, &cells, &title, 120),
+            )?;
             figures.push(figure(f, format!("Phase diagram at J_BO = {slice}: rows J_BB, columns J_OO; phase labels where the ground truth has one")));
         }
         sections.push(Section {
@@ -534,7 +537,9 @@ fn misclassified_section(
     let get = |name: &str| results.string_column(name);
     let (family, cells, feature, reduction, breakdowns) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("breakdown")?);
     let accuracy = results.f64_column("accuracy")?;
-    let columns = ["misclassified".to_string(), "a correct one of its phase".to_string(), "a correct one of the phase it got".to_string()];
+    // Short enough for a 120-pixel panel; the caption says that the other two are correctly
+    // classified simulations.
+    let columns = ["misclassified".to_string(), "its phase".to_string(), "phase given".to_string()];
     let mut figures = Vec::new();
     for (fam, r) in best_rows(&family, &accuracy) {
         let breakdown: super::score::Breakdown = serde_json::from_str(&breakdowns[r])
@@ -566,10 +571,13 @@ fn misclassified_section(
             shown.len(),
             breakdown.misclassified.len()
         );
-        let f = files.add(format!("figures/misclassified_{fam}.png"), report::contact_sheet_png(&rows, &columns, &sheet, &title, 120))?;
+        let f = files.add(
+            format!("figures/misclassified_{fam}.png"),
+            report::contact_sheet_png(&rows, &columns, report::SheetAxes { rows: "", columns: "rows: true phase → phase given" }, &sheet, &title, 120),
+        )?;
         figures.push(figure(
             f,
-            format!("The best {fam} combination's misclassified simulations (rows: true phase → the phase of its matched cluster), each beside a correctly classified simulation of its true phase and of the phase it was given; an empty panel: no such simulation"),
+            format!("The best {fam} combination's misclassified simulations (rows: true phase → the phase of its matched cluster), each beside a correctly classified simulation of its true phase (\"its phase\") and of the phase it was given (\"phase given\"); a grey panel: no such simulation"),
         ));
     }
     if figures.is_empty() {
