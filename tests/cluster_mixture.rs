@@ -158,4 +158,5 @@ fn bad_input_is_named() {
         Err(ClusterError::InvalidMixtureParams { .. })
     ));
     assert_eq!(fit_mixture(&points, &[], &MixtureParams::default()), Err(ClusterError::ZeroClusters));
+    assert_eq!(components_from_labels(&[], &[], 1, 0.0), Err(ClusterError::TooFewPoints { count: 0, needed: 1 }));
 }

@@ -87,7 +87,7 @@ fn result_does_not_depend_on_thread_count() {
 
 #[test]
 fn invalid_inputs_are_errors() {
-    assert_eq!(ward_linkage(&[vec![1.0]]), Err(ClusterError::TooFewPoints { count: 1 }));
+    assert_eq!(ward_linkage(&[vec![1.0]]), Err(ClusterError::TooFewPoints { count: 1, needed: 2 }));
     assert_eq!(ward_linkage(&[vec![], vec![]]), Err(ClusterError::ZeroDimension));
     assert_eq!(ward_linkage(&[vec![1.0, 2.0], vec![1.0]]), Err(ClusterError::RaggedRows { row: 1, expected: 2, found: 1 }));
     assert!(matches!(ward_linkage(&[vec![1.0], vec![f64::NAN]]), Err(ClusterError::NonFinite { row: 1, column: 0, .. })));

@@ -72,7 +72,7 @@ pub struct Mixture {
 /// # Errors
 /// Points that are empty, ragged or not finite; a label ≥ `k` or a label with no point.
 pub fn components_from_labels(points: &[Vec<f64>], labels: &[usize], k: usize, reg_covar: f64) -> Result<Vec<Component>, ClusterError> {
-    let d = validate(points)?;
+    let d = super::point_dimension(points, 1)?;
     if labels.len() != points.len() {
         return Err(ClusterError::LabelCount { points: points.len(), labels: labels.len() });
     }
@@ -93,7 +93,7 @@ pub fn components_from_labels(points: &[Vec<f64>], labels: &[usize], k: usize, r
 /// covariance does not have the points' dimension, whose covariance is not positive definite, or
 /// whose weight is not positive and finite; parameters out of range.
 pub fn fit_mixture(points: &[Vec<f64>], init: &[Component], params: &MixtureParams) -> Result<Mixture, ClusterError> {
-    let d = validate(points)?;
+    let d = super::point_dimension(points, 1)?;
     if init.is_empty() {
         return Err(ClusterError::ZeroClusters);
     }
@@ -131,24 +131,6 @@ pub fn fit_mixture(points: &[Vec<f64>], init: &[Component], params: &MixturePara
         .map(|row| row.iter().enumerate().fold((0, f64::NEG_INFINITY), |best, (c, &r)| if r > best.1 { (c, r) } else { best }).0)
         .collect();
     Ok(Mixture { components, labels, converged, iterations, lower_bound })
-}
-
-/// The dimension of the points, after checking they are non-empty, rectangular and finite.
-fn validate(points: &[Vec<f64>]) -> Result<usize, ClusterError> {
-    let first = points.first().ok_or(ClusterError::TooFewPoints { count: 0 })?;
-    let d = first.len();
-    if d == 0 {
-        return Err(ClusterError::ZeroDimension);
-    }
-    for (row, point) in points.iter().enumerate() {
-        if point.len() != d {
-            return Err(ClusterError::RaggedRows { row, expected: d, found: point.len() });
-        }
-        if let Some((column, &value)) = point.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(ClusterError::NonFinite { row, column, value });
-        }
-    }
-    Ok(d)
 }
 
 /// A covariance's lower Cholesky factor L (Σ = L Lᵀ, row-major) and ln det L.

@@ -23,12 +23,34 @@ pub use cut::cut_maxclust;
 pub use mixture::{Component, Mixture, MixtureParams, components_from_labels, ellipse_2d, fit_mixture};
 pub use ward::{Linkage, ward_linkage};
 
+/// The points' dimension, after checking that there are at least `needed` (>= 1) of them, that
+/// they have a coordinate, the same number each, and only finite values.
+fn point_dimension(points: &[Vec<f64>], needed: usize) -> Result<usize, ClusterError> {
+    debug_assert!(needed >= 1, "every method needs a point");
+    if points.len() < needed {
+        return Err(ClusterError::TooFewPoints { count: points.len(), needed });
+    }
+    let dimension = points[0].len();
+    if dimension == 0 {
+        return Err(ClusterError::ZeroDimension);
+    }
+    for (row, point) in points.iter().enumerate() {
+        if point.len() != dimension {
+            return Err(ClusterError::RaggedRows { row, expected: dimension, found: point.len() });
+        }
+        if let Some(column) = point.iter().position(|v| !v.is_finite()) {
+            return Err(ClusterError::NonFinite { row, column, value: point[column] });
+        }
+    }
+    Ok(dimension)
+}
+
 /// Errors of the `cluster` module.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ClusterError {
-    /// Fewer than two points were given.
-    #[error("points: {count} rows given, Ward clustering needs at least 2")]
-    TooFewPoints { count: usize },
+    /// Fewer points than the method needs (Ward 2, a mixture 1).
+    #[error("points: {count} rows given, at least {needed} are needed")]
+    TooFewPoints { count: usize, needed: usize },
     /// The first point has no coordinates.
     #[error("points: row 0 has 0 coordinates, at least 1 is needed")]
     ZeroDimension,

@@ -42,30 +42,11 @@ impl Linkage {
 /// Ward linkage of `points` (n rows of equal dimension, all finite), with the
 /// semantics of `scipy.cluster.hierarchy.linkage(points, method="ward")`.
 pub fn ward_linkage(points: &[Vec<f64>]) -> Result<Linkage, ClusterError> {
-    validate_points(points)?;
+    super::point_dimension(points, 2)?;
     let n = points.len();
     let mut distances = condensed_euclidean(points);
     let chain_merges = nearest_neighbour_chain(&mut distances, n);
     Ok(Linkage { merges: sort_and_relabel(chain_merges, n) })
-}
-
-fn validate_points(points: &[Vec<f64>]) -> Result<(), ClusterError> {
-    if points.len() < 2 {
-        return Err(ClusterError::TooFewPoints { count: points.len() });
-    }
-    let dimension = points[0].len();
-    if dimension == 0 {
-        return Err(ClusterError::ZeroDimension);
-    }
-    for (row, point) in points.iter().enumerate() {
-        if point.len() != dimension {
-            return Err(ClusterError::RaggedRows { row, expected: dimension, found: point.len() });
-        }
-        if let Some(column) = point.iter().position(|v| !v.is_finite()) {
-            return Err(ClusterError::NonFinite { row, column, value: point[column] });
-        }
-    }
-    Ok(())
 }
 
 /// Position of the pair (i, j), i != j, in a condensed n × n distance matrix.

@@ -30,7 +30,7 @@ pub enum ColourBy {
 
 /// Categories in drawing and legend order: Roman-numeral phases by number, then other labels
 /// sorted as strings (so the order does not depend on the order of the points).
-fn ordered_categories(labels: &[String]) -> Vec<&str> {
+pub fn ordered_categories(labels: &[String]) -> Vec<&str> {
     let mut categories: Vec<&str> = labels.iter().map(String::as_str).collect();
     categories.sort_by_key(|label| (phase_colour_index(label).unwrap_or(usize::MAX), *label));
     categories.dedup();

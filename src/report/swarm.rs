@@ -51,8 +51,8 @@ pub fn swarm_box_png(groups: &[(String, Vec<f64>)], title: &str, y_label: &str) 
     if groups.is_empty() {
         return Err(ReportError::invalid("groups length", 0, "at least 1"));
     }
-    for (name, values) in groups {
-        require_finite(if name.is_empty() { "values" } else { "group values" }, values)?;
+    for (_, values) in groups {
+        require_finite("group values", values)?;
     }
     let (low, high) = padded_range(groups.iter().flat_map(|(_, v)| v.iter().copied()), 0.06);
     let width = MIN_WIDTH_PX.max(grown_side_px("swarm plot width", 120, groups.len(), GROUP_WIDTH_PX)?);

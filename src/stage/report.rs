@@ -443,9 +443,8 @@ type PhaseGaussians = (Vec<report::Ellipse>, Vec<(String, Vec<f64>)>);
 /// and, per phase, its simulations' distances to their component's mean. `None` when no
 /// simulation is labelled.
 fn phase_gaussians(points: &[[f32; 2]], phases: &[String]) -> Result<Option<PhaseGaussians>, crate::cluster::ClusterError> {
-    let mut names: Vec<&str> = phases.iter().map(String::as_str).filter(|p| *p != "unlabelled").collect();
-    names.sort_by_key(|name| (report::phase_colour_index(name).unwrap_or(usize::MAX), *name));
-    names.dedup();
+    // The scatter's legend order, so components, ellipses and swarm groups line up with it.
+    let names: Vec<&str> = report::ordered_categories(phases).into_iter().filter(|p| *p != "unlabelled").collect();
     if names.is_empty() {
         return Ok(None);
     }
