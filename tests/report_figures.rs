@@ -269,6 +269,15 @@ fn scatter_ellipses_are_dashed_outlines_in_their_phase_colour() {
     assert!(after > before + 200, "phase iv's colour: {before} pixels without the ellipse, {after} with");
     // Dashed, not solid: along the ellipse the colour comes and goes.
     assert!(after < before + 2000, "a solid ring would colour more: {after}");
+    // Each dash is edged in the halo colour, so it shows over a crowd of its own phase's points
+    // (drawn in nearly the same colour): a 1-pixel edge either side of the ring's dashes.
+    let (halo_before, halo_after) = (plain.count(ELLIPSE_HALO), with.count(ELLIPSE_HALO));
+    assert!(halo_after > halo_before + 200, "halo pixels: {halo_before} without the ellipse, {halo_after} with");
+    let crowd: Vec<[f32; 2]> = (0..400).map(|i| [(i % 20) as f32 * 0.1, (i / 20) as f32 * 0.1]).collect();
+    let crowd_labels = ColourBy::Categorical(vec!["iv".to_string(); crowd.len()]);
+    let over = Ellipse { category: "iv".into(), centre: [0.95, 0.95], semi_axes: [0.6, 0.4], angle: 0.0 };
+    let crowded = decode(&scatter_with_ellipses_png(&crowd, crowd_labels, &[over], "PCA").unwrap());
+    assert!(crowded.count(ELLIPSE_HALO) > 100, "the ellipse over its own points: {} halo pixels", crowded.count(ELLIPSE_HALO));
     let bad = |e: Ellipse, colour: ColourBy| scatter_with_ellipses_png(&points, colour, &[e], "").unwrap_err().to_string();
     assert!(bad(Ellipse { category: "ix".into(), ..ellipse.clone() }, labels.clone()).contains("ellipse category"));
     assert!(bad(Ellipse { angle: f64::NAN, ..ellipse.clone() }, labels.clone()).contains("ellipses"));

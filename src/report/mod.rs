@@ -38,7 +38,7 @@ pub use curves::curves_png;
 pub use diagram::diagram_png;
 pub use error::ReportError;
 pub use heatmap::heatmap_png;
-pub use palette::{PHASE_PALETTE, Rgb, cell_type_colour, phase_colour, phase_colour_index, viridis};
+pub use palette::{ELLIPSE_HALO, PHASE_PALETTE, Rgb, cell_type_colour, phase_colour, phase_colour_index, viridis};
 pub use scatter::{ColourBy, Ellipse, ordered_categories, scatter_png, scatter_with_ellipses_png};
 pub use snapshot::{DISC_RADIUS, PHASE_DIAGRAM_AXES, SheetAxes, SheetCell, Snapshot, TITLE_BAND_PX, animation_png, contact_sheet_png, snapshot_png, strip_png};
 pub use swarm::{percentile, swarm_box_png};

@@ -25,6 +25,9 @@ pub fn cell_type_colour(cell_type: u8) -> Rgb {
     CELL_TYPE_PALETTE[usize::from(cell_type) % CELL_TYPE_PALETTE.len()]
 }
 
+/// The near-black edge drawn 1 pixel either side of an ellipse's dashes (scatter plots).
+pub const ELLIPSE_HALO: Rgb = (0x26, 0x26, 0x26);
+
 /// Fifteen colours for the paper's phases i–xv: Okabe & Ito's colour-blind-safe eight, then
 /// seven of Paul Tol's "muted" scheme (also designed for colour-vision deficiencies) that are
 /// distinct from the first eight.

@@ -7,7 +7,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::canvas::{Canvas, GRID_BOLD, GRID_LIGHT, font, padded_range, require_finite};
 use super::error::ReportError;
 use super::heatmap::draw_colour_bar;
-use super::palette::{phase_colour, phase_colour_index, rgb, viridis_between};
+use super::palette::{ELLIPSE_HALO, phase_colour, phase_colour_index, rgb, viridis_between};
 
 const HEIGHT_PX: u32 = 560;
 const PLOT_WIDTH_PX: u32 = 600;
@@ -37,7 +37,8 @@ pub fn ordered_categories(labels: &[String]) -> Vec<&str> {
     categories
 }
 
-/// A dashed ellipse drawn over a categorical scatter in its category's colour: a Gaussian's
+/// A dashed ellipse drawn over a categorical scatter in its category's colour, edged in
+/// [`ELLIPSE_HALO`] so that it shows over its own points: a Gaussian's
 /// contour (the report's per-phase mixture fits).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ellipse {
@@ -65,6 +66,9 @@ impl Ellipse {
 
 /// Segments of a drawn ellipse: smooth at the plot's size.
 const ELLIPSE_SEGMENTS: usize = 96;
+/// An ellipse's dash and gap lengths, in pixels.
+const ELLIPSE_DASH_PX: u32 = 6;
+const ELLIPSE_GAP_PX: u32 = 4;
 
 /// Scatter plot of a 2-D embedding, axes "dimension 1" and "dimension 2".
 pub fn scatter_png(points: &[[f32; 2]], colour_by: ColourBy, title: &str) -> Result<Vec<u8>, ReportError> {
@@ -154,7 +158,10 @@ pub fn scatter_with_ellipses_png(points: &[[f32; 2]], colour_by: ColourBy, ellip
                 }
                 for (ellipse, outline) in ellipses.iter().zip(&outlines) {
                     let index = categories.iter().position(|c| *c == ellipse.category).expect("checked above");
-                    chart.draw_series(std::iter::once(DashedPathElement::new(outline.clone(), 6, 4, rgb(colours[index]).stroke_width(2))))?;
+                    // A dark halo under each dash: the outline lies over its own phase's points,
+                    // which are drawn in (almost) the same colour and would hide it otherwise.
+                    let dashes = |colour: RGBColor, width| DashedPathElement::new(outline.clone(), ELLIPSE_DASH_PX, ELLIPSE_GAP_PX, colour.stroke_width(width));
+                    chart.draw_series([dashes(rgb(ELLIPSE_HALO), 4), dashes(rgb(colours[index]), 2)])?;
                 }
                 // Drawn beside the plot rather than inside it, so the legend never hides points.
                 for (row, (category, colour)) in legend.iter().enumerate() {

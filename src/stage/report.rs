@@ -17,7 +17,7 @@ use crate::report::{self, SheetCell, Snapshot};
 use crate::stage::diagrams::{Cloud, FrameSelection, frames};
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 6;
+pub const VERSION: u32 = 7;
 
 /// Parameters of the report task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
