@@ -141,28 +141,33 @@ impl Graph {
         subsets.iter().flat_map(|subset| columns.iter().map(move |column| Block { subset: subset.clone(), column: column.to_string() })).collect()
     }
 
-    /// The report's 2-d embeddings: one joint embedding of the `analysis.scatter` features per
-    /// reduction (`none` has no 2-d form).
-    fn add_scatter(&mut self, per_simulation: &[(String, usize)]) -> Result<Vec<usize>, PipelineError> {
+    /// The report's 2-d embeddings: per `analysis.scatter` feature set, one joint embedding per
+    /// reduction (`none` has no 2-d form), in that order; each task with its set's label.
+    fn add_scatter(&mut self, per_simulation: &[(String, usize)]) -> Result<Vec<(usize, String)>, PipelineError> {
         let analysis = self.pipeline.analysis.clone();
-        let Some(scatter) = &analysis.scatter else { return Ok(Vec::new()) };
-        let columns =
-            family_features(&scatter.family).expect("validated family").into_iter().find(|(name, _)| *name == scatter.feature).expect("validated feature").1;
-        let blocks = self.blocks(&scatter.cell_types, columns);
-        let inputs: Vec<(String, usize)> =
-            per_simulation.iter().filter(|(role, _)| *role == scatter.family).map(|(_, task)| ("features".to_string(), *task)).collect();
         let mut tasks = Vec::new();
-        for reduction in analysis.reductions.iter().filter(|r| !matches!(r, crate::embed::Method::None {})) {
-            let params = EmbedParams {
-                blocks: blocks.clone(),
-                reduction: reduction.clone(),
-                preprocess: analysis.preprocess,
-                dims: 2,
-                seed: self.pipeline.seed,
-                joint: true,
-            };
-            let id = format!("embed2d[{},{},{},{}]", scatter.family, scatter.cell_types, scatter.feature, reduction.name());
-            tasks.push(self.push(id, StageKind::Embed, to_value(&params), inputs.clone(), None)?);
+        for scatter in &analysis.scatter {
+            let columns = family_features(&scatter.family)
+                .expect("validated family")
+                .into_iter()
+                .find(|(name, _)| *name == scatter.feature)
+                .expect("validated feature")
+                .1;
+            let blocks = self.blocks(&scatter.cell_types, columns);
+            let inputs: Vec<(String, usize)> =
+                per_simulation.iter().filter(|(role, _)| *role == scatter.family).map(|(_, task)| ("features".to_string(), *task)).collect();
+            for reduction in analysis.reductions.iter().filter(|r| !matches!(r, crate::embed::Method::None {})) {
+                let params = EmbedParams {
+                    blocks: blocks.clone(),
+                    reduction: reduction.clone(),
+                    preprocess: analysis.preprocess,
+                    dims: 2,
+                    seed: self.pipeline.seed,
+                    joint: true,
+                };
+                let id = format!("embed2d[{},{},{},{}]", scatter.family, scatter.cell_types, scatter.feature, reduction.name());
+                tasks.push((self.push(id, StageKind::Embed, to_value(&params), inputs.clone(), None)?, scatter.label()));
+            }
         }
         Ok(tasks)
     }
@@ -257,7 +262,7 @@ impl Graph {
     }
 
     /// The report: every final frame, a few representative simulations in detail, the scores.
-    fn add_report(&mut self, per_simulation: &[(String, usize)], labels: Option<usize>, scatter: &[usize]) -> Result<(), PipelineError> {
+    fn add_report(&mut self, per_simulation: &[(String, usize)], labels: Option<usize>, scatter: &[(usize, String)]) -> Result<(), PipelineError> {
         const REPRESENTATIVES: usize = 4;
         let first_replicates: Vec<usize> = (0..self.pipeline.points.len()).filter(|&p| self.pipeline.points[p].replicate == 0).collect();
         let step = first_replicates.len().div_ceil(REPRESENTATIVES).max(1);
@@ -265,7 +270,7 @@ impl Graph {
         let mut inputs = vec![("catalog".to_string(), self.catalog)];
         inputs.extend(labels.map(|l| ("labels".to_string(), l)));
         inputs.extend(self.results.map(|r| ("results".to_string(), r)));
-        inputs.extend(scatter.iter().map(|&task| ("scatter".to_string(), task)));
+        inputs.extend(scatter.iter().map(|&(task, _)| ("scatter".to_string(), task)));
         let mut representatives = Vec::new();
         for (role, task) in per_simulation {
             let point = self.tasks[*task].point.expect("per-simulation tasks have a point");
@@ -281,7 +286,12 @@ impl Graph {
                 inputs.push((role.clone(), *task));
             }
         }
-        let params = ReportParams { pipeline: self.pipeline.name.clone(), representatives, max_eps: self.pipeline.diagrams.threshold };
+        let params = ReportParams {
+            pipeline: self.pipeline.name.clone(),
+            representatives,
+            max_eps: self.pipeline.diagrams.threshold,
+            scatter: scatter.iter().map(|(_, label)| label.clone()).collect(),
+        };
         self.report = self.push("report".into(), StageKind::Report, to_value(&params), inputs, None)?;
         Ok(())
     }
@@ -526,16 +536,22 @@ mod tests {
         let graph = Graph::build(&Pipeline::parse(text, "p.yaml", "p").unwrap()).unwrap();
         let joint: Vec<&Task> = graph.tasks.iter().filter(|t| t.id.starts_with("embed2d[")).collect();
         let ids: Vec<&str> = joint.iter().map(|t| t.id.as_str()).collect();
-        assert_eq!(ids, ["embed2d[images,both,h0+h1,pca]", "embed2d[images,both,h0+h1,umap]"]);
+        // The default feature sets, the paper's GMM figures': both types' images H0, H1, H0+H1.
+        let expected: Vec<String> = ["h0", "h1", "h0+h1"].iter().flat_map(|f| ["pca", "umap"].map(|r| format!("embed2d[images,both,{f},{r}]"))).collect();
+        assert_eq!(ids, expected);
         for task in &joint {
             assert_eq!(task.params["dims"], 2);
             assert_eq!(task.params["joint"], true);
-            assert_eq!(task.params["blocks"].as_array().unwrap().len(), 6, "all, blue, orange × h0, h1");
+            let blocks = if task.id.contains("h0+h1") { 6 } else { 3 };
+            assert_eq!(task.params["blocks"].as_array().unwrap().len(), blocks, "all, blue, orange × the set's diagrams: {}", task.id);
             assert!(task.inputs.iter().all(|(role, i)| role == "features" && graph.tasks[*i].stage == StageKind::Images));
         }
         let report = &graph.tasks[graph.report];
         let scatter: Vec<usize> = report.inputs.iter().filter(|(role, _)| role == "scatter").map(|(_, i)| *i).collect();
-        assert_eq!(scatter.len(), 2);
+        assert_eq!(scatter.iter().map(|&i| graph.tasks[i].id.as_str()).collect::<Vec<_>>(), ids, "the report gets them in order");
+        let params: ReportParams = serde_json::from_value(report.params.clone()).unwrap();
+        let sets: Vec<String> = ["h0", "h1", "h0+h1"].iter().flat_map(|f| [format!("images, both types, {f}"), format!("images, both types, {f}")]).collect();
+        assert_eq!(params.scatter, sets, "each scatter input's feature set");
         // The per-block embeddings do not carry the flag, so their keys did not change with it.
         let per_block = graph.tasks.iter().find(|t| t.id == "embed[curves,both,h0,pca]").unwrap();
         assert!(per_block.params.get("joint").is_none(), "{}", per_block.params);

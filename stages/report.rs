@@ -25,7 +25,8 @@ use celltopo::store::{Lookup, Store};
 /// the --representatives), --diagrams / --images / --curves / --orderparams (the
 /// representatives' topology and features), --labels (`sim, phase`), --results (as `results`
 /// writes it), --phases and --steady (the annotator and the steady-state test), --scatter
-/// (2-d embeddings, `sim, embedding`). Flags that take files may be repeated.
+/// (2-d embeddings, `sim, embedding`, each named by a --scatter-set). Flags that take files may
+/// be repeated.
 /// Examples:
 ///   report --store data --pipeline pipeline.yaml --out report/
 ///   report --catalog catalog.parquet --positions positions.parquet --representatives s0 --out report/
@@ -71,6 +72,10 @@ struct Args {
     /// 2-d embeddings (`sim, embedding`), one per reduction.
     #[arg(long)]
     scatter: Vec<PathBuf>,
+    /// The feature set of each --scatter, in order (default "embedding" for all); consecutive
+    /// embeddings of one set share a heading.
+    #[arg(long)]
+    scatter_set: Vec<String>,
     /// Simulations shown in detail (time lapse, diagrams, features).
     #[arg(long, value_delimiter = ',')]
     representatives: Vec<String>,
@@ -145,7 +150,12 @@ fn from_files(args: &Args) -> Result<PathBuf> {
     if !args.max_eps.is_finite() || args.max_eps <= 0.0 {
         bail!("--max-eps {}: allowed a finite value > 0", args.max_eps);
     }
-    let params = ReportParams { pipeline: args.name.clone(), representatives: args.representatives.clone(), max_eps: args.max_eps };
+    let scatter = match args.scatter_set.len() {
+        0 => vec!["embedding".to_string(); args.scatter.len()],
+        n if n == args.scatter.len() => args.scatter_set.clone(),
+        n => bail!("--scatter-set given {n} times: allowed once per --scatter ({}) or not at all", args.scatter.len()),
+    };
+    let params = ReportParams { pipeline: args.name.clone(), representatives: args.representatives.clone(), max_eps: args.max_eps, scatter };
     let batch = report(&ReportInputs { by_role: by_role.clone() }, &params)?;
     // The folder is written from the table, so the table goes to a file first: --table, or a
     // temporary file beside the folder that is removed afterwards.

@@ -547,10 +547,28 @@ mod tests {
     fn scatter_features_must_exist_in_their_family() {
         let error = parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: {family: orderparams, feature: h0}\n").unwrap_err().to_string();
         assert!(error.starts_with("p.yaml:4:"), "{error}");
-        assert!(error.contains("`analysis.scatter.feature` = \"h0\": allowed one of rdf, adf, rdf+adf (for orderparams)"), "{error}");
+        assert!(error.contains("`analysis.scatter[0].feature` = \"h0\": allowed one of rdf, adf, rdf+adf (for orderparams)"), "{error}");
         let error = parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: {cell_types: green}\n").unwrap_err().to_string();
-        assert!(error.contains("`analysis.scatter.cell_types` = \"green\": allowed both, blue, orange"), "{error}");
-        assert!(parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: null\n").unwrap().analysis.scatter.is_none());
+        assert!(error.contains("`analysis.scatter[0].cell_types` = \"green\": allowed both, blue, orange"), "{error}");
+        assert!(parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: null\n").unwrap().analysis.scatter.is_empty());
+        assert!(parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: []\n").unwrap().analysis.scatter.is_empty());
+    }
+
+    #[test]
+    fn scatter_takes_one_feature_set_or_a_list_and_defaults_to_the_papers_three() {
+        let sets = |text: &str| parse(text).unwrap().analysis.scatter.iter().map(|s| s.label()).collect::<Vec<_>>();
+        assert_eq!(sets("seed: 1\nsweep: {}\n"), ["images, both types, h0", "images, both types, h1", "images, both types, h0+h1"]);
+        assert_eq!(sets("seed: 1\nsweep: {}\nanalysis:\n  scatter: {family: curves, cell_types: blue, feature: h1}\n"), ["curves, blue, h1"]);
+        let list = "seed: 1\nsweep: {}\nanalysis:\n  scatter:\n    - {feature: h0}\n    - {family: orderparams, feature: rdf}\n";
+        assert_eq!(sets(list), ["images, both types, h0", "orderparams, both types, rdf"]);
+        // Errors inside a list point at the entry; an unknown key keeps the parser's own words.
+        let error = parse("seed: 1\nsweep: {}\nanalysis:\n  scatter:\n    - {feature: h0}\n    - {feature: rdf}\n").unwrap_err().to_string();
+        assert!(error.starts_with("p.yaml:6:") && error.contains("`analysis.scatter[1].feature` = \"rdf\""), "{error}");
+        let error = parse("seed: 1\nsweep: {}\nanalysis:\n  scatter:\n    - {feature: h0}\n    - {feature: h0}\n").unwrap_err().to_string();
+        assert!(error.contains("`analysis.scatter[1]` = images, both types, h0: allowed each feature set once"), "{error}");
+        let error = parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: {feature: h0, colour: red}\n").unwrap_err().to_string();
+        assert!(error.contains("colour"), "{error}");
+        assert!(parse("seed: 1\nsweep: {}\nanalysis:\n  scatter: 3\n").is_err());
     }
 
     #[test]

@@ -110,9 +110,38 @@ pub struct AnalysisSection {
     pub cluster_on: ClusterOn,
     /// The supervised check of the paper's Note S1 (Tables S7–S8); `null` to skip it.
     pub svm: Option<SvmSection>,
-    /// The feature set of the report's 2-d embeddings (the paper's Figs 4/7): one joint 2-d
-    /// embedding per reduction but `none`; `null` to skip them.
-    pub scatter: Option<ScatterSection>,
+    /// The feature sets of the report's 2-d embeddings (the paper's Figs 4/7 and its SI GMM
+    /// figures): per set, one joint 2-d embedding per reduction but `none`. One mapping or a
+    /// list of them; `null` or `[]` to skip them. Default: both types' persistence images, H0,
+    /// H1 and H0+H1, the three feature sets of the paper's GMM figures.
+    #[serde(deserialize_with = "one_or_many")]
+    pub scatter: Vec<ScatterSection>,
+}
+
+/// `analysis.scatter` as written: `null`, one mapping, or a list of mappings. A hand-written
+/// visitor rather than an untagged enum, so that an error inside a mapping (an unknown key, a
+/// wrong type) keeps its own message instead of "did not match any variant".
+fn one_or_many<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Vec<ScatterSection>, D::Error> {
+    struct OneOrMany;
+    impl<'de> serde::de::Visitor<'de> for OneOrMany {
+        type Value = Vec<ScatterSection>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("null, a feature set ({family, cell_types, feature}) or a list of them")
+        }
+        fn visit_unit<E: serde::de::Error>(self) -> Result<Self::Value, E> {
+            Ok(Vec::new())
+        }
+        fn visit_none<E: serde::de::Error>(self) -> Result<Self::Value, E> {
+            Ok(Vec::new())
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+            Ok(vec![ScatterSection::deserialize(serde::de::value::MapAccessDeserializer::new(map))?])
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
+            Vec::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))
+        }
+    }
+    deserializer.deserialize_any(OneOrMany)
 }
 
 /// Which features the report's 2-d embeddings reduce.
@@ -131,6 +160,20 @@ impl Default for ScatterSection {
     /// The paper's best-separating features: both types' H0 and H1 persistence images.
     fn default() -> Self {
         ScatterSection { family: "images".into(), cell_types: "both".into(), feature: "h0+h1".into() }
+    }
+}
+
+impl ScatterSection {
+    /// The feature sets of the paper's SI GMM figures: both types' persistence images, H0, H1
+    /// and H0+H1.
+    pub fn paper_sets() -> Vec<ScatterSection> {
+        ["h0", "h1", "h0+h1"].map(|feature| ScatterSection { feature: feature.into(), ..ScatterSection::default() }).into()
+    }
+
+    /// How the report names the set, e.g. "images, both types, h0+h1".
+    pub fn label(&self) -> String {
+        let cells = if self.cell_types == "both" { "both types".to_string() } else { self.cell_types.clone() };
+        format!("{}, {cells}, {}", self.family, self.feature)
     }
 }
 
@@ -164,7 +207,7 @@ impl Default for AnalysisSection {
             clusters: None,
             cluster_on: ClusterOn::Scored,
             svm: Some(SvmSection::default()),
-            scatter: Some(ScatterSection::default()),
+            scatter: ScatterSection::paper_sets(),
         }
     }
 }
@@ -270,20 +313,20 @@ impl AnalysisSection {
         {
             return Err(invalid("analysis.clusters", k, ">= 2, or null for the number of phases"));
         }
-        if let Some(scatter) = &analysis.scatter {
+        for (index, scatter) in analysis.scatter.iter().enumerate() {
+            let key = |field: &str| format!("analysis.scatter[{index}].{field}");
             let Some(features) = family_features(&scatter.family) else {
-                return Err(invalid("analysis.scatter.family", format!("{:?}", scatter.family), "images, curves or orderparams"));
+                return Err(invalid(key("family"), format!("{:?}", scatter.family), "images, curves or orderparams"));
             };
             if !features.iter().any(|(name, _)| *name == scatter.feature) {
                 let names: Vec<&str> = features.iter().map(|(name, _)| *name).collect();
-                return Err(invalid(
-                    "analysis.scatter.feature",
-                    format!("{:?}", scatter.feature),
-                    format!("one of {} (for {})", names.join(", "), scatter.family),
-                ));
+                return Err(invalid(key("feature"), format!("{:?}", scatter.feature), format!("one of {} (for {})", names.join(", "), scatter.family)));
             }
             if scatter.cell_types != "both" && !cell_types.contains(&scatter.cell_types) {
-                return Err(invalid("analysis.scatter.cell_types", format!("{:?}", scatter.cell_types), format!("both, {}", cell_types.join(", "))));
+                return Err(invalid(key("cell_types"), format!("{:?}", scatter.cell_types), format!("both, {}", cell_types.join(", "))));
+            }
+            if analysis.scatter[..index].contains(scatter) {
+                return Err(invalid(format!("analysis.scatter[{index}]"), scatter.label(), "each feature set once"));
             }
         }
         Ok(())

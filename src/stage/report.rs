@@ -28,11 +28,14 @@ pub struct ReportParams {
     pub representatives: Vec<String>,
     /// The analysis' max filtration value (axes of the diagram plots).
     pub max_eps: f64,
+    /// The feature set of each `scatter` input, in input order (e.g. "images, both types, h0").
+    pub scatter: Vec<String>,
 }
 
 /// The report's inputs, by role: `catalog`, `labels` (optional), `results` (optional),
 /// `positions` (every simulation), `diagrams`, `images`, `curves`, `orderparams` (the
-/// representatives), `scatter` (the joint 2-d embeddings, one per reduction) and `phases` (the
+/// representatives), `scatter` (the joint 2-d embeddings, one per feature set and reduction,
+/// named by [`ReportParams::scatter`]) and `phases` (the
 /// annotator's names, every simulation).
 pub struct ReportInputs<'a> {
     pub by_role: BTreeMap<&'a str, Vec<&'a Path>>,
@@ -161,7 +164,12 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
     }
 
     if !inputs.all("scatter").is_empty() {
-        sections.push(embeddings_section(inputs.all("scatter"), &catalog, &labels, &mut files)?);
+        let scatter = inputs.all("scatter");
+        if scatter.len() != params.scatter.len() {
+            let message = format!("{} scatter inputs but {} feature-set names (`scatter`)", scatter.len(), params.scatter.len());
+            return Err(StageError::Unsatisfiable { stage: "report", message });
+        }
+        sections.push(embeddings_section(scatter, &params.scatter, &catalog, &labels, &mut files)?);
     }
 
     if let Some(path) = inputs.one("results") {
@@ -356,8 +364,10 @@ fn steady_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result
     })
 }
 
-/// The joint 2-d embeddings, each coloured by phase and by every adhesion parameter (Figs 4/7).
-fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String, String>, files: &mut Files) -> Result<Section, StageError> {
+/// The joint 2-d embeddings, each coloured by phase and by every adhesion parameter (Figs 4/7),
+/// with the per-phase Gaussian fits; grouped by feature set (`sets[i]` names `paths[i]`; a
+/// set's reductions are consecutive).
+fn embeddings_section(paths: &[&Path], sets: &[String], catalog: &Table, labels: &BTreeMap<String, String>, files: &mut Files) -> Result<Section, StageError> {
     let sims = catalog.string_column("sim")?;
     let parameters: Vec<(&str, Vec<f64>)> = ["j_bb", "j_oo", "j_bo"]
         .into_iter()
@@ -365,9 +375,18 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
         .map(|name| Ok((name, catalog.f64_column(name)?)))
         .collect::<Result<_, StageError>>()?;
     let row_of: BTreeMap<&str, usize> = sims.iter().enumerate().map(|(r, s)| (s.as_str(), r)).collect();
+    let mut blocks = vec![Block::Paragraph(
+        "Each reduction applied jointly to a feature set (`analysis.scatter`; default: both cell types' persistence images, H0, H1 and H0+H1, the paper's SI GMM figures) down to 2 dimensions, one point per simulation (the paper's Figs 4/7).".into(),
+    )];
     let mut figures = Vec::new();
     let mut notes = Vec::new();
-    for path in paths {
+    for (index, (path, set)) in paths.iter().zip(sets).enumerate() {
+        // A set's figures under one heading; its file names carry the set.
+        if index == 0 || sets[index - 1] != *set {
+            blocks.extend(flush_figures(&mut figures, &mut notes));
+            blocks.push(Block::Paragraph(format!("Feature set: {set}.")));
+        }
+        let slug = file_slug(set);
         let table = Table::read(path)?;
         let method = table
             .metadata
@@ -375,7 +394,7 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
             .and_then(|info| serde_json::from_str::<serde_json::Value>(info).ok())
             .and_then(|v| v["method"].as_str().map(str::to_string))
             .unwrap_or_else(|| "embedding".into());
-        let name = super::results::reduction_display(&method);
+        let name = format!("{} ({set})", super::results::reduction_display(&method));
         let embedded = table.string_column("sim")?;
         let (width, values) = table.vector_column("embedding")?;
         if width != 2 {
@@ -384,7 +403,7 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
         let points: Vec<[f32; 2]> = values.chunks(2).map(|p| [p[0], p[1]]).collect();
         let phases: Vec<String> = embedded.iter().map(|s| labels.get(s).cloned().unwrap_or_else(|| "unlabelled".into())).collect();
         let f = files.add(
-            format!("figures/embedding_{method}_phase.png"),
+            format!("figures/embedding_{slug}_{method}_phase.png"),
             report::scatter_png(&points, report::ColourBy::Categorical(phases.clone()), &format!("{name}: coloured by phase")),
         )?;
         figures.push(figure(f, format!("2-d {name} embedding, coloured by ground-truth phase")));
@@ -395,7 +414,7 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
             Ok(None) => {}
             Ok(Some((ellipses, distances))) => {
                 let f = files.add(
-                    format!("figures/embedding_{method}_gmm.png"),
+                    format!("figures/embedding_{slug}_{method}_gmm.png"),
                     report::scatter_with_ellipses_png(
                         &points,
                         report::ColourBy::Categorical(phases.clone()),
@@ -405,7 +424,7 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
                 )?;
                 figures.push(figure(f, format!("2-d {name} embedding with a Gaussian mixture fitted by EM from one component per phase (scikit-learn's GaussianMixture, full covariances); dashed: each component's unit-standard-deviation ellipse (the paper's SI GMM figures)")));
                 let f = files.add(
-                    format!("figures/embedding_{method}_centre_distance.png"),
+                    format!("figures/embedding_{slug}_{method}_centre_distance.png"),
                     report::swarm_box_png(&distances, &format!("{name}: distance to the phase's centre"), "distance (embedding units)"),
                 )?;
                 figures.push(figure(f, format!("Each simulation's distance to the mean of its phase's fitted Gaussian in the 2-d {name} embedding; box: 25th–75th percentile, line: median. Misclassified simulations tend to lie far from their centre (the paper's Results)")));
@@ -415,22 +434,25 @@ fn embeddings_section(paths: &[&Path], catalog: &Table, labels: &BTreeMap<String
             let colour: Vec<f64> = embedded.iter().map(|s| row_of.get(s.as_str()).map_or(f64::NAN, |&r| column[r])).collect();
             let label = parameter.to_uppercase();
             let f = files.add(
-                format!("figures/embedding_{method}_{parameter}.png"),
+                format!("figures/embedding_{slug}_{method}_{parameter}.png"),
                 report::scatter_png(&points, report::ColourBy::Continuous(colour, label.clone()), &format!("{name}: coloured by {label}")),
             )?;
             figures.push(figure(f, format!("2-d {name} embedding, coloured by {label}")));
         }
     }
-    Ok(Section {
-        heading: "2-D embeddings".into(),
-        blocks: vec![
-            Block::Paragraph("Each reduction applied jointly to the whole feature set (`analysis.scatter`, default: both cell types' H0 and H1 persistence images) down to 2 dimensions, one point per simulation (the paper's Figs 4/7).".into()),
-            Block::Figures(figures),
-        ]
-        .into_iter()
-        .chain(notes.into_iter().map(Block::Paragraph))
-        .collect(),
-    })
+    blocks.extend(flush_figures(&mut figures, &mut notes));
+    Ok(Section { heading: "2-D embeddings".into(), blocks })
+}
+
+/// One feature set's figures, then its notes, as blocks; leaves both empty.
+fn flush_figures(figures: &mut Vec<Figure>, notes: &mut Vec<String>) -> Vec<Block> {
+    let figures = std::mem::take(figures);
+    (!figures.is_empty()).then_some(Block::Figures(figures)).into_iter().chain(std::mem::take(notes).into_iter().map(Block::Paragraph)).collect()
+}
+
+/// A feature set's name as a file-name part: "images, both types, h0+h1" → "images_both_types_h0_h1".
+fn file_slug(set: &str) -> String {
+    set.split(|c: char| !c.is_ascii_alphanumeric()).filter(|part| !part.is_empty()).collect::<Vec<_>>().join("_")
 }
 
 /// Each phase's unit-standard-deviation ellipse, and per phase the distances of its simulations
