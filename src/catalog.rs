@@ -6,7 +6,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use arrow_array::{ArrayRef, BooleanArray, RecordBatch, StringArray, UInt32Array, UInt64Array};
+use arrow_array::types::Float64Type;
+use arrow_array::{ArrayRef, BooleanArray, ListArray, RecordBatch, StringArray, UInt32Array, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
 
 use crate::config::Pipeline;
@@ -62,6 +63,12 @@ pub fn write(graph: &Graph, store: &Store, catalog: &Task, out: &Path) -> Result
     columns.push(Arc::new(UInt64Array::from(models.iter().map(|m| m.steps).collect::<Vec<_>>())));
     fields.push(Field::new("proliferation", DataType::Boolean, false));
     columns.push(Arc::new(BooleanArray::from(models.iter().map(|m| m.proliferation.is_some()).collect::<Vec<_>>())));
+    let fractions = models.iter().map(|m| Some(m.fractions.iter().map(|&f| Some(f)).collect::<Vec<_>>()));
+    fields.push(Field::new("fractions", DataType::List(Arc::new(Field::new_list_field(DataType::Float64, true))), false));
+    columns.push(Arc::new(ListArray::from_iter_primitive::<Float64Type, _, _>(fractions)));
+    // Null where the run does not proliferate.
+    fields.push(Field::new("cycle_steps", DataType::UInt64, true));
+    columns.push(Arc::new(UInt64Array::from(models.iter().map(|m| m.proliferation.as_ref().map(|p| p.cycle_steps)).collect::<Vec<_>>())));
     fields.push(Field::new("label", DataType::Utf8, false));
     columns.push(Arc::new(StringArray::from(pipeline.points.iter().map(|p| p.label()).collect::<Vec<_>>())));
     for (role, values) in paths {

@@ -363,3 +363,17 @@ fn a_sweep_of_one_phase_runs_and_reports_the_svm_as_not_applicable() {
     assert!(results.contains("| constant | images | both | h0+h1 | none | n/a | n/a | n/a |"), "{results}");
     assert!(results.contains("- constant / images / both / h0+h1 / none: all 3 labelled simulations are phase i; an SVM needs two phases"), "{results}");
 }
+
+#[test]
+fn the_catalog_names_each_runs_cycle_length_and_fractions() {
+    let scratch = Scratch::new();
+    let pipeline = "seed: 5\nsweep:\n  proliferation: [false, true]\n  cycle_steps: [1000, 3000]\nsimulate:\n  n_cells: 20\n  half_width: 6\n  steps: 2000\n  snapshot_every: 1000\nlabels:\n  source: none\n";
+    scratch.write("pipeline.yaml", pipeline);
+    scratch.ok(&["run", "--no-progress"]);
+    let catalog = scratch.path().join("data/pipelines/pipeline/catalog.parquet");
+    let read = "import sys, polars as pl\nc = pl.read_parquet(sys.argv[1])\nprint(c['label'].to_list(), c['proliferation'].to_list(), c['cycle_steps'].to_list(), c['fractions'].to_list())";
+    let output = std::process::Command::new(python()).args(["-c", read]).arg(&catalog).output().unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    let expected = "['proliferation=false,rep=0', 'proliferation=true,cycle_steps=1000,rep=0', 'proliferation=true,cycle_steps=3000,rep=0'] [False, True, True] [None, 1000, 3000] [[0.6, 0.4], [0.6, 0.4], [0.6, 0.4]]";
+    assert_eq!(stdout(&output).trim(), expected);
+}

@@ -60,6 +60,11 @@ pub struct Sweep {
     pub fractions: Option<Vec<Vec<f64>>>,
     /// Proliferation off/on; "on" uses `simulate.proliferation` (or its defaults when null).
     pub proliferation: Option<Vec<bool>>,
+    /// Cell-cycle lengths in steps (the authors' proliferation-rate study: 40,000 … 320,000):
+    /// each value is a proliferating run with `simulate.proliferation`'s other settings. With
+    /// `sweep.proliferation` the values multiply its "on" entry only, so `[false, true]` adds
+    /// one run without proliferation, not one per cycle length.
+    pub cycle_steps: Option<Vec<u64>>,
 }
 
 fn one() -> u32 {
@@ -367,6 +372,13 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
     check_list(map, "sweep.n_cells", &sweep.n_cells)?;
     check_list(map, "sweep.fractions", &sweep.fractions)?;
     check_list(map, "sweep.proliferation", &sweep.proliferation)?;
+    check_list(map, "sweep.cycle_steps", &sweep.cycle_steps)?;
+    if sweep.proliferation.as_ref().is_some_and(|flags| !flags.contains(&true)) && sweep.cycle_steps.is_some() {
+        return Err(map.invalid("sweep.cycle_steps", "a list", "unset when sweep.proliferation has no `true` (the cycle lengths are proliferating runs)"));
+    }
+    if sweep.cycle_steps.is_some() && raw_has_simulate_key(map, "simulate.proliferation.cycle_steps") {
+        return Err(map.invalid("simulate.proliferation.cycle_steps", "a value", "unset: sweep.cycle_steps sets it"));
+    }
     if sweep.replicates == 0 || sweep.replicates > 10_000 {
         return Err(map.invalid("sweep.replicates", sweep.replicates, "1 ..= 10000"));
     }
@@ -391,7 +403,7 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
 
     // Axes in a fixed nesting order: outermost first, replicates innermost.
     let base = &raw.simulate;
-    let proliferation_axis: Vec<Option<bool>> = sweep.proliferation.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
+    let proliferation_axis = proliferation_axis(sweep);
     let n_axis: Vec<Option<usize>> = sweep.n_cells.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
     let width_axis: Vec<Option<f64>> = sweep.half_width.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
     let fraction_axis: Vec<Option<(usize, Vec<f64>)>> = sweep.fractions.clone().map_or(vec![None], |v| v.into_iter().enumerate().map(Some).collect());
@@ -418,9 +430,15 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
                     for (adhesion_coordinates, adhesion, adhesion_key) in &adhesion_axis {
                         let mut model = base.clone();
                         let mut coordinates = Vec::new();
-                        if let Some(on) = proliferation {
-                            model.proliferation = if *on { Some(base.proliferation.clone().unwrap_or_default()) } else { None };
-                            coordinates.push(("proliferation".to_string(), Coordinate::Flag(*on)));
+                        if let Some(ProliferationPoint { on, cycle_steps }) = proliferation {
+                            model.proliferation = on.then(|| base.proliferation.clone().unwrap_or_default());
+                            if sweep.proliferation.is_some() {
+                                coordinates.push(("proliferation".to_string(), Coordinate::Flag(*on)));
+                            }
+                            if let (Some(cycle), Some(settings)) = (cycle_steps, model.proliferation.as_mut()) {
+                                settings.cycle_steps = *cycle;
+                                coordinates.push(("cycle_steps".to_string(), Coordinate::Integer(*cycle)));
+                            }
                         }
                         if let Some(n) = n_cells {
                             model.n_cells = *n;
@@ -455,6 +473,29 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
         }
     }
     Ok(points)
+}
+
+/// One value of the proliferation axis: on or off, and the swept cycle length if any.
+struct ProliferationPoint {
+    on: bool,
+    cycle_steps: Option<u64>,
+}
+
+/// The proliferation axis from `sweep.proliferation` and `sweep.cycle_steps` (`[None]` when
+/// neither is swept): each flag, with every cycle length standing in for the "on" flag.
+fn proliferation_axis(sweep: &Sweep) -> Vec<Option<ProliferationPoint>> {
+    let flags = sweep.proliferation.clone().unwrap_or_else(|| if sweep.cycle_steps.is_some() { vec![true] } else { Vec::new() });
+    if flags.is_empty() {
+        return vec![None];
+    }
+    let cycles: Vec<Option<u64>> = sweep.cycle_steps.clone().map_or(vec![None], |c| c.into_iter().map(Some).collect());
+    flags
+        .into_iter()
+        .flat_map(|on| {
+            let cycles = if on { cycles.clone() } else { vec![None] };
+            cycles.into_iter().map(move |cycle_steps| Some(ProliferationPoint { on, cycle_steps }))
+        })
+        .collect()
 }
 
 /// The length of [`adhesion_axis`], without building it (saturating).
@@ -511,6 +552,7 @@ fn model_error(map: &SourceMap, error: ModelError, sweep: &Sweep, fraction_index
             let key = match root {
                 "n_cells" if sweep.n_cells.is_some() => "sweep.n_cells".to_string(),
                 "half_width" if sweep.half_width.is_some() => "sweep.half_width".to_string(),
+                "proliferation" if field == "proliferation.cycle_steps" && sweep.cycle_steps.is_some() => "sweep.cycle_steps".to_string(),
                 "fractions" if sweep.fractions.is_some() => {
                     format!("sweep.fractions[{}]{}", fraction_index.unwrap_or(0), &field["fractions".len()..])
                 }
@@ -529,6 +571,31 @@ mod tests {
 
     fn parse(text: &str) -> Result<Pipeline, ConfigError> {
         Pipeline::parse(text, "p.yaml", "p")
+    }
+
+    #[test]
+    fn cycle_lengths_are_proliferating_runs_and_multiply_only_the_on_flag() {
+        let sweep = |axes: &str| parse(&format!("seed: 1\nsweep:\n  j_bb: [0.0, 0.25]\n{axes}")).unwrap();
+        // Alone: every run proliferates, one per cycle length (and adhesion value).
+        let alone = sweep("  cycle_steps: [40000, 320000]\n");
+        let cycles: Vec<Option<u64>> = alone.points.iter().map(|p| p.model.proliferation.as_ref().map(|q| q.cycle_steps)).collect();
+        assert_eq!(cycles, [Some(40000), Some(40000), Some(320000), Some(320000)]);
+        assert_eq!(alone.points[2].label(), "cycle_steps=320000,j_bb=0,rep=0");
+        let defaults = crate::model::Proliferation::default();
+        assert!(alone.points.iter().all(|p| p.model.proliferation.as_ref().unwrap().max_neighbours == defaults.max_neighbours));
+        // With the on/off flag: one run without proliferation, then one per cycle length.
+        let both = sweep("  proliferation: [false, true]\n  cycle_steps: [40000, 320000]\n");
+        let cycles: Vec<Option<u64>> = both.points.iter().map(|p| p.model.proliferation.as_ref().map(|q| q.cycle_steps)).collect();
+        assert_eq!(cycles, [None, None, Some(40000), Some(40000), Some(320000), Some(320000)]);
+        assert_eq!(both.points[0].label(), "proliferation=false,j_bb=0,rep=0");
+        assert_eq!(both.points[2].label(), "proliferation=true,cycle_steps=40000,j_bb=0,rep=0");
+        let error = parse("seed: 1\nsweep:\n  proliferation: [false]\n  cycle_steps: [40000]\n").unwrap_err().to_string();
+        assert!(error.contains("`sweep.cycle_steps`") && error.contains("no `true`"), "{error}");
+        let error = parse("seed: 1\nsweep:\n  cycle_steps: [40000, 0]\n").unwrap_err().to_string();
+        assert!(error.contains("`sweep.cycle_steps` = 0: allowed >= 1"), "{error}");
+        assert!(parse("seed: 1\nsweep:\n  cycle_steps: []\n").unwrap_err().to_string().contains("non-empty"));
+        let twice = "seed: 1\nsweep:\n  cycle_steps: [1000]\nsimulate:\n  proliferation:\n    cycle_steps: 5000\n";
+        assert!(parse(twice).unwrap_err().to_string().contains("`simulate.proliferation.cycle_steps` = a value: allowed unset: sweep.cycle_steps sets it"));
     }
 
     #[test]
