@@ -37,12 +37,15 @@ fn every_preset_has_the_papers_number_of_simulations() {
         ("paper-reference-box.yaml", 8 * 8 * 8 * 3),
         ("box-L20.yaml", 8 * 8 * 4),
         ("box-L10.yaml", 8 * 8 * 4),
+        // The authors' scripts: 8 adhesion points × 5 cycle lengths and off; × 5 ratios.
+        ("proliferation-rate.yaml", 8 * 6),
+        ("population-ratio.yaml", 8 * 5),
     ] {
         assert_eq!(simulations(&graph(preset)), expected, "{preset}");
     }
     let shipped: BTreeSet<_> =
         std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
-    assert_eq!(shipped.len(), 8, "a preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), 10, "a preset was added without a check here: {shipped:?}");
 }
 
 #[test]
@@ -61,4 +64,26 @@ fn smaller_constant_presets_are_slices_of_the_full_sweep() {
     // The box experiment's two presets are four J_BO slices of replicate 0 of each box's sweep.
     assert!(per_simulation_keys(&graph("box-L20.yaml")).is_subset(&one));
     assert!(per_simulation_keys(&graph("box-L10.yaml")).is_subset(&reference_box));
+}
+
+#[test]
+fn the_authors_side_studies_expand_as_their_scripts_list_them() {
+    // parameter_sweep_proliferate.py: every adhesion point once without proliferation and once
+    // per cycle length 0.008…0.064 × 5,000,000 steps; N = 100 in the L = 10 box.
+    let rate = Pipeline::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/proliferation-rate.yaml")).unwrap();
+    let mut per_point: std::collections::BTreeMap<String, Vec<Option<u64>>> = Default::default();
+    for point in &rate.points {
+        assert_eq!((point.model.n_cells, point.model.half_width), (100, 10.0));
+        per_point.entry(format!("{:?}", point.model.adhesion)).or_default().push(point.model.proliferation.as_ref().map(|p| p.cycle_steps));
+    }
+    assert_eq!(per_point.len(), 8);
+    let expected: Vec<Option<u64>> = [None].into_iter().chain([0.008, 0.012, 0.016, 0.032, 0.064].map(|r: f64| Some((r * 5e6).round() as u64))).collect();
+    assert!(per_point.values().all(|cycles| *cycles == expected), "{per_point:?}");
+    // parameter_sweep_ratios.py: orange ("red") shares 0.1…0.9 at each point, N = 200.
+    let ratio = Pipeline::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/population-ratio.yaml")).unwrap();
+    let orange: BTreeSet<String> = ratio.points.iter().map(|p| format!("{}", p.model.fractions[1])).collect();
+    assert_eq!(orange, ["0.1", "0.25", "0.5", "0.75", "0.9"].map(String::from).into());
+    assert!(ratio.points.iter().all(|p| p.model.n_cells == 200 && p.model.proliferation.is_none()));
+    // sim 36 of the scripts' numbering (i = 3, j = 4, k = 0): J_BB 0.09, J_BO 0.13, J_OO 0.
+    assert!(ratio.points.iter().any(|p| p.model.adhesion == vec![vec![0.09, 0.13], vec![0.13, 0.0]]));
 }
