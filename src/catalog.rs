@@ -18,6 +18,9 @@ use crate::stage::simulate::SimulateParams;
 use crate::store::Store;
 use crate::table::{self, TableError};
 
+/// Bumped whenever the catalog's columns change (2: `fractions` and `cycle_steps`).
+pub const VERSION: u32 = 2;
+
 /// Where `run` keeps a copy of the latest catalog of a pipeline, for users to open.
 pub fn view_path(store: &Store, pipeline: &Pipeline) -> PathBuf {
     crate::pipeline::pipeline_dir(store, pipeline).join("catalog.parquet")

@@ -159,7 +159,7 @@ impl StageKind {
             StageKind::Orderparams => features::ORDERPARAMS_VERSION,
             StageKind::Phases => phases::VERSION,
             StageKind::Steady => steady::VERSION,
-            StageKind::Catalog => 1,
+            StageKind::Catalog => crate::catalog::VERSION,
             StageKind::Labels => labels::VERSION,
             StageKind::Embed => embed::VERSION,
             StageKind::Cluster => cluster::VERSION,
