@@ -64,6 +64,11 @@ fn smaller_constant_presets_are_slices_of_the_full_sweep() {
     // The box experiment's two presets are four J_BO slices of replicate 0 of each box's sweep.
     assert!(per_simulation_keys(&graph("box-L20.yaml")).is_subset(&one));
     assert!(per_simulation_keys(&graph("box-L10.yaml")).is_subset(&reference_box));
+    // The default pipeline (the README's main job) is the J_BO = 0 slice of the authors' box.
+    let default = Pipeline::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline.yaml")).unwrap();
+    let default = per_simulation_keys(&Graph::build(&default).unwrap());
+    assert_eq!(default.len(), 64 * 7, "64 simulations, 7 per-simulation tasks each");
+    assert!(default.is_subset(&reference_box));
 }
 
 #[test]
