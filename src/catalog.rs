@@ -6,8 +6,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use arrow_array::types::Float64Type;
-use arrow_array::{ArrayRef, BooleanArray, ListArray, RecordBatch, StringArray, UInt32Array, UInt64Array};
+use arrow_array::{ArrayRef, BooleanArray, FixedSizeListArray, Float64Array, RecordBatch, StringArray, UInt32Array, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
 
 use crate::config::Pipeline;
@@ -17,9 +16,6 @@ use crate::stage::StageKind;
 use crate::stage::simulate::SimulateParams;
 use crate::store::Store;
 use crate::table::{self, TableError};
-
-/// Bumped whenever the catalog's columns change (2: `fractions` and `cycle_steps`).
-pub const VERSION: u32 = 2;
 
 /// Where `run` keeps a copy of the latest catalog of a pipeline, for users to open.
 pub fn view_path(store: &Store, pipeline: &Pipeline) -> PathBuf {
@@ -66,9 +62,16 @@ pub fn write(graph: &Graph, store: &Store, catalog: &Task, out: &Path) -> Result
     columns.push(Arc::new(UInt64Array::from(models.iter().map(|m| m.steps).collect::<Vec<_>>())));
     fields.push(Field::new("proliferation", DataType::Boolean, false));
     columns.push(Arc::new(BooleanArray::from(models.iter().map(|m| m.proliferation.is_some()).collect::<Vec<_>>())));
-    let fractions = models.iter().map(|m| Some(m.fractions.iter().map(|&f| Some(f)).collect::<Vec<_>>()));
-    fields.push(Field::new("fractions", DataType::List(Arc::new(Field::new_list_field(DataType::Float64, true))), false));
-    columns.push(Arc::new(ListArray::from_iter_primitive::<Float64Type, _, _>(fractions)));
+    // One share per cell type, as a fixed-size vector like every vector column (every point of a
+    // pipeline has its K types).
+    let types = pipeline.cell_types.len();
+    let fractions: Vec<f64> = models.iter().flat_map(|m| m.fractions.iter().copied()).collect();
+    let item = Arc::new(Field::new("item", DataType::Float64, false));
+    let width = i32::try_from(types).expect("at most 256 cell types");
+    let fractions = FixedSizeListArray::try_new(item.clone(), width, Arc::new(Float64Array::from(fractions)), None)
+        .map_err(|source| TableError::Arrow { path: out.into(), source })?;
+    fields.push(Field::new("fractions", DataType::FixedSizeList(item, width), false));
+    columns.push(Arc::new(fractions));
     // Null where the run does not proliferate.
     fields.push(Field::new("cycle_steps", DataType::UInt64, true));
     columns.push(Arc::new(UInt64Array::from(models.iter().map(|m| m.proliferation.as_ref().map(|p| p.cycle_steps)).collect::<Vec<_>>())));

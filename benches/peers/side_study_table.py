@@ -42,7 +42,7 @@ def main(store: pathlib.Path, name: str) -> int:
         heading = "cycle (steps)"
         cell = lambda r: f"{r['phase']} ({int(r['n_blue'] + r['n_orange'])})"
     else:
-        table = table.with_columns(pl.col("fractions").list.get(1).round(2).cast(pl.Utf8).alias("axis"))
+        table = table.with_columns(pl.col("fractions").arr.get(1).round(2).cast(pl.Utf8).alias("axis"))
         order = sorted(table["axis"].unique(), key=float)
         heading = "orange share"
         cell = lambda r: f"{r['phase']}, b {r['blue_clustered']:.2f} / o {r['orange_clustered']:.2f}"

@@ -129,6 +129,10 @@ pub const ALL_STAGES: [StageKind; 15] = [
     StageKind::Report,
 ];
 
+/// The version of the catalog, which the driver writes; bumped whenever its columns
+/// change (2: `fractions` and `cycle_steps`).
+pub const CATALOG_VERSION: u32 = 2;
+
 impl StageKind {
     pub fn name(self) -> &'static str {
         match self {
@@ -159,7 +163,7 @@ impl StageKind {
             StageKind::Orderparams => features::ORDERPARAMS_VERSION,
             StageKind::Phases => phases::VERSION,
             StageKind::Steady => steady::VERSION,
-            StageKind::Catalog => crate::catalog::VERSION,
+            StageKind::Catalog => CATALOG_VERSION,
             StageKind::Labels => labels::VERSION,
             StageKind::Embed => embed::VERSION,
             StageKind::Cluster => cluster::VERSION,
