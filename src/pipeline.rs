@@ -194,63 +194,27 @@ impl Graph {
         };
         let analysis = &pipeline.analysis;
         let mut scores = Vec::new();
-        for family in &analysis.families {
-            let features_of_family: Vec<(String, usize)> = per_simulation.iter().filter(|(role, _)| role == family).cloned().collect();
-            let offered = family_features(family).expect("validated family");
-            for cells in &analysis.cell_types {
-                for (feature, columns) in offered {
-                    if analysis.features.as_ref().is_some_and(|wanted| !wanted.iter().any(|w| w == feature)) {
-                        continue;
-                    }
-                    let blocks = self.blocks(cells, columns);
-                    for reduction in &analysis.reductions {
+        for (group, members) in pipeline.analysis_groups() {
+            let mut in_group = vec![false; pipeline.points.len()];
+            members.iter().for_each(|&p| in_group[p] = true);
+            for family in &analysis.families {
+                let features_of_family: Vec<(String, usize)> =
+                    per_simulation.iter().filter(|(role, task)| role == family && self.tasks[*task].point.is_some_and(|p| in_group[p])).cloned().collect();
+                let offered = family_features(family).expect("validated family");
+                for cells in &analysis.cell_types {
+                    for (feature, columns) in offered {
+                        if analysis.features.as_ref().is_some_and(|wanted| !wanted.iter().any(|w| w == feature)) {
+                            continue;
+                        }
                         let combination = Combination {
                             population: population_name.into(),
                             family: family.clone(),
                             cell_types: cells.clone(),
                             feature: feature.to_string(),
-                            reduction: reduction.name().to_string(),
+                            reduction: String::new(),
+                            group: group.clone(),
                         };
-                        let id = format!("{family},{cells},{feature},{}", reduction.name());
-                        let embed = EmbedParams {
-                            blocks: blocks.clone(),
-                            reduction: reduction.clone(),
-                            preprocess: analysis.preprocess,
-                            dims: analysis.dims,
-                            seed: pipeline.seed,
-                            joint: false,
-                        };
-                        let inputs = features_of_family.iter().map(|(_, task)| ("features".to_string(), *task)).collect();
-                        let embed = self.push(format!("embed[{id}]"), StageKind::Embed, to_value(&embed), inputs, None)?;
-                        let cluster = ClusterParams { k: analysis.clusters, on: analysis.cluster_on };
-                        let cluster = self.push(
-                            format!("cluster[{id}]"),
-                            StageKind::Cluster,
-                            to_value(&cluster),
-                            vec![("embedding".into(), embed), ("labels".into(), labels)],
-                            None,
-                        )?;
-                        if let Some(svm) = analysis.svm.as_ref().filter(|svm| svm.families.contains(family)) {
-                            let params = SvmTaskParams {
-                                combination: combination.clone(),
-                                c: svm.c.clone(),
-                                folds: svm.folds,
-                                seed: pipeline.seed,
-                                adjacent: pipeline.labels.adjacent.clone(),
-                            };
-                            let task = self.push(
-                                format!("svm[{id}]"),
-                                StageKind::Svm,
-                                to_value(&params),
-                                vec![("embedding".into(), embed), ("labels".into(), labels)],
-                                None,
-                            )?;
-                            scores.push(("svm".to_string(), task));
-                        }
-                        let score = ScoreParams { combination, cluster_on: analysis.cluster_on };
-                        let inputs = vec![("clusters".into(), cluster), ("labels".into(), labels), ("catalog".into(), self.catalog)];
-                        let score = self.push(format!("score[{id}]"), StageKind::Score, to_value(&score), inputs, None)?;
-                        scores.push(("scores".to_string(), score));
+                        self.add_combination(combination, columns, &features_of_family, labels, &mut scores)?;
                     }
                 }
             }
@@ -259,6 +223,61 @@ impl Graph {
             self.results = Some(self.push("results".into(), StageKind::Results, serde_json::json!({}), scores, None)?);
         }
         Ok(Some(labels))
+    }
+
+    /// embed → cluster → score (and svm) of one combination for every reduction, on the
+    /// feature tasks given; pushes the score and svm tasks onto `scores`.
+    fn add_combination(
+        &mut self,
+        combination: Combination,
+        columns: &[&str],
+        features: &[(String, usize)],
+        labels: usize,
+        scores: &mut Vec<(String, usize)>,
+    ) -> Result<(), PipelineError> {
+        let pipeline = self.pipeline.clone();
+        let analysis = &pipeline.analysis;
+        let blocks = self.blocks(&combination.cell_types, columns);
+        for reduction in &analysis.reductions {
+            let combination = Combination { reduction: reduction.name().to_string(), ..combination.clone() };
+            let group = combination.group.as_ref().map(|g| format!(",{g}")).unwrap_or_default();
+            let id = format!("{},{},{},{}{group}", combination.family, combination.cell_types, combination.feature, reduction.name());
+            let embed = EmbedParams {
+                blocks: blocks.clone(),
+                reduction: reduction.clone(),
+                preprocess: analysis.preprocess,
+                dims: analysis.dims,
+                seed: pipeline.seed,
+                joint: false,
+            };
+            let inputs = features.iter().map(|(_, task)| ("features".to_string(), *task)).collect();
+            let embed = self.push(format!("embed[{id}]"), StageKind::Embed, to_value(&embed), inputs, None)?;
+            let cluster = ClusterParams { k: analysis.clusters, on: analysis.cluster_on };
+            let cluster = self.push(
+                format!("cluster[{id}]"),
+                StageKind::Cluster,
+                to_value(&cluster),
+                vec![("embedding".into(), embed), ("labels".into(), labels)],
+                None,
+            )?;
+            if let Some(svm) = analysis.svm.as_ref().filter(|svm| svm.families.contains(&combination.family)) {
+                let params = SvmTaskParams {
+                    combination: combination.clone(),
+                    c: svm.c.clone(),
+                    folds: svm.folds,
+                    seed: pipeline.seed,
+                    adjacent: pipeline.labels.adjacent.clone(),
+                };
+                let task =
+                    self.push(format!("svm[{id}]"), StageKind::Svm, to_value(&params), vec![("embedding".into(), embed), ("labels".into(), labels)], None)?;
+                scores.push(("svm".to_string(), task));
+            }
+            let score = ScoreParams { combination, cluster_on: analysis.cluster_on };
+            let inputs = vec![("clusters".into(), cluster), ("labels".into(), labels), ("catalog".into(), self.catalog)];
+            let score = self.push(format!("score[{id}]"), StageKind::Score, to_value(&score), inputs, None)?;
+            scores.push(("scores".to_string(), score));
+        }
+        Ok(())
     }
 
     /// The report: every final frame, a few representative simulations in detail, the scores.

@@ -21,8 +21,8 @@ use celltopo::table::Table;
 /// Input: --clusters with `sim, cluster` (as `cluster` writes), --labels with `sim, phase`
 /// (Parquet or CSV; a null phase, or a sim not listed, is unlabelled: counted, not scored), optional
 /// --catalog with `sim, j_bo`.
-/// Output: one row; the combination columns (population … reduction) are "-", and
-/// `cluster_on` says whether every clustered row was labelled ("scored") or not ("all").
+/// Output: one row; the combination columns (population … reduction) are "-" and `group` null,
+/// and `cluster_on` says whether every clustered row was labelled ("scored") or not ("all").
 /// Example:
 ///   score --clusters clusters.parquet --labels labels.csv --out score.parquet
 #[derive(Parser)]
@@ -57,7 +57,7 @@ fn run(args: Args) -> Result<ExitCode> {
     let every_row_labelled = clusters.string_column("sim")?.iter().all(|sim| matches!(phase_of.get(sim), Some(Some(_))));
     let dash = || "-".to_string();
     let params = ScoreParams {
-        combination: Combination { population: dash(), family: dash(), cell_types: dash(), feature: dash(), reduction: dash() },
+        combination: Combination { population: dash(), family: dash(), cell_types: dash(), feature: dash(), reduction: dash(), group: None },
         cluster_on: if every_row_labelled { ClusterOn::Scored } else { ClusterOn::All },
     };
     let batch = score(&clusters, &labels, catalog.as_ref(), &params)?;

@@ -19,7 +19,7 @@ use celltopo::table::Table;
 /// Input: --input with an id column (`sim`, or --id) and a vector column (`embedding`, or
 /// --column), as `cluster` takes; --labels with `sim, phase` (Parquet or CSV; null = unlabelled).
 /// Output: `c, n_scored, folds, strict_accuracy, lenient_accuracy, not_applicable` (and the
-/// combination columns population … reduction, "-"). Labels that cannot train a classifier
+/// combination columns population … reduction, "-", and a null `group`). Labels that cannot train a classifier
 /// (one phase, or a phase so rare that some fold trains without it) are not an error: the
 /// accuracies are null and `not_applicable` says why.
 /// Example:
@@ -82,7 +82,7 @@ fn run(args: Args) -> Result<ExitCode> {
     let labels = Table::read_any(&args.labels)?;
     let dash = || "-".to_string();
     let params = SvmTaskParams {
-        combination: Combination { population: dash(), family: dash(), cell_types: dash(), feature: dash(), reduction: dash() },
+        combination: Combination { population: dash(), family: dash(), cell_types: dash(), feature: dash(), reduction: dash(), group: None },
         c: args.c.clone(),
         folds: args.folds,
         seed: args.seed,

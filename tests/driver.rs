@@ -377,3 +377,25 @@ fn the_catalog_names_each_runs_cycle_length_and_fractions() {
     let expected = "['proliferation=false,rep=0', 'proliferation=true,cycle_steps=1000,rep=0', 'proliferation=true,cycle_steps=3000,rep=0'] [False, True, True] [None, 1000, 3000] [[0.6, 0.4], [0.6, 0.4], [0.6, 0.4]]";
     assert_eq!(stdout(&output).trim(), expected);
 }
+
+#[test]
+fn a_grouped_analysis_embeds_clusters_and_scores_each_box_on_its_own() {
+    let scratch = Scratch::new();
+    let pipeline = SMALL
+        .replace("  replicates: 2\n", "  half_width: [6, 8]\n  replicates: 2\n")
+        .replace("  half_width: 7\n", "")
+        .replace("  features: [h0+h1]\n", "  features: [h0+h1]\n  group_by: half_width\n");
+    scratch.write("pipeline.yaml", &pipeline);
+    let summary = scratch.ok(&["run", "--no-progress"]);
+    // 16 simulations, their per-simulation tasks once each; per box its own embed, cluster,
+    // score and svm; one labels, results and report.
+    assert_eq!(counts(&summary).0, 16 * PER_SIM + 1 + 1 + 2 * 4 + 2, "{summary}");
+    let results = std::fs::read_to_string(scratch.path().join("data/pipelines/pipeline/results.md")).unwrap();
+    // Each box's Ward ran on its own 8 simulations, not on all 16.
+    assert!(results.contains("**Protocol:** Ward on the 8 labelled simulations"), "{results}");
+    assert!(!results.contains("Ward on the 16"), "{results}");
+    assert!(results.contains("| population | family | cell types | feature | reduction | half_width=6 | half_width=8 |"), "{results}");
+    assert!(results.contains("| constant | half_width=6 | images | both | h0+h1 |") && results.contains("| constant | half_width=8 | images | both | h0+h1 |"));
+    assert!(results.contains("| half_width=6: constant | images | both | h0+h1 | none |"), "the svm rows name their group: {results}");
+    assert!(scratch.path().join("data/pipelines/pipeline/report/figures/accuracy_by_group_00.png").is_file());
+}

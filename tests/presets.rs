@@ -40,12 +40,14 @@ fn every_preset_has_the_papers_number_of_simulations() {
         // The authors' scripts: 8 adhesion points × 5 cycle lengths and off; × 5 ratios.
         ("proliferation-rate.yaml", 8 * 6),
         ("population-ratio.yaml", 8 * 5),
+        // The box experiment's four slices in three boxes.
+        ("domain-size.yaml", 8 * 8 * 4 * 3),
     ] {
         assert_eq!(simulations(&graph(preset)), expected, "{preset}");
     }
     let shipped: BTreeSet<_> =
         std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
-    assert_eq!(shipped.len(), 10, "a preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), 11, "a preset was added without a check here: {shipped:?}");
 }
 
 #[test]
@@ -69,6 +71,11 @@ fn smaller_constant_presets_are_slices_of_the_full_sweep() {
     let default = per_simulation_keys(&Graph::build(&default).unwrap());
     assert_eq!(default.len(), 64 * 7, "64 simulations, 7 per-simulation tasks each");
     assert!(default.is_subset(&reference_box));
+    // The domain-size study's L = 10 box is box-L10.yaml's 256 simulations.
+    let domain = graph("domain-size.yaml");
+    let at_l10: BTreeSet<String> =
+        domain.tasks.iter().filter(|t| t.point.is_some_and(|p| domain.pipeline.points[p].model.half_width == 10.0)).map(|t| t.key.to_string()).collect();
+    assert_eq!(at_l10, per_simulation_keys(&graph("box-L10.yaml")));
 }
 
 #[test]

@@ -162,7 +162,20 @@ impl fmt::Display for Coordinate {
     }
 }
 
+/// The sweep axes `analysis.group_by` accepts: the ones that change the population or the box
+/// rather than the adhesion (a group per adhesion value would hold too few phases to cluster).
+pub const GROUP_AXES: [&str; 5] = ["half_width", "n_cells", "fractions", "cycle_steps", "proliferation"];
+
 impl SweepPoint {
+    /// This point's group under `analysis.group_by = axis`, e.g. `half_width=10`
+    /// (`cycle_steps=none` for the run without proliferation of a cycle-length sweep).
+    pub fn group(&self, axis: &str) -> String {
+        match self.coordinates.iter().find(|(name, _)| name == axis) {
+            Some((_, value)) => format!("{axis}={value}"),
+            None => format!("{axis}=none"),
+        }
+    }
+
     /// A stable human label, e.g. `j_bb=0.25,j_oo=0.01,j_bo=0,rep=1`.
     pub fn label(&self) -> String {
         let mut parts: Vec<String> = self.coordinates.iter().map(|(axis, value)| format!("{axis}={value}")).collect();
@@ -204,6 +217,23 @@ fn positions_only() -> serde_saphyr::Options {
 pub const MAX_SIMULATIONS: usize = 100_000;
 
 impl Pipeline {
+    /// The parts of the sweep the analysis runs on: `[(None, every point)]`, or with
+    /// `analysis.group_by` one `(Some(group), its points)` per value, in sweep order.
+    pub fn analysis_groups(&self) -> Vec<(Option<String>, Vec<usize>)> {
+        let Some(axis) = &self.analysis.group_by else {
+            return vec![(None, (0..self.points.len()).collect())];
+        };
+        let mut groups: Vec<(Option<String>, Vec<usize>)> = Vec::new();
+        for (index, point) in self.points.iter().enumerate() {
+            let group = Some(point.group(axis));
+            match groups.iter_mut().find(|(g, _)| *g == group) {
+                Some((_, members)) => members.push(index),
+                None => groups.push((group, vec![index])),
+            }
+        }
+        groups
+    }
+
     pub fn load(path: &Path) -> Result<Pipeline, ConfigError> {
         let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.to_path_buf(), source })?;
         let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("pipeline").to_string();
@@ -296,6 +326,17 @@ impl Pipeline {
             raw.labels.source = LabelSource::None;
         }
         raw.analysis.validate(&raw.labels, &cell_types).map_err(|e| map.invalid(e.key, e.value, e.allowed))?;
+        if let Some(axis) = &raw.analysis.group_by {
+            let swept: Vec<&str> = GROUP_AXES.iter().copied().filter(|a| points.iter().any(|p| p.coordinates.iter().any(|(name, _)| name == a))).collect();
+            if !swept.contains(&axis.as_str()) {
+                let allowed = if swept.is_empty() {
+                    format!("null: this sweep has none of the axes an analysis can be grouped by ({})", GROUP_AXES.join(", "))
+                } else {
+                    format!("null or an axis of this sweep: {}", swept.join(", "))
+                };
+                return Err(map.invalid("analysis.group_by", format!("{axis:?}"), allowed));
+            }
+        }
         Ok(Pipeline {
             name,
             seed: raw.seed,
@@ -717,6 +758,24 @@ mod tests {
         assert!(error.contains("`simulate.adhesion`") && error.contains("the sweep sets"), "{error}");
         let error = parse("seed: 1\nsweep:\n  j_bb: [0.1]\nsimulate:\n  fractions: [0.5, 0.3, 0.2]\n  adhesion: null\n").unwrap_err().to_string();
         assert!(error.contains("adhesion"), "{error}");
+    }
+
+    #[test]
+    fn group_by_takes_a_swept_population_or_box_axis_and_splits_the_points_by_it() {
+        let text = "seed: 1\nsweep:\n  j_bb: [0.0, 0.25]\n  half_width: [10, 12]\nanalysis:\n  group_by: half_width\n";
+        let pipeline = parse(text).unwrap();
+        let groups = pipeline.analysis_groups();
+        let named: Vec<(Option<&str>, usize)> = groups.iter().map(|(g, members)| (g.as_deref(), members.len())).collect();
+        assert_eq!(named, [(Some("half_width=10"), 2), (Some("half_width=12"), 2)]);
+        for (group, members) in &groups {
+            let width = if group.as_deref() == Some("half_width=10") { 10.0 } else { 12.0 };
+            assert!(members.iter().all(|&p| pipeline.points[p].model.half_width == width), "{group:?}");
+        }
+        assert_eq!(parse("seed: 1\nsweep:\n  j_bb: [0.0]\n").unwrap().analysis_groups(), [(None, vec![0])]);
+        let error = parse("seed: 1\nsweep:\n  j_bb: [0.0, 0.25]\n  half_width: [10, 12]\nanalysis:\n  group_by: n_cells\n").unwrap_err().to_string();
+        assert!(error.contains("`analysis.group_by` = \"n_cells\": allowed null or an axis of this sweep: half_width"), "{error}");
+        let error = parse("seed: 1\nsweep:\n  j_bb: [0.0, 0.25]\nanalysis:\n  group_by: j_bb\n").unwrap_err().to_string();
+        assert!(error.contains("this sweep has none of the axes an analysis can be grouped by"), "{error}");
     }
 
     #[test]

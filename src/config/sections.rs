@@ -108,6 +108,12 @@ pub struct AnalysisSection {
     /// (they can take clusters away from the labelled phases; measured in docs/results.md).
     /// With `labels.source: phases` every simulation is labelled and the two agree.
     pub cluster_on: ClusterOn,
+    /// A sweep axis whose values split the analysis: every combination is embedded, clustered
+    /// and scored once per value (`half_width`: accuracy per box size, the paper's domain-size
+    /// figure; `fractions`, `n_cells`, `cycle_steps`, `proliferation`), each group cut at its
+    /// own number of phases; the results table gains a `group` column and the report a figure
+    /// of accuracy against it. `null` (default): one analysis over the whole sweep.
+    pub group_by: Option<String>,
     /// The supervised check of the paper's Note S1 (Tables S7–S8); `null` to skip it.
     pub svm: Option<SvmSection>,
     /// The feature sets of the report's 2-d embeddings (the paper's Figs 4/7 and its SI GMM
@@ -206,6 +212,7 @@ impl Default for AnalysisSection {
             dims: 20,
             clusters: None,
             cluster_on: ClusterOn::Scored,
+            group_by: None,
             svm: Some(SvmSection::default()),
             scatter: ScatterSection::paper_sets(),
         }

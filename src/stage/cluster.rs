@@ -13,7 +13,7 @@ use super::{StageError, StageKind, TaskSpec};
 use crate::cluster::{cut_maxclust, ward_linkage};
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// The footer key holding the linkage, in scipy's layout.
 pub const META_LINKAGE: &str = "celltopo.linkage";
@@ -66,7 +66,9 @@ pub fn cluster(embedding: &Table, labels: Option<&Table>, params: &ClusterParams
     let k = match (params.k, &phase_of) {
         (Some(k), _) => k,
         (None, Some(phase_of)) => {
-            let mut distinct: Vec<&String> = phase_of.values().flatten().collect();
+            // The phases of the embedding's simulations, not of the whole sweep: a grouped
+            // analysis (`analysis.group_by`) clusters one part of it.
+            let mut distinct: Vec<&String> = sims.iter().filter_map(|sim| phase_of.get(sim).and_then(Option::as_ref)).collect();
             distinct.sort();
             distinct.dedup();
             distinct.len().max(1)

@@ -224,17 +224,30 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
     );
     let paper: Vec<Option<f64>> =
         results.column("paper_accuracy")?.as_any().downcast_ref::<arrow_array::Float64Array>().map(|a| a.iter().collect()).unwrap_or_default();
+    let groups = results.nullable_string_column("group")?;
+    let grouped = groups.iter().any(Option::is_some);
+    let mut group_order: Vec<String> = Vec::new();
+    for g in groups.iter().flatten() {
+        if !group_order.contains(g) {
+            group_order.push(g.clone());
+        }
+    }
+    let group_rank = |r: usize| groups[r].as_ref().map_or(0, |g| group_order.iter().position(|x| x == g).expect("listed"));
     let mut rows: Vec<usize> = (0..results.num_rows()).collect();
-    rows.sort_by_key(|&r| (family[r].clone(), reduction[r].clone(), order(&CELL_ORDER, &cells[r]), order(&FEATURE_ORDER, &feature[r])));
+    rows.sort_by_key(|&r| (family[r].clone(), reduction[r].clone(), order(&CELL_ORDER, &cells[r]), order(&FEATURE_ORDER, &feature[r]), group_rank(r)));
     let show = |v: f64| if v.is_nan() { "–".to_string() } else { format!("{v:.2}") };
+    let mut header = ["family", "reduction", "cell types", "feature", "accuracy", "paper", "precision", "recall", "F1", "ARI"].map(String::from).to_vec();
+    if grouped {
+        header.insert(4, "group".into());
+    }
     let table = HtmlTable {
         caption: "Ward clustering cut at the number of phases; precision and recall are macro averages and F1 is 2PR/(P+R), the paper's table style.".into(),
         header_groups: vec![],
-        header: ["family", "reduction", "cell types", "feature", "accuracy", "paper", "precision", "recall", "F1", "ARI"].map(String::from).to_vec(),
+        header,
         rows: rows
             .iter()
             .map(|&r| {
-                vec![
+                let mut row = vec![
                     family[r].clone(),
                     reduction[r].clone(),
                     cells[r].clone(),
@@ -245,13 +258,26 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
                     show(recall[r]),
                     show(f1[r]),
                     show(ari[r]),
-                ]
+                ];
+                if grouped {
+                    row.insert(4, groups[r].clone().unwrap_or_default());
+                }
+                row
             })
             .collect(),
     };
+    let charts = if grouped { accuracy_per_group_charts(&rows, &group_order, results, files)? } else { accuracy_charts(&rows, &paper, results, files)? };
+    Ok(Section { heading: "Classification scores".into(), blocks: vec![Block::Figures(charts), Block::Table(table)] })
+}
+
+/// One chart per (family, reduction): accuracy per cell types × feature, ours beside the paper's.
+fn accuracy_charts(rows: &[usize], paper: &[Option<f64>], results: &Table, files: &mut Files) -> Result<Vec<Figure>, StageError> {
+    let get = |name: &str| results.string_column(name);
+    let (family, cells, feature, reduction) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
+    let accuracy = results.f64_column("accuracy")?;
     let mut charts = Vec::new();
     let mut groups: BTreeMap<(String, String), Vec<usize>> = BTreeMap::new();
-    for &r in &rows {
+    for &r in rows {
         groups.entry((family[r].clone(), reduction[r].clone())).or_default().push(r);
     }
     for (index, ((fam, red), members)) in groups.iter().enumerate() {
@@ -265,7 +291,52 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
         )?;
         charts.push(figure(f, format!("Accuracy per cell types × feature, {fam} with reduction {red} (the paper's Figs 5/8)")));
     }
-    Ok(Section { heading: "Classification scores".into(), blocks: vec![Block::Figures(charts), Block::Table(table)] })
+    Ok(charts)
+}
+
+/// For a grouped analysis (`analysis.group_by`), one chart per family: accuracy against the
+/// group (x, in sweep order), one bar per feature, for the first cell types of the grid (both
+/// types when listed) and no reduction when listed, else the first (the paper's domain-size
+/// figure shows images of both types); every other row is in the table below.
+fn accuracy_per_group_charts(rows: &[usize], group_order: &[String], results: &Table, files: &mut Files) -> Result<Vec<Figure>, StageError> {
+    let get = |name: &str| results.string_column(name);
+    let (family, cells, feature, reduction) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
+    let groups = results.nullable_string_column("group")?;
+    let accuracy = results.f64_column("accuracy")?;
+    let mut families: Vec<&String> = rows.iter().map(|&r| &family[r]).collect();
+    families.dedup();
+    let mut charts = Vec::new();
+    for (index, fam) in families.into_iter().enumerate() {
+        let of_family: Vec<usize> = rows.iter().copied().filter(|&r| &family[r] == fam).collect();
+        let chosen_cells = of_family.iter().map(|&r| &cells[r]).min_by_key(|c| order(&CELL_ORDER, c)).expect("rows of the family");
+        let chosen_reduction = if of_family.iter().any(|&r| reduction[r] == "none") { "none".to_string() } else { reduction[of_family[0]].clone() };
+        let mut series: Vec<(String, Vec<f64>)> = Vec::new();
+        for &r in &of_family {
+            if &cells[r] != chosen_cells || reduction[r] != chosen_reduction {
+                continue;
+            }
+            let Some(position) = groups[r].as_ref().and_then(|g| group_order.iter().position(|x| x == g)) else { continue };
+            let entry = match series.iter().position(|(name, _)| *name == feature[r]) {
+                Some(i) => i,
+                None => {
+                    series.push((feature[r].clone(), vec![f64::NAN; group_order.len()]));
+                    series.len() - 1
+                }
+            };
+            series[entry].1[position] = accuracy[r];
+        }
+        if series.is_empty() {
+            continue;
+        }
+        let reduction_name = super::results::reduction_display(&chosen_reduction);
+        let title = format!("{fam}, {chosen_cells}, reduction {reduction_name}: accuracy per group");
+        let f = files.add(format!("figures/accuracy_by_group_{index:02}.png"), report::bar_chart_png(group_order, &series, &title, "accuracy"))?;
+        charts.push(figure(
+            f,
+            format!("One-to-one accuracy of {fam} ({chosen_cells}, reduction {reduction_name}) per group, each group embedded, clustered and scored on its own (the paper's domain-size figure); every combination is in the table"),
+        ));
+    }
+    Ok(charts)
 }
 
 /// The objective annotator against the paper's non-conflicting claims: agreement per J_BO

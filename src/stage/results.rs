@@ -12,7 +12,7 @@ use super::StageError;
 use super::score::{Breakdown, Combination};
 use crate::table::Table;
 
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// The paper's Tables S1–S6 (accuracy, precision, recall, F1 per combination).
 pub const PAPER_TABLES: &str = include_str!("../../reference/paper_tables_clustering.csv");
@@ -73,16 +73,7 @@ pub fn results(scores: &[&Path], svms: &[&Path]) -> Result<RecordBatch, StageErr
     };
     let ours = arrow_select::concat::concat_batches(&first.schema(), &batches)?;
     let ours = Table { path: "scores".into(), batch: ours, metadata: Default::default() };
-    let mut combinations = Vec::new();
-    for r in 0..ours.num_rows() {
-        combinations.push(Combination {
-            population: ours.string_column("population")?[r].clone(),
-            family: ours.string_column("family")?[r].clone(),
-            cell_types: ours.string_column("cell_types")?[r].clone(),
-            feature: ours.string_column("feature")?[r].clone(),
-            reduction: ours.string_column("reduction")?[r].clone(),
-        });
-    }
+    let combinations = Combination::read_all(&ours)?;
     let mut fields: Vec<Field> = ours.batch.schema().fields().iter().map(|f| f.as_ref().clone()).collect();
     let mut columns = ours.batch.columns().to_vec();
     for name in ["accuracy", "precision", "recall", "f1"] {
@@ -105,14 +96,7 @@ pub fn results(scores: &[&Path], svms: &[&Path]) -> Result<RecordBatch, StageErr
             let t = Table::read(path)?;
             let (c, strict, lenient) = (t.f64_column("c")?, t.nullable_f64_column("strict_accuracy")?, t.nullable_f64_column("lenient_accuracy")?);
             let reasons = t.nullable_string_column("not_applicable")?;
-            for r in 0..t.num_rows() {
-                let combination = Combination {
-                    population: t.string_column("population")?[r].clone(),
-                    family: t.string_column("family")?[r].clone(),
-                    cell_types: t.string_column("cell_types")?[r].clone(),
-                    feature: t.string_column("feature")?[r].clone(),
-                    reduction: t.string_column("reduction")?[r].clone(),
-                };
+            for (r, combination) in Combination::read_all(&t)?.into_iter().enumerate() {
                 let penalty = format!("{:?}", c[r]);
                 if !penalties.contains(&penalty) {
                     penalties.push(penalty.clone());
@@ -176,6 +160,7 @@ fn protocol_sentence(results: &Table) -> Result<String, StageError> {
 fn slice_table(results: &Table) -> Result<String, StageError> {
     let get = |name: &str| results.string_column(name);
     let (family, cells, feature, reduction, breakdowns) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("breakdown")?);
+    let groups = results.nullable_string_column("group")?;
     let mut rows = Vec::new();
     let mut slices: Vec<String> = Vec::new();
     for r in 0..results.num_rows() {
@@ -189,7 +174,11 @@ fn slice_table(results: &Table) -> Result<String, StageError> {
                 slices.push(slice.j_bo.clone());
             }
         }
-        rows.push((feature[r].clone(), reduction[r].clone(), breakdown));
+        let label = match &groups[r] {
+            Some(group) => format!("{group}: {}", feature[r]),
+            None => feature[r].clone(),
+        };
+        rows.push((label, reduction[r].clone(), breakdown));
     }
     if rows.is_empty() || slices.len() < 2 {
         return Ok(String::new());
@@ -224,6 +213,11 @@ fn phase_table(results: &Table) -> Result<String, StageError> {
     let Some(row) = (0..results.num_rows()).find(|&r| family[r] == "images" && cells[r] == "both" && feature[r] == "h0+h1" && reduction[r] == "none") else {
         return Ok(String::new());
     };
+    // A grouped analysis has one headline row per group; the table shows the first group's.
+    let group = match &results.nullable_string_column("group")?[row] {
+        Some(group) => format!(", group {group}"),
+        None => String::new(),
+    };
     let breakdown: Breakdown = serde_json::from_str(&breakdowns[row])
         .map_err(|e| StageError::Input { path: results.path.clone(), message: format!("breakdown of row {row}: {e}") })?;
     if breakdown.phases.is_empty() {
@@ -235,8 +229,8 @@ fn phase_table(results: &Table) -> Result<String, StageError> {
             None => format!("c{cluster}→unmatched"),
         }
     };
-    let mut out = String::from(
-        "\nThe headline row (images, both types, H0+H1, no reduction) per phase: scored simulations, one-to-one recall, and the clusters they went to (cN→phase: the phase the matching gave cluster N).\n\n| phase | n | recall | clusters |\n|---|---:|---:|---|\n",
+    let mut out = format!(
+        "\nThe headline row (images, both types, H0+H1, no reduction{group}) per phase: scored simulations, one-to-one recall, and the clusters they went to (cN→phase: the phase the matching gave cluster N).\n\n| phase | n | recall | clusters |\n|---|---:|---:|---|\n",
     );
     for p in &breakdown.phases {
         let spread: Vec<String> = p.clusters.iter().map(|(c, n)| format!("{} {n}", name_of(*c))).collect();
@@ -257,11 +251,44 @@ fn phase_table(results: &Table) -> Result<String, StageError> {
     Ok(out)
 }
 
+/// The text cells that name a row of a Markdown results table, in its column order (sorting
+/// by it orders the table).
+type RowKey = (String, String, String, String, String);
+
+/// One-to-one accuracy of every combination per group of a grouped analysis
+/// (`analysis.group_by`): rows the combinations, columns the groups in sweep order.
+fn group_table(results: &Table) -> Result<String, StageError> {
+    let combinations = Combination::read_all(results)?;
+    let accuracy = results.f64_column("accuracy")?;
+    let mut groups: Vec<String> = Vec::new();
+    let mut rows: BTreeMap<RowKey, BTreeMap<String, f64>> = BTreeMap::new();
+    for (c, value) in combinations.into_iter().zip(accuracy) {
+        let group = c.group.unwrap_or_default();
+        if !groups.contains(&group) {
+            groups.push(group.clone());
+        }
+        rows.entry((c.population, c.family, c.cell_types, c.feature, reduction_display(&c.reduction))).or_default().insert(group, value);
+    }
+    let mut out = format!(
+        "\nOne-to-one accuracy per group (each group embedded, clustered and scored on its own).\n\n| population | family | cell types | feature | reduction | {} |\n|---|---|---|---|---|{}\n",
+        groups.join(" | "),
+        "---|".repeat(groups.len())
+    );
+    for ((p, f, c, x, r), values) in &rows {
+        let cells: Vec<String> = groups.iter().map(|g| values.get(g).map_or_else(|| "–".into(), |v| format!("{v:.2}"))).collect();
+        out.push_str(&format!("| {p} | {f} | {c} | {x} | {r} | {} |\n", cells.join(" | ")));
+    }
+    Ok(out)
+}
+
 /// The results as a Markdown table in the paper's layout (rows: cell types × feature, one
 /// accuracy column per reduction, the paper's value in brackets).
 pub fn format_results(results: &Table) -> Result<String, StageError> {
     let get = |name: &str| results.string_column(name);
     let (population, family, cells, feature, reduction) = (get("population")?, get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
+    let groups = results.nullable_string_column("group")?;
+    let grouped = groups.iter().any(Option::is_some);
+    let group_of = |r: usize| groups[r].clone().unwrap_or_default();
     let paper = results.column("paper_accuracy")?.as_any().downcast_ref::<Float64Array>().map(|a| a.iter().collect::<Vec<_>>()).unwrap_or_default();
     let mut reductions: Vec<String> = reduction.clone();
     reductions.sort();
@@ -272,24 +299,32 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
         ("accuracy_many_to_one", "Many-to-one accuracy (each cluster stands for its majority phase: the clustering's purity; splits cost nothing, merges do)"),
     ] {
         let accuracy = results.f64_column(column)?;
-        let mut grid: BTreeMap<(String, String, String, String), BTreeMap<String, String>> = BTreeMap::new();
+        let mut grid: BTreeMap<RowKey, BTreeMap<String, String>> = BTreeMap::new();
         for r in 0..results.num_rows() {
             let cell = match paper.get(r).copied().flatten() {
                 Some(p) => format!("{:.2} ({p:.2})", accuracy[r]),
                 None => format!("{:.2}", accuracy[r]),
             };
-            grid.entry((population[r].clone(), family[r].clone(), cells[r].clone(), feature[r].clone())).or_default().insert(reduction[r].clone(), cell);
+            let key = (population[r].clone(), group_of(r), family[r].clone(), cells[r].clone(), feature[r].clone());
+            grid.entry(key).or_default().insert(reduction[r].clone(), cell);
         }
         out.push_str(&format!("\n{title}; in brackets the paper's accuracy for the same combination (Tables S1–S6).\n\n"));
+        let group_header = if grouped { ("group | ", "---|") } else { ("", "") };
         out.push_str(&format!(
-            "| population | family | cell types | feature | {} |\n|---|---|---|---|{}\n",
+            "| population | {}family | cell types | feature | {} |\n|---|{}---|---|---|{}\n",
+            group_header.0,
             reductions.join(" | "),
+            group_header.1,
             "---|".repeat(reductions.len())
         ));
-        for ((p, f, c, x), row) in &grid {
+        for ((p, g, f, c, x), row) in &grid {
             let cells: Vec<String> = reductions.iter().map(|r| row.get(r).cloned().unwrap_or_else(|| "–".into())).collect();
-            out.push_str(&format!("| {p} | {f} | {c} | {x} | {} |\n", cells.join(" | ")));
+            let group = if grouped { format!("{g} | ") } else { String::new() };
+            out.push_str(&format!("| {p} | {group}{f} | {c} | {x} | {} |\n", cells.join(" | ")));
         }
+    }
+    if grouped {
+        out.push_str(&group_table(results)?);
     }
     out.push_str(&slice_table(results)?);
     out.push_str(&phase_table(results)?);
@@ -307,11 +342,21 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
         let lenient: Vec<Vec<Option<f64>>> = penalties.iter().map(|p| column(&format!("svm_lenient_c{p}"))).collect();
         let paper: Vec<Vec<Option<f64>>> = penalties.iter().map(|p| column(&format!("paper_svm_c{p}"))).collect();
         let not_applicable = results.nullable_string_column("svm_not_applicable")?;
+        // Grouped rows name their group before the population ("half_width=10: constant").
+        let group_prefix = |r: usize| groups[r].as_ref().map(|g| format!("{g}: ")).unwrap_or_default();
         let mut reasons: Vec<String> = Vec::new();
         for r in 0..results.num_rows() {
             let accuracies: Vec<String> = match &not_applicable[r] {
                 Some(reason) => {
-                    reasons.push(format!("- {} / {} / {} / {} / {}: {reason}", population[r], family[r], cells[r], feature[r], reduction[r]));
+                    reasons.push(format!(
+                        "- {}{} / {} / {} / {} / {}: {reason}",
+                        group_prefix(r),
+                        population[r],
+                        family[r],
+                        cells[r],
+                        feature[r],
+                        reduction[r]
+                    ));
                     vec!["n/a".into(); penalties.len()]
                 }
                 None if lenient.iter().all(|l| l.get(r).copied().flatten().is_none()) => continue,
@@ -323,7 +368,16 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
                     })
                     .collect(),
             };
-            out.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", population[r], family[r], cells[r], feature[r], reduction[r], accuracies.join(" | ")));
+            out.push_str(&format!(
+                "| {}{} | {} | {} | {} | {} | {} |\n",
+                group_prefix(r),
+                population[r],
+                family[r],
+                cells[r],
+                feature[r],
+                reduction[r],
+                accuracies.join(" | ")
+            ));
         }
         out.push_str("\nSVM: stratified k-fold cross-validated accuracy on the labelled simulations, lenient scoring (confusions between `labels.adjacent` phases forgiven; none listed = strict); the paper's Tables S7–S8 in brackets.\n");
         if !reasons.is_empty() {

@@ -14,7 +14,7 @@ use crate::labels::phase_order;
 use crate::score::score_clustering;
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// What one row of the experiment grid is.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
@@ -25,6 +25,65 @@ pub struct Combination {
     pub cell_types: String,
     pub feature: String,
     pub reduction: String,
+    /// The part of the sweep this row was embedded, clustered and scored on
+    /// (`analysis.group_by`), e.g. `half_width=10`; `None`: the whole sweep. Left out of the
+    /// parameters when `None`, so the keys of ungrouped tasks do not depend on it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub group: Option<String>,
+}
+
+impl Combination {
+    /// The six identifying columns of a score or svm table, `n` rows of this combination
+    /// (`group` null for the whole sweep).
+    pub fn columns(&self, n: usize) -> (Vec<Field>, Vec<ArrayRef>) {
+        let mut fields = Vec::new();
+        let mut columns: Vec<ArrayRef> = Vec::new();
+        for (name, value) in [
+            ("population", &self.population),
+            ("family", &self.family),
+            ("cell_types", &self.cell_types),
+            ("feature", &self.feature),
+            ("reduction", &self.reduction),
+        ] {
+            fields.push(Field::new(name, DataType::Utf8, false));
+            columns.push(Arc::new(StringArray::from(vec![value.as_str(); n])));
+        }
+        fields.push(Field::new("group", DataType::Utf8, true));
+        columns.push(Arc::new(StringArray::from(vec![self.group.as_deref(); n])));
+        (fields, columns)
+    }
+
+    /// The combination of every row of a table written with [`Combination::columns`].
+    pub fn read_all(table: &Table) -> Result<Vec<Self>, StageError> {
+        let text = |name: &str| table.string_column(name);
+        let (population, family, cell_types) = (text("population")?, text("family")?, text("cell_types")?);
+        let (feature, reduction, group) = (text("feature")?, text("reduction")?, table.nullable_string_column("group")?);
+        Ok((0..table.num_rows())
+            .map(|r| Combination {
+                population: population[r].clone(),
+                family: family[r].clone(),
+                cell_types: cell_types[r].clone(),
+                feature: feature[r].clone(),
+                reduction: reduction[r].clone(),
+                group: group[r].clone(),
+            })
+            .collect())
+    }
+}
+
+#[cfg(test)]
+impl Combination {
+    /// Both types' H0 images without reduction, the combination the stage tests score.
+    pub(crate) fn images_h0(group: Option<&str>) -> Self {
+        Combination {
+            population: "constant".into(),
+            family: "images".into(),
+            cell_types: "both".into(),
+            feature: "h0".into(),
+            reduction: "none".into(),
+            group: group.map(String::from),
+        }
+    }
 }
 
 /// Parameters of a `score` task; inputs: the clusters, the labels and the catalog (for the
@@ -118,7 +177,11 @@ pub struct ClusterContent {
 pub fn score(clusters: &Table, labels: &Table, catalog: Option<&Table>, params: &ScoreParams) -> Result<RecordBatch, StageError> {
     let sims = clusters.string_column("sim")?;
     let assigned = clusters.u64_column("cluster")?;
-    let phase_of: BTreeMap<String, Option<String>> = labels.string_column("sim")?.into_iter().zip(labels.nullable_string_column("phase")?).collect();
+    // Only the clustered simulations' labels: a grouped analysis (`analysis.group_by`) scores
+    // one part of the sweep, whose phases are the ones counted and matched.
+    let clustered: std::collections::BTreeSet<&String> = sims.iter().collect();
+    let phase_of: BTreeMap<String, Option<String>> =
+        labels.string_column("sim")?.into_iter().zip(labels.nullable_string_column("phase")?).filter(|(sim, _)| clustered.contains(sim)).collect();
     let slice_of: BTreeMap<String, String> = match catalog {
         Some(catalog) if catalog.has_column("j_bo") => catalog
             .string_column("sim")?
@@ -148,15 +211,7 @@ pub fn score(clusters: &Table, labels: &Table, catalog: Option<&Table>, params: 
         ids.dedup();
         ids.len()
     };
-    let c = &params.combination;
-    let mut fields = vec![];
-    let mut columns: Vec<ArrayRef> = vec![];
-    for (name, value) in
-        [("population", &c.population), ("family", &c.family), ("cell_types", &c.cell_types), ("feature", &c.feature), ("reduction", &c.reduction)]
-    {
-        fields.push(Field::new(name, DataType::Utf8, false));
-        columns.push(Arc::new(StringArray::from(vec![value.as_str()])));
-    }
+    let (mut fields, mut columns) = params.combination.columns(1);
     fields.push(Field::new("cluster_on", DataType::Utf8, false));
     columns.push(Arc::new(StringArray::from(vec![params.cluster_on.as_str()])));
     for (name, value) in [("k", k), ("n_sims", sims.len()), ("n_scored", truth.len()), ("n_phases", names.len())] {
@@ -312,6 +367,36 @@ mod tests {
     }
 
     #[test]
+    fn a_group_is_cut_and_scored_at_its_own_phases() {
+        // The embedding holds one group (a, b: phase i; c, d: phase ii); the labels name a third
+        // phase for simulations of another group (g, h: iii), which must neither raise k nor
+        // count among the scored phases.
+        let sims = ["a", "b", "c", "d"];
+        let embedding = table(vec![("sim", strings(&sims)), ("embedding", Arc::new(table::vector_array(1, vec![0.0f32, 0.1, 1.0, 1.1]).expect("vectors")))]);
+        let labels = table(vec![("sim", strings(&["a", "b", "c", "d", "g", "h"])), ("phase", strings(&["i", "i", "ii", "ii", "iii", "iii"]))]);
+        let (batch, _) = cluster(&embedding, Some(&labels), &ClusterParams { k: None, on: ClusterOn::Scored }).expect("clusters");
+        let clusters = Table { path: "c".into(), batch, metadata: Default::default() };
+        let c = clusters.u64_column("cluster").unwrap();
+        assert!(c[0] == c[1] && c[2] == c[3] && c[0] != c[2], "k = 2, the group's phases: {c:?}");
+        let combination = Combination::images_h0(Some("half_width=6"));
+        let scored = score(&clusters, &labels, None, &ScoreParams { combination, cluster_on: ClusterOn::Scored }).expect("scores");
+        let s = Table { path: "s".into(), batch: scored, metadata: Default::default() };
+        assert_eq!((s.u64_column("k").unwrap()[0], s.u64_column("n_phases").unwrap()[0]), (2, 2));
+        assert_eq!(s.f64_column("accuracy").unwrap(), [1.0]);
+        assert_eq!(s.nullable_string_column("group").unwrap(), [Some("half_width=6".to_string())]);
+    }
+
+    #[test]
+    fn an_ungrouped_combination_keeps_its_parameters_and_so_its_keys() {
+        // Tasks are keyed by their parameters' JSON: the whole-sweep combination must serialise
+        // exactly as before `group` existed, so no stored result is recomputed for it.
+        let c = Combination { population: "p".into(), family: "f".into(), cell_types: "c".into(), feature: "x".into(), reduction: "r".into(), group: None };
+        assert_eq!(serde_json::to_string(&c).unwrap(), r#"{"population":"p","family":"f","cell_types":"c","feature":"x","reduction":"r"}"#);
+        let grouped = Combination { group: Some("n_cells=100".into()), ..c };
+        assert!(serde_json::to_string(&grouped).unwrap().ends_with(r#","group":"n_cells=100"}"#));
+    }
+
+    #[test]
     fn cluster_on_all_lets_unlabelled_outliers_take_clusters() {
         let (embedding, labels) = line();
         let (batch, _) = cluster(&embedding, Some(&labels), &ClusterParams { k: None, on: ClusterOn::All }).expect("clusters");
@@ -322,8 +407,7 @@ mod tests {
         // phases share one cluster.
         assert!(c[0] == c[1] && c[1] == c[2] && c[2] == c[3] && c[3] == c[4] && c[5] != c[0], "{c:?}");
         let catalog = table(vec![("sim", strings(&["a", "b", "c", "d", "e", "f"])), ("j_bo", table::f64_array(vec![0.0, 0.0, 0.05, 0.05, 0.0, 0.05]))]);
-        let combination =
-            Combination { population: "constant".into(), family: "images".into(), cell_types: "both".into(), feature: "h0".into(), reduction: "none".into() };
+        let combination = Combination::images_h0(None);
         let scored = score(&t, &labels, Some(&catalog), &ScoreParams { combination, cluster_on: ClusterOn::All }).expect("scores");
         let s = Table { path: "s".into(), batch: scored, metadata: Default::default() };
         assert_eq!(s.string_column("cluster_on").unwrap(), ["all"]);

@@ -14,7 +14,7 @@ use super::{StageError, StageKind, TaskSpec};
 use crate::labels::phase_order;
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// Parameters of an `svm` task; inputs: the embedding and the labels.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -60,13 +60,8 @@ pub fn svm(embedding: &Table, labels: &Table, params: &SvmTaskParams) -> Result<
         results.iter().map(|r| (Some(r.mean_strict_accuracy), Some(r.mean_lenient_accuracy))).unzip()
     };
     let n = cs.len();
-    let text = |v: &str| -> ArrayRef { Arc::new(StringArray::from(vec![v; n])) };
-    let schema = Schema::new(vec![
-        Field::new("population", DataType::Utf8, false),
-        Field::new("family", DataType::Utf8, false),
-        Field::new("cell_types", DataType::Utf8, false),
-        Field::new("feature", DataType::Utf8, false),
-        Field::new("reduction", DataType::Utf8, false),
+    let (mut fields, mut columns) = c.columns(n);
+    fields.extend([
         Field::new("c", DataType::Float64, false),
         Field::new("n_scored", DataType::UInt64, false),
         Field::new("folds", DataType::UInt64, false),
@@ -74,20 +69,15 @@ pub fn svm(embedding: &Table, labels: &Table, params: &SvmTaskParams) -> Result<
         Field::new("lenient_accuracy", DataType::Float64, true),
         Field::new("not_applicable", DataType::Utf8, true),
     ]);
-    let columns: Vec<ArrayRef> = vec![
-        text(&c.population),
-        text(&c.family),
-        text(&c.cell_types),
-        text(&c.feature),
-        text(&c.reduction),
+    columns.extend::<[ArrayRef; 6]>([
         Arc::new(Float64Array::from(cs)),
         Arc::new(UInt64Array::from(vec![x.len() as u64; n])),
         Arc::new(UInt64Array::from(vec![folds as u64; n])),
         Arc::new(Float64Array::from(strict)),
         Arc::new(Float64Array::from(lenient)),
         Arc::new(StringArray::from(vec![not_applicable; n])),
-    ];
-    Ok(RecordBatch::try_new(Arc::new(schema), columns)?)
+    ]);
+    Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
 }
 
 /// Why a cross-validated SVM cannot be scored on these labels, if it cannot: a classifier
@@ -144,8 +134,7 @@ mod tests {
     }
 
     fn params(folds: usize) -> SvmTaskParams {
-        let combination =
-            Combination { population: "constant".into(), family: "images".into(), cell_types: "both".into(), feature: "h0".into(), reduction: "none".into() };
+        let combination = Combination::images_h0(None);
         SvmTaskParams { combination, c: vec![1.0, 10.0], folds, seed: 0, adjacent: Vec::new() }
     }
 
