@@ -48,7 +48,9 @@ pub fn write(graph: &Graph, store: &Store, catalog: &Task, out: &Path) -> Result
         Arc::new(UInt64Array::from(seeds)),
     ];
     let models: Vec<_> = pipeline.points.iter().map(|p| &p.model).collect();
-    if pipeline.cell_types.len() == 2 {
+    // The first two types' adhesions: the coordinates of the paper's blue–orange phase map,
+    // which also labels sweeps of more types (the SI's three-type figure scores against it).
+    if pipeline.cell_types.len() >= 2 {
         for (name, (a, b)) in [("j_bb", (0, 0)), ("j_oo", (1, 1)), ("j_bo", (0, 1))] {
             fields.push(Field::new(name, DataType::Float64, false));
             columns.push(table::f64_array(models.iter().map(|m| m.adhesion[a][b]).collect()));

@@ -17,12 +17,13 @@ use crate::config::{Pipeline, SweepPoint};
 use crate::labels::Population;
 use crate::stage::StageKind;
 use crate::stage::cluster::ClusterParams;
-use crate::stage::diagrams::{DiagramsParams, FrameSelection};
+use crate::stage::diagrams::{DiagramsParams, FrameSelection, Subset};
 use crate::stage::embed::{Block, EmbedParams};
 use crate::stage::features::{CurvesParams, ImagesParams, OrderparamsParams};
 use crate::stage::labels::{LabelSource, LabelsParams};
 use crate::stage::phases::PhasesParams;
 use crate::stage::report::ReportParams;
+use crate::stage::results::ResultsParams;
 use crate::stage::score::{Combination, ScoreParams};
 use crate::stage::simulate::{SimulateParams, derive_seed};
 use crate::stage::steady::SteadyTaskParams;
@@ -103,8 +104,7 @@ impl Graph {
             per_simulation.push(("curves".to_string(), curves));
             let mut order = pipeline.orderparams.clone();
             order.periodic = pipeline.features.periodic.then_some(point.model.half_width);
-            let orderparams =
-                OrderparamsParams { frames, subsets: pipeline.subsets.iter().filter(|s| s.name == "all" || s.types.len() == 1).cloned().collect(), order };
+            let orderparams = OrderparamsParams { frames, subsets: pipeline.subsets.iter().filter(|s| orderparams_subset(s)).cloned().collect(), order };
             let orderparams = graph.push(
                 format!("orderparams[{label}]"),
                 StageKind::Orderparams,
@@ -135,10 +135,26 @@ impl Graph {
         Ok(graph)
     }
 
-    /// The blocks of `columns` for `cells` (`both`: every subset's, the paper's B+O layout).
-    fn blocks(&self, cells: &str, columns: &[&str]) -> Vec<Block> {
-        let subsets: Vec<String> = if cells == "both" { self.pipeline.subsets.iter().map(|s| s.name.clone()).collect() } else { vec![cells.to_string()] };
-        subsets.iter().flat_map(|subset| columns.iter().map(move |column| Block { subset: subset.clone(), column: column.to_string() })).collect()
+    /// The blocks of `columns` of `family` for `cells`: `both`, every subset's (the paper's B+O
+    /// layout: all, blue, orange); a type, its own; several types joined by '+', theirs and each
+    /// type's (blue+orange, blue, orange: the B+O layout of two of three types). Order
+    /// parameters exist for `all` and single types only (`orderparams_subsets`), so a
+    /// combination of several types uses their single types' there.
+    fn blocks(&self, family: &str, cells: &str, columns: &[&str]) -> Vec<Block> {
+        let subsets = &self.pipeline.subsets;
+        let chosen: Vec<&Subset> = match subsets.iter().find(|s| s.name == cells) {
+            _ if cells == "both" => subsets.iter().collect(),
+            Some(subset) if subset.types.len() > 1 => {
+                std::iter::once(subset).chain(subset.types.iter().filter_map(|t| subsets.iter().find(|s| s.types == [*t]))).collect()
+            }
+            Some(subset) => vec![subset],
+            None => Vec::new(),
+        };
+        chosen
+            .into_iter()
+            .filter(|s| family != "orderparams" || orderparams_subset(s))
+            .flat_map(|subset| columns.iter().map(move |column| Block { subset: subset.name.clone(), column: column.to_string() }))
+            .collect()
     }
 
     /// The report's 2-d embeddings: per `analysis.scatter` feature set, one joint embedding per
@@ -153,7 +169,7 @@ impl Graph {
                 .find(|(name, _)| *name == scatter.feature)
                 .expect("validated feature")
                 .1;
-            let blocks = self.blocks(&scatter.cell_types, columns);
+            let blocks = self.blocks(&scatter.family, &scatter.cell_types, columns);
             let inputs: Vec<(String, usize)> =
                 per_simulation.iter().filter(|(role, _)| *role == scatter.family).map(|(_, task)| ("features".to_string(), *task)).collect();
             for reduction in analysis.reductions.iter().filter(|r| !matches!(r, crate::embed::Method::None {})) {
@@ -220,7 +236,8 @@ impl Graph {
             }
         }
         if !scores.is_empty() {
-            self.results = Some(self.push("results".into(), StageKind::Results, serde_json::json!({}), scores, None)?);
+            let params = ResultsParams { two_types: pipeline.cell_types.len() == 2 };
+            self.results = Some(self.push("results".into(), StageKind::Results, to_value(&params), scores, None)?);
         }
         Ok(Some(labels))
     }
@@ -237,7 +254,7 @@ impl Graph {
     ) -> Result<(), PipelineError> {
         let pipeline = self.pipeline.clone();
         let analysis = &pipeline.analysis;
-        let blocks = self.blocks(&combination.cell_types, columns);
+        let blocks = self.blocks(&combination.family, &combination.cell_types, columns);
         for reduction in &analysis.reductions {
             let combination = Combination { reduction: reduction.name().to_string(), ..combination.clone() };
             let group = combination.group.as_ref().map(|g| format!(",{g}")).unwrap_or_default();
@@ -397,6 +414,12 @@ impl std::fmt::Display for Reason {
 pub enum TaskState {
     Cached,
     Run(Reason),
+}
+
+/// The subsets order parameters are computed for: all cells and each single type (the RDF and
+/// ADF of one population; a pair's are its two types').
+fn orderparams_subset(subset: &Subset) -> bool {
+    subset.name == "all" || subset.types.len() == 1
 }
 
 /// The previous successful run of a pipeline on a store: task id → key. Written at the end of
@@ -574,5 +597,22 @@ mod tests {
         // The per-block embeddings do not carry the flag, so their keys did not change with it.
         let per_block = graph.tasks.iter().find(|t| t.id == "embed[curves,both,h0,pca]").unwrap();
         assert!(per_block.params.get("joint").is_none(), "{}", per_block.params);
+    }
+
+    #[test]
+    fn a_pair_of_three_types_is_embedded_from_its_own_and_each_of_its_types_blocks() {
+        let text = "seed: 3\ncell_types: [blue, orange, green]\nsweep:\n  j_bb: [0.0, 0.25]\nsimulate:\n  fractions: [0.5, 0.3, 0.2]\n  adhesion: [[0.1, 0.1, 0.03], [0.1, 0.01, 0.04], [0.03, 0.04, 0.09]]\nlabels:\n  source: paper\nanalysis:\n  families: [images, orderparams]\n  cell_types: [orange+green, both]\n  features: [h0, rdf]\n  svm: null\n";
+        let graph = Graph::build(&Pipeline::parse(text, "p.yaml", "p").unwrap()).unwrap();
+        let subsets_of = |id: &str| -> Vec<String> {
+            let task = graph.tasks.iter().find(|t| t.id == id).unwrap_or_else(|| panic!("no task {id}"));
+            task.params["blocks"].as_array().unwrap().iter().map(|b| b["subset"].as_str().unwrap().to_string()).collect()
+        };
+        assert_eq!(subsets_of("embed[images,orange+green,h0,none]"), ["orange+green", "orange", "green"]);
+        // Order parameters exist for all cells and single types: a pair uses its two types'.
+        assert_eq!(subsets_of("embed[orderparams,orange+green,rdf,none]"), ["orange", "green"]);
+        assert_eq!(subsets_of("embed[images,both,h0,none]"), ["all", "blue", "orange", "green", "blue+orange", "blue+green", "orange+green"]);
+        assert_eq!(subsets_of("embed[orderparams,both,rdf,none]"), ["all", "blue", "orange", "green"]);
+        // The paper's tables hold two-type results: a three-type sweep is not set beside them.
+        assert_eq!(graph.tasks.iter().find(|t| t.id == "results").unwrap().params, serde_json::json!({"two_types": false}));
     }
 }

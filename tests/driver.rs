@@ -399,3 +399,24 @@ fn a_grouped_analysis_embeds_clusters_and_scores_each_box_on_its_own() {
     assert!(results.contains("| half_width=6: constant | images | both | h0+h1 | none |"), "the svm rows name their group: {results}");
     assert!(scratch.path().join("data/pipelines/pipeline/report/figures/accuracy_by_group_00.png").is_file());
 }
+
+#[test]
+fn a_three_type_sweep_is_scored_from_pairs_of_types_against_the_blue_orange_phases() {
+    let scratch = Scratch::new();
+    // SMALL's grid with green as a third type (the SI's 50 / 30 / 20 split): the j axes set
+    // blue's and orange's entries, simulate.adhesion green's.
+    let pipeline = SMALL
+        .replace("seed: 11\n", "seed: 11\ncell_types: [blue, orange, green]\nlabels:\n  source: paper\n")
+        .replace("  half_width: 7\n", "  half_width: 7\n  fractions: [0.5, 0.3, 0.2]\n  adhesion: [[0.1, 0.1, 0.05], [0.1, 0.01, 0.05], [0.05, 0.05, 0.09]]\n")
+        .replace("  cell_types: [both]\n", "  cell_types: [blue+orange, blue+green, orange+green]\n");
+    scratch.write("pipeline.yaml", &pipeline);
+    scratch.ok(&["run", "--no-progress"]);
+    let results = std::fs::read_to_string(scratch.path().join("data/pipelines/pipeline/results.md")).unwrap();
+    // The paper's map labels the 8 simulations by their blue–orange adhesions.
+    assert!(results.contains("**Protocol:** Ward on the 8 labelled simulations"), "{results}");
+    for pair in ["blue+orange", "blue+green", "orange+green"] {
+        let row = results.lines().find(|l| l.starts_with(&format!("| constant | images | {pair} | h0+h1 | "))).unwrap_or_else(|| panic!("{pair}: {results}"));
+        // One accuracy, with no paper value in brackets: the paper's tables are two-type.
+        assert!(!row.contains('('), "{row}");
+    }
+}

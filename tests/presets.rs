@@ -42,12 +42,14 @@ fn every_preset_has_the_papers_number_of_simulations() {
         ("population-ratio.yaml", 8 * 5),
         // The box experiment's four slices in three boxes.
         ("domain-size.yaml", 8 * 8 * 4 * 3),
+        // The same slices with a third type, at N = 100 and 200.
+        ("three-types.yaml", 8 * 8 * 4 * 2),
     ] {
         assert_eq!(simulations(&graph(preset)), expected, "{preset}");
     }
     let shipped: BTreeSet<_> =
         std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
-    assert_eq!(shipped.len(), 11, "a preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), 12, "a preset was added without a check here: {shipped:?}");
 }
 
 #[test]

@@ -325,7 +325,7 @@ impl Pipeline {
         if cell_types.len() != 2 && !map.positions.contains_key("labels.source") {
             raw.labels.source = LabelSource::None;
         }
-        raw.analysis.validate(&raw.labels, &cell_types).map_err(|e| map.invalid(e.key, e.value, e.allowed))?;
+        raw.analysis.validate(&raw.labels, &cell_types, &subsets).map_err(|e| map.invalid(e.key, e.value, e.allowed))?;
         if let Some(axis) = &raw.analysis.group_by {
             let swept: Vec<&str> = GROUP_AXES.iter().copied().filter(|a| points.iter().any(|p| p.coordinates.iter().any(|(name, _)| name == a))).collect();
             if !swept.contains(&axis.as_str()) {
@@ -428,8 +428,8 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
     if uses_pairs && sweep.adhesion.is_some() {
         return Err(map.invalid("sweep.adhesion", "a list of matrices", "either sweep.adhesion or sweep.j_bb/j_oo/j_bo, not both"));
     }
-    if (uses_pairs || sweep.adhesion.is_some()) && raw_has_simulate_key(map, "simulate.adhesion") {
-        return Err(map.invalid("simulate.adhesion", "a matrix", "unset: the sweep sets the adhesion"));
+    if sweep.adhesion.is_some() && raw_has_simulate_key(map, "simulate.adhesion") {
+        return Err(map.invalid("simulate.adhesion", "a matrix", "unset: sweep.adhesion sets the whole matrix"));
     }
     for (key, list) in [("sweep.j_bb", &sweep.j_bb), ("sweep.j_oo", &sweep.j_oo), ("sweep.j_bo", &sweep.j_bo)] {
         if let Some(values) = list {
@@ -493,16 +493,19 @@ fn expand(raw: &RawPipeline, map: &SourceMap) -> Result<Vec<SweepPoint>, ConfigE
                             model.fractions = list.clone();
                             coordinates.push(("fractions".into(), Coordinate::Numbers(list.clone())));
                         }
-                        if let Some(matrix) = adhesion {
-                            if uses_pairs && model.fractions.len() != 2 {
-                                return Err(map.invalid(
-                                    "sweep.j_bb",
-                                    format!("a two-type sweep with {} cell types", model.fractions.len()),
-                                    "exactly 2 cell types for j_bb/j_oo/j_bo (use sweep.adhesion with K×K matrices otherwise)",
-                                ));
-                            }
-                            model.adhesion = matrix.clone();
+                        let k = model.fractions.len();
+                        if uses_pairs && k < 2 {
+                            return Err(map.invalid("sweep.j_bb", format!("a sweep with {k} cell type"), "at least 2 cell types for j_bb/j_oo/j_bo"));
                         }
+                        if uses_pairs && (model.adhesion.len() != k || model.adhesion.iter().any(|row| row.len() != k)) {
+                            let given = if raw_has_simulate_key(map, "simulate.adhesion") { "a matrix of another size" } else { "the paper's 2×2 (unset)" };
+                            return Err(map.invalid(
+                                "simulate.adhesion",
+                                given,
+                                format!("a {k}×{k} matrix: sweep.j_bb/j_oo/j_bo set the first two types' entries, it gives the other types'"),
+                            ));
+                        }
+                        adhesion.apply(&mut model.adhesion);
                         coordinates.extend(adhesion_coordinates.iter().cloned());
                         model.validate().map_err(|e| model_error(map, e, sweep, fractions.as_ref().map(|f| f.0), adhesion_key))?;
                         for replicate in 0..sweep.replicates {
@@ -550,31 +553,66 @@ fn adhesion_axis_len(sweep: &Sweep) -> usize {
 
 /// The adhesion axis: (coordinates, matrix to set, the key a bad matrix is reported at).
 #[allow(clippy::type_complexity)]
-fn adhesion_axis(sweep: &Sweep) -> Vec<(Vec<(String, Coordinate)>, Option<Vec<Vec<f64>>>, String)> {
+/// What one value of the adhesion axis sets in a point's model.
+#[derive(Clone, Debug)]
+enum AdhesionValue {
+    /// Nothing: `simulate.adhesion` as given.
+    Base,
+    /// A whole K×K matrix (`sweep.adhesion`).
+    Matrix(Vec<Vec<f64>>),
+    /// The first two types' entries (`sweep.j_bb/j_oo/j_bo`); `None` keeps `simulate.adhesion`'s.
+    Pairs { j_bb: Option<f64>, j_oo: Option<f64>, j_bo: Option<f64> },
+}
+
+impl AdhesionValue {
+    /// Applies the value to `adhesion` (at least 2×2 for `Pairs`, checked by the caller).
+    fn apply(&self, adhesion: &mut Vec<Vec<f64>>) {
+        match self {
+            AdhesionValue::Base => {}
+            AdhesionValue::Matrix(m) => adhesion.clone_from(m),
+            AdhesionValue::Pairs { j_bb, j_oo, j_bo } => {
+                if let Some(v) = j_bb {
+                    adhesion[0][0] = *v;
+                }
+                if let Some(v) = j_oo {
+                    adhesion[1][1] = *v;
+                }
+                if let Some(v) = j_bo {
+                    adhesion[0][1] = *v;
+                    adhesion[1][0] = *v;
+                }
+            }
+        }
+    }
+}
+
+/// One value of the adhesion axis: its coordinates, what it sets, and the key an error points at.
+type AdhesionPoint = (Vec<(String, Coordinate)>, AdhesionValue, String);
+
+/// The adhesion axis, one [`AdhesionPoint`] per value.
+fn adhesion_axis(sweep: &Sweep) -> Vec<AdhesionPoint> {
     if let Some(matrices) = &sweep.adhesion {
         return matrices
             .iter()
             .enumerate()
-            .map(|(i, m)| (vec![("adhesion".into(), Coordinate::Matrix(m.clone()))], Some(m.clone()), format!("sweep.adhesion[{i}]")))
+            .map(|(i, m)| (vec![("adhesion".into(), Coordinate::Matrix(m.clone()))], AdhesionValue::Matrix(m.clone()), format!("sweep.adhesion[{i}]")))
             .collect();
     }
     if sweep.j_bb.is_none() && sweep.j_oo.is_none() && sweep.j_bo.is_none() {
-        return vec![(vec![], None, "simulate.adhesion".into())];
+        return vec![(vec![], AdhesionValue::Base, "simulate.adhesion".into())];
     }
-    // An unswept pair takes the paper's default matrix entry.
-    let default = ModelParams::default().adhesion;
-    let values = |list: &Option<Vec<f64>>, fallback: f64| list.clone().unwrap_or_else(|| vec![fallback]);
+    // An unswept pair keeps simulate.adhesion's entry (the paper's default matrix unless set),
+    // and so do the entries of any further cell type.
+    let values = |list: &Option<Vec<f64>>| list.clone().map_or(vec![None], |v| v.into_iter().map(Some).collect());
     let mut axis = Vec::new();
-    for &j_bo in &values(&sweep.j_bo, default[0][1]) {
-        for &j_bb in &values(&sweep.j_bb, default[0][0]) {
-            for &j_oo in &values(&sweep.j_oo, default[1][1]) {
-                let mut coordinates = Vec::new();
-                for (axis_name, list, value) in [("j_bb", &sweep.j_bb, j_bb), ("j_oo", &sweep.j_oo, j_oo), ("j_bo", &sweep.j_bo, j_bo)] {
-                    if list.is_some() {
-                        coordinates.push((axis_name.to_string(), Coordinate::Number(value)));
-                    }
-                }
-                axis.push((coordinates, Some(vec![vec![j_bb, j_bo], vec![j_bo, j_oo]]), "sweep".into()));
+    for &j_bo in &values(&sweep.j_bo) {
+        for &j_bb in &values(&sweep.j_bb) {
+            for &j_oo in &values(&sweep.j_oo) {
+                let coordinates = [("j_bb", j_bb), ("j_oo", j_oo), ("j_bo", j_bo)]
+                    .into_iter()
+                    .filter_map(|(axis_name, value)| value.map(|v| (axis_name.to_string(), Coordinate::Number(v))))
+                    .collect();
+                axis.push((coordinates, AdhesionValue::Pairs { j_bb, j_oo, j_bo }, "sweep".into()));
             }
         }
     }
@@ -754,8 +792,10 @@ mod tests {
 
     #[test]
     fn conflicting_axes_are_refused() {
-        let error = parse("seed: 1\nsweep:\n  j_bb: [0.1]\nsimulate:\n  adhesion: [[0, 0], [0, 0]]\n").unwrap_err().to_string();
-        assert!(error.contains("`simulate.adhesion`") && error.contains("the sweep sets"), "{error}");
+        // sweep.adhesion sets whole matrices; the j axes set entries of simulate.adhesion's
+        // (three_types_sweep_the_first_two_types_on_the_papers_grid).
+        let error = parse("seed: 1\nsweep:\n  adhesion: [[[0.1, 0], [0, 0.1]]]\nsimulate:\n  adhesion: [[0, 0], [0, 0]]\n").unwrap_err().to_string();
+        assert!(error.contains("`simulate.adhesion`") && error.contains("sweep.adhesion sets the whole matrix"), "{error}");
         let error = parse("seed: 1\nsweep:\n  j_bb: [0.1]\nsimulate:\n  fractions: [0.5, 0.3, 0.2]\n  adhesion: null\n").unwrap_err().to_string();
         assert!(error.contains("adhesion"), "{error}");
     }
@@ -810,5 +850,47 @@ mod tests {
         let asymmetric = "seed: 1\nsweep:\n  adhesion: [[[0.1, 0.2, 0], [0, 0.1, 0], [0, 0, 0.1]]]\nsimulate:\n  fractions: [0.5, 0.3, 0.2]\n";
         let error = parse(asymmetric).unwrap_err().to_string();
         assert!(error.contains("`sweep.adhesion[0][1][0]`") && error.contains("symmetric"), "{error}");
+    }
+
+    /// Three types on the paper's grid: the j axes set blue and orange's entries, the base
+    /// matrix gives green's (the SI's three-type study scored against the blue–orange map).
+    const THREE_TYPES: &str = "seed: 1\ncell_types: [blue, orange, green]\nsweep:\n  j_bb: [0.0, 0.25]\n  j_bo: [0.05]\nsimulate:\n  fractions: [0.5, 0.3, 0.2]\n  adhesion: [[0.1, 0.1, 0.03], [0.1, 0.01, 0.04], [0.03, 0.04, 0.09]]\n";
+
+    #[test]
+    fn three_types_sweep_the_first_two_types_on_the_papers_grid() {
+        let pipeline = parse(THREE_TYPES).unwrap();
+        let matrices: Vec<&Vec<Vec<f64>>> = pipeline.points.iter().map(|p| &p.model.adhesion).collect();
+        assert_eq!(
+            matrices,
+            [
+                &vec![vec![0.0, 0.05, 0.03], vec![0.05, 0.01, 0.04], vec![0.03, 0.04, 0.09]],
+                &vec![vec![0.25, 0.05, 0.03], vec![0.05, 0.01, 0.04], vec![0.03, 0.04, 0.09]]
+            ]
+        );
+        let unset = THREE_TYPES.replace("  adhesion: [[0.1, 0.1, 0.03], [0.1, 0.01, 0.04], [0.03, 0.04, 0.09]]\n", "");
+        let error = parse(&unset).unwrap_err().to_string();
+        assert!(error.contains("`simulate.adhesion` = the paper's 2×2 (unset): allowed a 3×3 matrix"), "{error}");
+        // Two types keep their old meaning: an unswept pair takes the paper's default entry.
+        let two = parse("seed: 1\nsweep:\n  j_bb: [0.25]\n").unwrap();
+        let default = ModelParams::default().adhesion;
+        assert_eq!(two.points[0].model.adhesion, vec![vec![0.25, default[0][1]], vec![default[1][0], default[1][1]]]);
+    }
+
+    #[test]
+    fn three_types_are_analysed_by_pairs_of_types_and_labelled_by_the_papers_map() {
+        let text = format!("{THREE_TYPES}labels:\n  source: paper\nanalysis:\n  cell_types: [blue+orange, orange+green, both, green]\n");
+        let pipeline = parse(&text).unwrap();
+        assert_eq!(pipeline.labels.source, LabelSource::Paper);
+        assert_eq!(pipeline.analysis.cell_types, ["blue+orange", "orange+green", "both", "green"]);
+        for (cells, allowed) in [("all", "both, blue, orange, green, blue+orange, blue+green, orange+green"), ("blue+purple", "distinct entries among both")] {
+            let error = parse(&format!("{THREE_TYPES}analysis:\n  cell_types: [{cells}]\n")).unwrap_err().to_string();
+            assert!(error.contains(&format!("`analysis.cell_types[0]` = \"{cells}\"")) && error.contains(allowed), "{error}");
+        }
+        // A pair's blocks include each of its types', so those subsets must exist.
+        let without_singles = format!("{THREE_TYPES}diagrams:\n  subsets: [all, blue+orange]\nanalysis:\n  cell_types: [blue+orange]\n");
+        let error = parse(&without_singles).unwrap_err().to_string();
+        assert!(error.contains("`analysis.cell_types[0]` = \"blue+orange\": allowed distinct entries among both"), "{error}");
+        let error = parse(&format!("{THREE_TYPES}labels:\n  source: phases\n")).unwrap_err().to_string();
+        assert!(error.contains("the annotator names two-type phases"), "{error}");
     }
 }

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::embed::{Method, Preprocess};
 use crate::labels::{Conflicts, Population};
 use crate::stage::cluster::ClusterOn;
+use crate::stage::diagrams::Subset;
 use crate::stage::labels::LabelSource;
 
 /// The `diagrams:` section of pipeline.yaml.
@@ -219,6 +220,16 @@ impl Default for AnalysisSection {
     }
 }
 
+/// Whether `analysis.cell_types` can name `subset`: one type, or several types (not "all",
+/// which is `both`) each of which is a subset too — the pair's blocks are its own and each of
+/// its types', as `both` is all types' and each type's (the paper's B+O layout).
+fn analysable(subset: &Subset, subsets: &[Subset]) -> bool {
+    match subset.types.len() {
+        1 => true,
+        _ => subset.name != "all" && subset.types.iter().all(|t| subsets.iter().any(|s| s.types == [*t])),
+    }
+}
+
 /// The features a family offers, as (name, vector columns).
 pub fn family_features(family: &str) -> Option<[(&'static str, &'static [&'static str]); 3]> {
     match family {
@@ -245,7 +256,7 @@ fn invalid(key: impl Into<String>, value: impl std::fmt::Display, allowed: impl 
 impl AnalysisSection {
     /// Checks the section against the ground truth it will be scored on and the sweep's cell
     /// types; an error names the key (`analysis.…` or `labels.…`), the value and what is allowed.
-    pub fn validate(&self, labels: &LabelsSection, cell_types: &[String]) -> Result<(), SectionError> {
+    pub fn validate(&self, labels: &LabelsSection, cell_types: &[String], subsets: &[Subset]) -> Result<(), SectionError> {
         match (labels.source, &labels.file) {
             (LabelSource::File, None) => return Err(invalid("labels.file", "null", "a label file when labels.source is file")),
             (LabelSource::Paper | LabelSource::Grid | LabelSource::Phases | LabelSource::None, Some(_)) => {
@@ -253,13 +264,18 @@ impl AnalysisSection {
             }
             _ => {}
         }
-        if matches!(labels.source, LabelSource::Paper | LabelSource::Grid | LabelSource::Phases) && cell_types.len() != 2 {
-            let source = match labels.source {
-                LabelSource::Paper => "paper",
-                LabelSource::Grid => "grid",
-                _ => "phases",
-            };
-            return Err(invalid("labels.source", source, "file or none: the paper's phases are for two cell types"));
+        // The paper's map is looked up by the first two types' adhesions, so it labels any
+        // sweep of two or more types (its three-type figure scores against the blue–orange
+        // phases); the annotator names two-type phases only.
+        match labels.source {
+            LabelSource::Paper | LabelSource::Grid if cell_types.len() < 2 => {
+                let source = if labels.source == LabelSource::Paper { "paper" } else { "grid" };
+                return Err(invalid("labels.source", source, "file or none: the paper's phases need two cell types"));
+            }
+            LabelSource::Phases if cell_types.len() != 2 => {
+                return Err(invalid("labels.source", "phases", "paper, grid, file or none: the annotator names two-type phases"));
+            }
+            _ => {}
         }
         let analysis = self;
         for (index, family) in analysis.families.iter().enumerate() {
@@ -267,13 +283,15 @@ impl AnalysisSection {
                 return Err(invalid(format!("analysis.families[{index}]"), format!("{family:?}"), "distinct names among images, curves, orderparams"));
             }
         }
+        let offered = || {
+            let mut names = vec!["both".to_string()];
+            names.extend(subsets.iter().filter(|s| analysable(s, subsets)).map(|s| s.name.clone()));
+            names.join(", ")
+        };
+        let known = |cells: &str| cells == "both" || subsets.iter().any(|s| s.name == cells && analysable(s, subsets));
         for (index, cells) in analysis.cell_types.iter().enumerate() {
-            if (cells != "both" && !cell_types.contains(cells)) || analysis.cell_types[..index].contains(cells) {
-                return Err(invalid(
-                    format!("analysis.cell_types[{index}]"),
-                    format!("{cells:?}"),
-                    format!("distinct entries among both, {}", cell_types.join(", ")),
-                ));
+            if !known(cells) || analysis.cell_types[..index].contains(cells) {
+                return Err(invalid(format!("analysis.cell_types[{index}]"), format!("{cells:?}"), format!("distinct entries among {}", offered())));
             }
         }
         if let Some(features) = &analysis.features {
@@ -329,8 +347,8 @@ impl AnalysisSection {
                 let names: Vec<&str> = features.iter().map(|(name, _)| *name).collect();
                 return Err(invalid(key("feature"), format!("{:?}", scatter.feature), format!("one of {} (for {})", names.join(", "), scatter.family)));
             }
-            if scatter.cell_types != "both" && !cell_types.contains(&scatter.cell_types) {
-                return Err(invalid(key("cell_types"), format!("{:?}", scatter.cell_types), format!("both, {}", cell_types.join(", "))));
+            if !known(&scatter.cell_types) {
+                return Err(invalid(key("cell_types"), format!("{:?}", scatter.cell_types), offered()));
             }
             if analysis.scatter[..index].contains(scatter) {
                 return Err(invalid(format!("analysis.scatter[{index}]"), scatter.label(), "each feature set once"));
@@ -380,8 +398,10 @@ mod tests {
         assert!(FeaturesSection::default().validate(0).unwrap_err().allowed.contains("diagrams.max_dim = 0"));
         let error = DiagramsSection { threshold: f64::NAN, ..DiagramsSection::default() }.validate().unwrap_err();
         assert_eq!(error.to_string(), "`diagrams.threshold` = NaN: allowed a finite filtration threshold > 0");
+        let types = ["blue".to_string(), "orange".to_string()];
+        let subsets = crate::stage::diagrams::resolve_subsets(&crate::stage::diagrams::default_subset_names(&types), &types).unwrap();
         let no_reduction = AnalysisSection { reductions: vec![], ..AnalysisSection::default() };
-        assert_eq!(no_reduction.validate(&LabelsSection::default(), &["blue".into(), "orange".into()]).unwrap_err().key, "analysis.reductions");
-        assert!(AnalysisSection::default().validate(&LabelsSection::default(), &["blue".into(), "orange".into()]).is_ok());
+        assert_eq!(no_reduction.validate(&LabelsSection::default(), &types, &subsets).unwrap_err().key, "analysis.reductions");
+        assert!(AnalysisSection::default().validate(&LabelsSection::default(), &types, &subsets).is_ok());
     }
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use crate::catalog;
 use crate::pipeline::{Graph, Task};
 use crate::stage::labels::{self as labels_stage, LabelsParams, labels};
-use crate::stage::results::results;
+use crate::stage::results::{ResultsParams, results};
 use crate::stage::{StageError, StageKind, footer};
 use crate::store::{Store, hash_file};
 use crate::table::{self, Table};
@@ -43,7 +43,8 @@ pub(super) fn run_in_process(graph: &Graph, store: &Store, task: &Task, out: &Pa
         }
         StageKind::Results => {
             let (scores, svms) = (input_paths("scores"), input_paths("svm"));
-            results(&scores.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &svms.iter().map(PathBuf::as_path).collect::<Vec<_>>())?
+            let params: ResultsParams = serde_json::from_value(task.params.clone()).map_err(|source| StageError::Params { stage: "results", source })?;
+            results(&scores.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &svms.iter().map(PathBuf::as_path).collect::<Vec<_>>(), &params)?
         }
         other => unreachable!("stage `{}` runs as its own process", other.name()),
     };

@@ -130,8 +130,8 @@ pub const ALL_STAGES: [StageKind; 15] = [
 ];
 
 /// The version of the catalog, which the driver writes; bumped whenever its columns
-/// change (2: `fractions` and `cycle_steps`).
-pub const CATALOG_VERSION: u32 = 2;
+/// change (2: `fractions` and `cycle_steps`; 3: `j_bb`, `j_oo`, `j_bo` for more than two types).
+pub const CATALOG_VERSION: u32 = 3;
 
 impl StageKind {
     pub fn name(self) -> &'static str {

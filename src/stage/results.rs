@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use arrow_array::{Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
+use serde::{Deserialize, Serialize};
 
 use super::StageError;
 use super::score::{Breakdown, Combination};
@@ -18,6 +19,15 @@ pub const VERSION: u32 = 3;
 pub const PAPER_TABLES: &str = include_str!("../../reference/paper_tables_clustering.csv");
 /// The paper's Tables S7–S8 (SVM accuracy at C = 0.5, 1, 2; its lenient scorer).
 pub const PAPER_SVM_TABLES: &str = include_str!("../../reference/paper_tables_svm.csv");
+
+/// Parameters of the `results` task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResultsParams {
+    /// Whether the sweep has the paper's two cell types, so that its rows can stand beside the
+    /// paper's Tables S1–S8 (`both` means blue and orange only then).
+    pub two_types: bool,
+}
 
 /// The paper's names for our combination fields.
 fn paper_key(c: &Combination) -> Option<(String, String, String, String, String)> {
@@ -51,7 +61,9 @@ pub fn reduction_display(reduction: &str) -> String {
 /// Gathers every score row into one table, with the paper's accuracy, precision, recall and F1
 /// beside ours where the paper reports that combination; with SVM rows, one strict and one
 /// lenient accuracy column per C (`svm_strict_c0.5`, …) and the paper's (lenient) value beside.
-pub fn results(scores: &[&Path], svms: &[&Path]) -> Result<RecordBatch, StageError> {
+pub fn results(scores: &[&Path], svms: &[&Path], params: &ResultsParams) -> Result<RecordBatch, StageError> {
+    // The paper's tables are two-type results: another sweep's rows get no paper value.
+    let paper_key = |c: &Combination| if params.two_types { paper_key(c) } else { None };
     let paper = Table::parse_csv(Path::new("paper_tables_clustering.csv"), PAPER_TABLES.as_bytes())?;
     let key = |t: &Table, r: usize| -> Result<(String, String, String, String, String), StageError> {
         Ok((
