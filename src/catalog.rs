@@ -72,8 +72,15 @@ pub fn write(graph: &Graph, store: &Store, catalog: &Task, out: &Path) -> Result
     let width = i32::try_from(types).expect("at most 256 cell types");
     let fractions = FixedSizeListArray::try_new(item.clone(), width, Arc::new(Float64Array::from(fractions)), None)
         .map_err(|source| TableError::Arrow { path: out.into(), source })?;
-    fields.push(Field::new("fractions", DataType::FixedSizeList(item, width), false));
+    fields.push(Field::new("fractions", DataType::FixedSizeList(item.clone(), width), false));
     columns.push(Arc::new(fractions));
+    // The whole K×K adhesion matrix, row-major: the other types' entries of a K > 2 sweep,
+    // which j_bb, j_oo and j_bo do not show.
+    let adhesion: Vec<f64> = models.iter().flat_map(|m| m.adhesion.iter().flatten().copied()).collect();
+    let adhesion = FixedSizeListArray::try_new(item.clone(), width * width, Arc::new(Float64Array::from(adhesion)), None)
+        .map_err(|source| TableError::Arrow { path: out.into(), source })?;
+    fields.push(Field::new("adhesion", DataType::FixedSizeList(item, width * width), false));
+    columns.push(Arc::new(adhesion));
     // Null where the run does not proliferate.
     fields.push(Field::new("cycle_steps", DataType::UInt64, true));
     columns.push(Arc::new(UInt64Array::from(models.iter().map(|m| m.proliferation.as_ref().map(|p| p.cycle_steps)).collect::<Vec<_>>())));

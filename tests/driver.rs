@@ -419,4 +419,10 @@ fn a_three_type_sweep_is_scored_from_pairs_of_types_against_the_blue_orange_phas
         // One accuracy, with no paper value in brackets: the paper's tables are two-type.
         assert!(!row.contains('('), "{row}");
     }
+    // The catalog names each run's blue–orange coordinates and its whole matrix.
+    let catalog = scratch.path().join("data/pipelines/pipeline/catalog.parquet");
+    let read = "import sys, polars as pl\nc = pl.read_parquet(sys.argv[1]).sort('label')\nprint(c['label'][0], c['j_bb'][0], c['j_oo'][0], c['j_bo'][0], c['adhesion'][0].to_list())";
+    let output = std::process::Command::new(python()).args(["-c", read]).arg(&catalog).output().unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(stdout(&output).trim(), "j_bb=0,j_oo=0.01,j_bo=0,rep=0 0.0 0.01 0.0 [0.0, 0.0, 0.05, 0.0, 0.01, 0.05, 0.05, 0.05, 0.09]");
 }

@@ -130,7 +130,7 @@ pub const ALL_STAGES: [StageKind; 15] = [
 ];
 
 /// The version of the catalog, which the driver writes; bumped whenever its columns
-/// change (2: `fractions` and `cycle_steps`; 3: `j_bb`, `j_oo`, `j_bo` for more than two types).
+/// change (2: `fractions` and `cycle_steps`; 3: `j_bb`, `j_oo`, `j_bo` for more than two types, and `adhesion`).
 pub const CATALOG_VERSION: u32 = 3;
 
 impl StageKind {
