@@ -1,7 +1,14 @@
 # The paper's proliferating sweep (Methods L131; Tables S4-S6): 6 x 6 x 6 adhesion values
 # (low adhesion excluded, as the paper), 3 replicates = 648 simulations, contact-inhibited
 # proliferation with an 80,000-step cycle (L129; L219's "e.g. 50,000" is the other reading:
-# set simulate.proliferation.cycle_steps to use it).
+# set simulate.proliferation.cycle_steps to use it). In the authors' box, as the default pipeline
+# and paper-reference-box.yaml (the README says why): their model file has the proliferation in
+# it (`Parameter Sweeps/Differential Adhesion/coculture_model.m`: boxsize = 10 L34,
+# cell_cycle_duration = 80000 L46, contact_inhibition_threshold = 4 L48) and that folder's
+# param_sweep.py starts from num_particles = 200 (their proliferation-rate study starts from
+# 100: proliferation-rate.yaml). Measured 2026-12-18 (one run, J = 0.13 for every pair, the
+# machine shared by four processes): 164 s of CPU at L = 10 (200 → 230 cells: the dense box
+# inhibits division), 144 s at L = 20 (→ 664 cells); 648 runs ≈ 13 h on 2 cores either way.
 name: paper-proliferation
 seed: 20240602
 sweep:
@@ -12,7 +19,8 @@ sweep:
 simulate:
   n_cells: 200
   fractions: [0.6, 0.4]
-  half_width: 20
+  half_width: 10
+  edge_margin: 1.6
   steps: 5000000
   snapshot_every: 50000
   proliferation:
