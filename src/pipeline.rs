@@ -29,6 +29,7 @@ use crate::stage::simulate::{SimulateParams, derive_seed};
 use crate::stage::steady::SteadyTaskParams;
 use crate::stage::svm::SvmTaskParams;
 use crate::store::{InputRef, Lookup, Preimage, Store, StoreError};
+use crate::topology::RipsMethod;
 
 /// One unit of work.
 #[derive(Clone, Debug)]
@@ -90,6 +91,7 @@ impl Graph {
                 threshold: section.threshold,
                 torus_half_width: section.periodic.then_some(point.model.half_width),
                 subsets: pipeline.subsets.clone(),
+                method: RipsMethod::Auto,
             };
             let params = serde_json::to_value(&params).expect("parameters serialise");
             let diagrams = graph.push(format!("diagrams[{label}]"), StageKind::Diagrams, params, vec![("positions".into(), simulation)], Some(index))?;

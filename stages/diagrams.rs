@@ -9,6 +9,7 @@ use clap::Parser;
 use celltopo::stage::diagrams::{DiagramsParams, FrameSelection, default_subset_names, resolve_subsets, run};
 use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
+use celltopo::topology::RipsMethod;
 
 /// Persistence diagrams (H0, H1) of the Vietoris–Rips filtration of cell positions: for all
 /// cells, each type alone, and (K > 2) each pair of types.
@@ -41,6 +42,11 @@ struct Args {
     /// Subsets to analyse (default: all, each type, and pairs when there are more than 2 types).
     #[arg(long, value_delimiter = ',')]
     subsets: Option<Vec<String>>,
+    /// The algorithm: `dense` (every edge within the threshold), `planar` (H0 from the
+    /// Delaunay triangulation: 10^6 points in seconds; Euclidean, --max-dim 0 only), or `auto`
+    /// (planar where it applies from 200 points). All give the same diagram.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "dense", "planar"])]
+    method: String,
 }
 
 fn main() -> ExitCode {
@@ -92,7 +98,12 @@ fn diagrams(args: Args) -> Result<ExitCode> {
     }
     let subset_names = args.subsets.clone().unwrap_or_else(|| default_subset_names(cell_types));
     let subsets = resolve_subsets(&subset_names, cell_types).map_err(|e| anyhow::anyhow!("--subsets{e}"))?;
-    let params = DiagramsParams { frames, max_dim: args.max_dim, threshold: args.threshold, torus_half_width: args.torus_half_width, subsets };
+    let method = match args.method.as_str() {
+        "dense" => RipsMethod::Dense,
+        "planar" => RipsMethod::Planar,
+        _ => RipsMethod::Auto,
+    };
+    let params = DiagramsParams { frames, max_dim: args.max_dim, threshold: args.threshold, torus_half_width: args.torus_half_width, subsets, method };
     let batch = run(&positions, &params)?;
     write_standalone(StageKind::Diagrams, &params, &[("positions", input)], &batch, &[], &args.io.out)?;
     eprintln!("wrote {} ({} pairs)", args.io.out.display(), batch.num_rows());

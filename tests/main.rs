@@ -39,5 +39,6 @@ mod score_svm;
 mod standalone;
 mod steady;
 mod topology_api;
+mod topology_planar;
 mod topology_vs_ripser;
 mod workflow_managers;

@@ -100,6 +100,35 @@ fn csv_positions_from_microscopy_work_and_bad_rows_are_named() {
 }
 
 #[test]
+fn diagrams_method_planar_writes_the_dense_h0_and_refuses_h1() {
+    let scratch = Scratch::new();
+    let diagrams = env!("CARGO_BIN_EXE_diagrams");
+    // A 3 × 3 lattice of both types, and two points that coincide.
+    let mut csv = String::from("x,y,cell_type\n");
+    for i in 0..9 {
+        csv.push_str(&format!("{},{},{}\n", i % 3, i / 3, if i % 2 == 0 { "blue" } else { "orange" }));
+    }
+    csv.push_str("0,0,orange\n");
+    scratch.write("cells.csv", &csv);
+    for method in ["dense", "planar"] {
+        ok(diagrams, &["--input", "cells.csv", "--max-dim", "0", "--method", method, "--out", &format!("{method}.parquet")], &scratch);
+    }
+    // The same rows (the footers differ: each records its method).
+    let rows = |name: &str| {
+        let t = Table::read(&scratch.path().join(name)).unwrap();
+        let (subset, dim, death) = (t.string_column("subset").unwrap(), t.u64_column("dim").unwrap(), t.f64_column("death").unwrap());
+        (0..t.num_rows()).map(|r| (subset[r].clone(), dim[r], death[r].to_bits())).collect::<Vec<_>>()
+    };
+    let planar = rows("planar.parquet");
+    assert_eq!(planar, rows("dense.parquet"));
+    assert_eq!(planar.iter().filter(|(subset, _, _)| subset == "all").count(), 9, "9 positions, the duplicate leaves no bar");
+    let output = run(diagrams, &["--input", "cells.csv", "--method", "planar", "--out", "h1.parquet"], &scratch);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("method planar does not support H1 (max_dim 1); use method dense"), "{}", stderr(&output));
+    assert!(!scratch.path().join("h1.parquet").exists(), "no partial output");
+}
+
+#[test]
 fn invalid_simulation_parameters_are_refused_before_any_work() {
     let scratch = Scratch::new();
     let output = run(env!("CARGO_BIN_EXE_simulate"), &["--fractions", "0.5,0.6", "--seed", "1", "--out", "x.parquet"], &scratch);

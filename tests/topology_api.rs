@@ -1,6 +1,6 @@
 //! Hand-computed diagrams, input validation and output conventions of `rips_persistence`.
 
-use celltopo::topology::{Metric, PersistencePair, RipsOptions, TopologyError, rips_persistence};
+use celltopo::topology::{Metric, PersistencePair, RipsMethod, RipsOptions, TopologyError, rips_persistence};
 
 fn bars(pairs: &[PersistencePair], dim: u8) -> Vec<(f64, f64)> {
     pairs.iter().filter(|p| p.dim == dim).map(|p| (p.birth, p.death)).collect()
@@ -150,6 +150,9 @@ fn options_deserialize_strictly() {
     assert_eq!(parsed, RipsOptions { max_dim: 1, threshold: 12.5, metric: Metric::Torus { half_width: 20.0 }, ..RipsOptions::default() });
     let defaults: RipsOptions = serde_json::from_str("{}").unwrap();
     assert_eq!(defaults, RipsOptions::default());
-    assert_eq!(defaults, RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean, min_relative_persistence: 1e-9 });
+    assert_eq!(defaults, RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean, min_relative_persistence: 1e-9, method: RipsMethod::Auto });
+    let planar: RipsOptions = serde_json::from_str(r#"{"max_dim": 0, "method": "planar"}"#).unwrap();
+    assert_eq!(planar.method, RipsMethod::Planar);
+    assert!(serde_json::from_str::<RipsOptions>(r#"{"method": "reduced"}"#).is_err());
     assert!(serde_json::from_str::<RipsOptions>(r#"{"treshold": 3}"#).is_err());
 }

@@ -1,7 +1,7 @@
 //! The engine against ripser.py diagrams stored in tests/fixtures/topology/rips_cases.json
 //! (regenerate with tests/fixtures/topology/make_fixtures.py; the file records the versions).
 
-use celltopo::topology::{Metric, PersistencePair, RipsOptions, rips_persistence};
+use celltopo::topology::{Metric, PersistencePair, RipsMethod, RipsOptions, rips_persistence};
 use serde_json::Value;
 
 struct Case {
@@ -88,6 +88,22 @@ fn diagrams_match_ripser_py_on_every_fixture() {
             }
         }
     }
+    assert!(failures.is_empty(), "mismatches:\n{}", failures.join("\n"));
+}
+
+#[test]
+fn the_planar_method_gives_ripser_py_s_h0_on_every_euclidean_fixture() {
+    let mut checked = 0;
+    let mut failures = Vec::new();
+    for case in load_cases().iter().filter(|c| c.options.metric == Metric::Euclidean) {
+        let options = RipsOptions { max_dim: 0, method: RipsMethod::Planar, ..case.options.clone() };
+        let pairs = rips_persistence(&case.points, &options).expect("valid input");
+        if let Err(why) = same_multiset(&by_dimension(&pairs, 1)[0], &case.expected[0]) {
+            failures.push(format!("{} H0: {why}", case.name));
+        }
+        checked += 1;
+    }
+    assert!(checked >= 15, "only {checked} Euclidean fixtures");
     assert!(failures.is_empty(), "mismatches:\n{}", failures.join("\n"));
 }
 

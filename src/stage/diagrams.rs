@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::StageError;
 use crate::table::{self, Table};
-use crate::topology::{Metric, RipsOptions, rips_persistence};
+use crate::topology::{Metric, RipsMethod, RipsOptions, rips_persistence};
 
 /// Bump when the diagrams for the same positions and parameters change. 2: bars within
 /// rounding of zero persistence dropped (`RipsOptions::min_relative_persistence`).
@@ -42,6 +42,14 @@ pub struct DiagramsParams {
     /// Half-width of the periodic box when distances are minimum-image.
     pub torus_half_width: Option<f64>,
     pub subsets: Vec<Subset>,
+    /// The persistence algorithm; every method gives the same diagram, so the default `auto`
+    /// is left out of the parameters (and of the task keys).
+    #[serde(default, skip_serializing_if = "is_auto")]
+    pub method: RipsMethod,
+}
+
+fn is_auto(method: &RipsMethod) -> bool {
+    *method == RipsMethod::Auto
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -194,6 +202,7 @@ pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, St
         max_dim: params.max_dim,
         threshold: params.threshold,
         metric: params.torus_half_width.map_or(Metric::Euclidean, |half_width| Metric::Torus { half_width }),
+        method: params.method,
         ..RipsOptions::default()
     };
     let clouds = frames(positions, &params.frames)?;

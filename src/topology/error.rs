@@ -22,6 +22,12 @@ pub enum TopologyError {
     /// Point indices are stored as u32.
     #[error("points has {count} points; at most {max} are supported")]
     TooManyPoints { count: usize, max: usize },
+    /// The planar method cannot triangulate a coordinate of this magnitude.
+    #[error("points[{index}] = ({x}, {y}) is outside the planar method's range (0, or a magnitude in [1.8e-43, 3.2e60]); use method dense")]
+    PlanarCoordinate { index: usize, x: f64, y: f64 },
+    /// The method asked for does not cover these options.
+    #[error("method {method} does not support {what}; use method {instead}")]
+    UnsupportedMethod { method: &'static str, what: &'static str, instead: &'static str },
     /// Edge ranks are stored as u32 (one value is reserved).
     #[error("{count} edges lie within the threshold; at most {max} are supported (lower the threshold)")]
     TooManyEdges { count: usize, max: usize },

@@ -4,13 +4,13 @@ use super::PersistencePair;
 use super::graph::{RankedEdge, edge_length};
 
 /// Disjoint-set forest with path halving and union by size.
-struct DisjointSets {
+pub(super) struct DisjointSets {
     parent: Vec<u32>,
     size: Vec<u32>,
 }
 
 impl DisjointSets {
-    fn new(n: usize) -> Self {
+    pub(super) fn new(n: usize) -> Self {
         DisjointSets { parent: (0..n as u32).collect(), size: vec![1; n] }
     }
 
@@ -24,7 +24,7 @@ impl DisjointSets {
     }
 
     /// Merges the sets of `a` and `b`; false when they were already one set.
-    fn union(&mut self, a: u32, b: u32) -> bool {
+    pub(super) fn union(&mut self, a: u32, b: u32) -> bool {
         let (ra, rb) = (self.find(a), self.find(b));
         if ra == rb {
             return false;

@@ -20,7 +20,9 @@
 //! # Algorithm
 //! * Edges within the threshold come from a uniform grid (cells at least one threshold wide),
 //!   are sorted by (length, endpoints), and each gets its rank in that order.
-//! * H0: union-find over the sorted edges (`src/topology/h0.rs`).
+//! * H0: union-find over the sorted edges (`src/topology/h0.rs`); or, for H0 alone in the
+//!   plane, over the Delaunay triangulation's edges (`src/topology/planar.rs`, the same
+//!   diagram from O(n) edges: 10⁶ points in 1.5 s).
 //! * H1: persistent cohomology with clearing, apparent pairs found geometrically, and a lazy
 //!   implicit coboundary (`src/topology/cohomology.rs` explains the details).
 //!
@@ -35,6 +37,7 @@ mod graph;
 mod grid;
 mod h0;
 mod metric;
+mod planar;
 
 use serde::{Deserialize, Serialize};
 
@@ -55,14 +58,47 @@ pub struct RipsOptions {
     /// Bars with `death − birth <= min_relative_persistence × death` are dropped as rounding
     /// artefacts (see the module notes). Default 1e-9; 0 keeps every bar of positive length.
     pub min_relative_persistence: f64,
+    /// How the diagram is computed; every method gives the same diagram where it applies.
+    /// Default `auto`.
+    pub method: RipsMethod,
 }
+
+/// The algorithm behind [`rips_persistence`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RipsMethod {
+    /// `planar` where it applies and is faster (H0 only, Euclidean, at least
+    /// [`PLANAR_MIN_POINTS`] points), else `dense`.
+    #[default]
+    Auto,
+    /// Every edge within the threshold: H0 by union-find, H1 by persistent cohomology.
+    Dense,
+    /// H0 from the Delaunay triangulation's minimum spanning forest (`planar.rs`): O(n log n)
+    /// time and O(n) memory at any threshold, Euclidean only. H1 is not implemented for it.
+    Planar,
+}
+
+impl RipsMethod {
+    pub fn name(self) -> &'static str {
+        match self {
+            RipsMethod::Auto => "auto",
+            RipsMethod::Dense => "dense",
+            RipsMethod::Planar => "planar",
+        }
+    }
+}
+
+/// Below this many points `auto` keeps the dense engine for H0: the planar method measured
+/// 6.6× faster at 200 points and 14–24× from 1,000 (BENCHMARKS.md, "H0 of large planar
+/// clouds"); below 200 both take under a millisecond and the difference was not measurable.
+pub const PLANAR_MIN_POINTS: usize = 200;
 
 /// The default [`RipsOptions::min_relative_persistence`].
 pub const MIN_RELATIVE_PERSISTENCE: f64 = 1e-9;
 
 impl Default for RipsOptions {
     fn default() -> Self {
-        RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean, min_relative_persistence: MIN_RELATIVE_PERSISTENCE }
+        RipsOptions { max_dim: 1, threshold: 20.0, metric: Metric::Euclidean, min_relative_persistence: MIN_RELATIVE_PERSISTENCE, method: RipsMethod::Auto }
     }
 }
 
@@ -92,6 +128,23 @@ pub fn rips_persistence(points: &[[f64; 2]], opts: &RipsOptions) -> Result<Vec<P
 
 fn persistence_with_lookup_budget(points: &[[f64; 2]], opts: &RipsOptions, dense_budget_bytes: usize) -> Result<Vec<PersistencePair>, TopologyError> {
     validate(points, opts)?;
+    let planar_applies = opts.max_dim == 0 && opts.metric == Metric::Euclidean;
+    let planar = match opts.method {
+        RipsMethod::Auto => planar_applies && points.len() >= PLANAR_MIN_POINTS,
+        RipsMethod::Dense => false,
+        RipsMethod::Planar if opts.max_dim > 0 => {
+            return Err(TopologyError::UnsupportedMethod { method: "planar", what: "H1 (max_dim 1)", instead: "dense" });
+        }
+        RipsMethod::Planar if opts.metric != Metric::Euclidean => {
+            return Err(TopologyError::UnsupportedMethod { method: "planar", what: "the torus metric", instead: "dense" });
+        }
+        RipsMethod::Planar => true,
+    };
+    if planar {
+        let mut pairs = planar::zero_dimensional(points, opts.threshold)?;
+        pairs.sort_by(|x, y| x.birth.total_cmp(&y.birth).then(x.death.total_cmp(&y.death)));
+        return Ok(pairs);
+    }
     let edges = graph::thresholded_edges(points, &opts.metric, opts.threshold);
     // Ranks are u32 and u32::MAX marks "no edge".
     if edges.len() >= graph::NO_EDGE as usize {

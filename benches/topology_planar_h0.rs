@@ -1,0 +1,78 @@
+//! H0 of large planar clouds: the planar method (Delaunay minimum spanning forest) against the
+//! dense engine (every edge within the threshold), CPU time per run, one thread.
+//!
+//! `cargo bench --bench topology_planar_h0` prints one table row per (cloud, N): uniform points
+//! and clumps (σ = 0.7 around one centre per 50 points, half the points; the rest uniform) at
+//! the density of the authors' box (200 cells in 20 × 20: 0.5 per unit area), N = 100 … 10⁶;
+//! the dense engine at threshold 20 up to N = 10⁵ (its edge list grows as N·π·20²·0.5/2).
+//! Both methods' diagrams are compared bar for bar wherever both run.
+
+use celltopo::topology::{RipsMethod, RipsOptions, rips_persistence};
+
+fn cpu_seconds() -> f64 {
+    let mut usage = std::mem::MaybeUninit::<libc::rusage>::uninit();
+    // SAFETY: getrusage writes the struct it is given.
+    let usage = unsafe {
+        libc::getrusage(libc::RUSAGE_SELF, usage.as_mut_ptr());
+        usage.assume_init()
+    };
+    usage.ru_utime.tv_sec as f64 + usage.ru_utime.tv_usec as f64 * 1e-6 + usage.ru_stime.tv_sec as f64 + usage.ru_stime.tv_usec as f64 * 1e-6
+}
+
+struct Lcg(u64);
+
+impl Lcg {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn cloud(shape: &str, n: usize) -> Vec<[f64; 2]> {
+    let side = (n as f64 / 0.5).sqrt();
+    let mut rng = Lcg(n as u64 * 31 + shape.len() as u64);
+    let uniform = |rng: &mut Lcg| [side * rng.unit(), side * rng.unit()];
+    if shape == "uniform" {
+        return (0..n).map(|_| uniform(&mut rng)).collect();
+    }
+    let centres: Vec<[f64; 2]> = (0..(n / 100).max(1)).map(|_| uniform(&mut rng)).collect();
+    (0..n)
+        .map(|i| {
+            if i % 2 == 1 {
+                return uniform(&mut rng);
+            }
+            let (u, v) = (rng.unit().max(1e-12), rng.unit());
+            let r = 0.7 * (-2.0 * u.ln()).sqrt();
+            let c = centres[(i / 2) % centres.len()];
+            [c[0] + r * (std::f64::consts::TAU * v).cos(), c[1] + r * (std::f64::consts::TAU * v).sin()]
+        })
+        .collect()
+}
+
+fn timed(points: &[[f64; 2]], threshold: f64, method: RipsMethod) -> (f64, Vec<(u64, u64)>) {
+    let options = RipsOptions { max_dim: 0, threshold, method, ..RipsOptions::default() };
+    let start = cpu_seconds();
+    let pairs = rips_persistence(points, &options).expect("valid cloud");
+    let cpu = cpu_seconds() - start;
+    (cpu, pairs.iter().map(|p| (p.birth.to_bits(), p.death.to_bits())).collect())
+}
+
+fn main() {
+    println!("| cloud | N | planar, t = 20 (CPU s) | planar, t = ∞ | dense, t = 20 | dense / planar | same diagram |");
+    println!("|---|---:|---:|---:|---:|---:|---|");
+    for shape in ["uniform", "clumps"] {
+        for n in [100, 200, 500, 1_000, 2_000, 5_000, 10_000, 100_000, 1_000_000] {
+            let points = cloud(shape, n);
+            let (planar, planar_bars) = timed(&points, 20.0, RipsMethod::Planar);
+            let (planar_inf, _) = timed(&points, f64::INFINITY, RipsMethod::Planar);
+            let (dense, same) = if n <= 100_000 {
+                let (dense, dense_bars) = timed(&points, 20.0, RipsMethod::Dense);
+                (format!("{dense:.3}"), if dense_bars == planar_bars { "yes".to_string() } else { "**no**".to_string() })
+            } else {
+                ("–".to_string(), "–".to_string())
+            };
+            let ratio = dense.parse::<f64>().map_or("–".to_string(), |d| format!("{:.1}×", d / planar));
+            println!("| {shape} | {n} | {planar:.3} | {planar_inf:.3} | {dense} | {ratio} | {same} |");
+        }
+    }
+}
