@@ -140,7 +140,7 @@ impl Graph {
     /// The blocks of `columns` of `family` for `cells`: `both`, every subset's (the paper's B+O
     /// layout: all, blue, orange); a type, its own; several types joined by '+', theirs and each
     /// type's (blue+orange, blue, orange: the B+O layout of two of three types). Order
-    /// parameters exist for `all` and single types only (`orderparams_subsets`), so a
+    /// parameters exist for `all` and single types only (`orderparams_subset`), so a
     /// combination of several types uses their single types' there.
     fn blocks(&self, family: &str, cells: &str, columns: &[&str]) -> Vec<Block> {
         let subsets = &self.pipeline.subsets;
@@ -229,6 +229,7 @@ impl Graph {
                             family: family.clone(),
                             cell_types: cells.clone(),
                             feature: feature.to_string(),
+                            // Set per reduction by add_combination.
                             reduction: String::new(),
                             group: group.clone(),
                         };
