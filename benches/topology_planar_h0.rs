@@ -57,7 +57,34 @@ fn timed(points: &[[f64; 2]], threshold: f64, method: RipsMethod) -> (f64, Vec<(
     (cpu, pairs.iter().map(|p| (p.birth.to_bits(), p.death.to_bits())).collect())
 }
 
+/// Peak resident memory of this process so far (VmHWM), in kB.
+fn peak_rss_kb() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status.lines().find_map(|l| l.strip_prefix("VmHWM:")).and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok()).unwrap_or(0)
+}
+
 fn main() {
+    // `--points FILE.csv` (x,y rows, no header): the planar H0 of that cloud at threshold ∞,
+    // one JSON line with CPU seconds, peak RSS and the sorted finite deaths' file (for
+    // benches/peers/planar_h0_vs_peers.py, which runs every tool in its own process).
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(i) = args.iter().position(|a| a == "--points") {
+        let text = std::fs::read_to_string(&args[i + 1]).expect("a readable cloud file");
+        let points: Vec<[f64; 2]> = text
+            .lines()
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| {
+                let mut v = l.split(',').map(|x| x.trim().parse::<f64>().expect("a number"));
+                [v.next().expect("x"), v.next().expect("y")]
+            })
+            .collect();
+        let (cpu, bars) = timed(&points, f64::INFINITY, RipsMethod::Planar);
+        let deaths: Vec<String> = bars.iter().map(|b| f64::from_bits(b.1)).filter(|d| d.is_finite()).map(|d| format!("{d:e}")).collect();
+        let out = format!("{}.planar_deaths", args[i + 1]);
+        std::fs::write(&out, deaths.join("\n")).expect("a writable deaths file");
+        println!("{{\"n\":{},\"cpu_s\":{cpu:.4},\"peak_rss_kb\":{},\"deaths\":\"{out}\"}}", points.len(), peak_rss_kb());
+        return;
+    }
     println!("| cloud | N | planar, t = 20 (CPU s) | planar, t = ∞ | dense, t = 20 | dense / planar | same diagram |");
     println!("|---|---:|---:|---:|---:|---:|---|");
     for shape in ["uniform", "clumps"] {
