@@ -17,8 +17,10 @@ use celltopo::topology::RipsMethod;
 /// The input (Parquet, or CSV such as positions segmented from microscopy) needs columns `x`, `y`
 /// and `cell_type` (an index 0, 1, … or a name from --cell-types); optional `sim` and `frame`
 /// give one diagram set per (sim, frame). Output: `sim, frame, step, subset, dim, birth, death`
-/// (death = inf for classes alive at the threshold). Example:
+/// (death = inf for classes alive at the threshold). Examples:
 ///   diagrams --input positions.parquet --out diagrams.parquet --frame final
+///   diagrams --input cells.csv --x x_centroid --y y_centroid --type celltype --cell-types auto \
+///     --max-dim 0 --out section.parquet            # a spatial-omics table, H0 of every type
 #[derive(Parser)]
 #[command(name = "diagrams", version, about, long_about, verbatim_doc_comment)]
 struct Args {
@@ -36,9 +38,19 @@ struct Args {
     /// Use minimum-image distances in the periodic box [-L, L)^2 of this half-width L.
     #[arg(long, value_name = "L")]
     torus_half_width: Option<f64>,
-    /// Cell type names in index order.
+    /// Cell type names in index order; `auto`: the distinct names of a text type column,
+    /// sorted (any spatial-omics annotation: "T cell", "tumour", …).
     #[arg(long, value_delimiter = ',', default_value = "blue,orange")]
     cell_types: Vec<String>,
+    /// The input's x column (a spatial-omics table's `x_centroid`, `X`, …).
+    #[arg(long = "x", default_value = "x", value_name = "COLUMN")]
+    x_column: String,
+    /// The input's y column.
+    #[arg(long = "y", default_value = "y", value_name = "COLUMN")]
+    y_column: String,
+    /// The input's cell-type column (indices 0, 1, … or names).
+    #[arg(long = "type", default_value = "cell_type", value_name = "COLUMN")]
+    type_column: String,
     /// Subsets to analyse (default: all, each type, and pairs when there are more than 2 types).
     #[arg(long, value_delimiter = ',')]
     subsets: Option<Vec<String>>,
@@ -57,7 +69,22 @@ fn diagrams(args: Args) -> Result<ExitCode> {
     args.io.check(&[])?;
     let input = args.io.input.as_path();
     let mut positions = Table::read_any(input)?;
-    let cell_types = &args.cell_types;
+    for (column, standard) in [(&args.x_column, "x"), (&args.y_column, "y"), (&args.type_column, "cell_type")] {
+        positions.rename_column(column, standard).with_context(|| format!("--{} {column}", if standard == "cell_type" { "type" } else { standard }))?;
+    }
+    let auto_types = args.cell_types == ["auto"];
+    let cell_types = &if auto_types {
+        let mut names = positions.string_column("cell_type").context("--cell-types auto needs a text cell-type column")?;
+        names.sort();
+        names.dedup();
+        // '+' joins types in subset names (blue+orange), so a type cannot contain it.
+        if let Some(name) = names.iter().find(|n| n.contains('+')) {
+            bail!("{}: cell type {name:?} contains '+', which joins types in subset names; rename it (e.g. \"CD4 pos\")", input.display());
+        }
+        names
+    } else {
+        args.cell_types.clone()
+    };
     if positions.column("cell_type")?.data_type() == &arrow_schema::DataType::Utf8 {
         // Names: map them to indices with --cell-types, refusing any other name.
         let names = positions.string_column("cell_type")?;

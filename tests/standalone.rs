@@ -129,6 +129,37 @@ fn diagrams_method_planar_writes_the_dense_h0_and_refuses_h1() {
 }
 
 #[test]
+fn diagrams_read_a_spatial_omics_table_by_its_own_column_and_type_names() {
+    let scratch = Scratch::new();
+    let diagrams = env!("CARGO_BIN_EXE_diagrams");
+    // A unit square of two annotated types and one far cell of a third, under a platform's
+    // column names; `auto` names the types from the data, sorted.
+    scratch.write("cells.csv", "cell_id,x_centroid,y_centroid,celltype\n1,0,0,T cell\n2,1,0,T cell\n3,0,1,tumour\n4,1,1,tumour\n5,5,5,B cell\n");
+    let args = ["--input", "cells.csv", "--x", "x_centroid", "--y", "y_centroid", "--type", "celltype", "--cell-types", "auto"];
+    ok(diagrams, &[&args[..], &["--out", "d.parquet"]].concat(), &scratch);
+    let table = Table::read(&scratch.path().join("d.parquet")).unwrap();
+    let mut distinct = table.string_column("subset").unwrap();
+    distinct.sort();
+    distinct.dedup();
+    assert_eq!(distinct, ["B cell", "B cell+T cell", "B cell+tumour", "T cell", "T cell+tumour", "all", "tumour"]);
+    // The two T cells are 1 apart: one bar ending at 1 and one essential class.
+    let (subset, death) = (table.string_column("subset").unwrap(), table.f64_column("death").unwrap());
+    let t_cells: Vec<f64> = (0..table.num_rows()).filter(|&r| subset[r] == "T cell").map(|r| death[r]).collect();
+    assert_eq!(t_cells, [1.0, f64::INFINITY]);
+
+    let output = run(diagrams, &["--input", "cells.csv", "--x", "xc", "--out", "bad.parquet"], &scratch);
+    assert!(
+        stderr(&output).contains("--x xc: cells.csv: column `xc` is missing (columns present: cell_id, x_centroid, y_centroid, celltype)"),
+        "{}",
+        stderr(&output)
+    );
+    scratch.write("plus.csv", "x,y,cell_type\n0,0,CD4+ T\n1,0,B\n");
+    let output = run(diagrams, &["--input", "plus.csv", "--cell-types", "auto", "--out", "bad.parquet"], &scratch);
+    assert!(stderr(&output).contains("cell type \"CD4+ T\" contains '+'"), "{}", stderr(&output));
+    assert!(!scratch.path().join("bad.parquet").exists());
+}
+
+#[test]
 fn invalid_simulation_parameters_are_refused_before_any_work() {
     let scratch = Scratch::new();
     let output = run(env!("CARGO_BIN_EXE_simulate"), &["--fractions", "0.5,0.6", "--seed", "1", "--out", "x.parquet"], &scratch);
