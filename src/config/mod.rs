@@ -551,8 +551,6 @@ fn adhesion_axis_len(sweep: &Sweep) -> usize {
     len(&sweep.j_bo).saturating_mul(len(&sweep.j_bb)).saturating_mul(len(&sweep.j_oo))
 }
 
-/// The adhesion axis: (coordinates, matrix to set, the key a bad matrix is reported at).
-#[allow(clippy::type_complexity)]
 /// What one value of the adhesion axis sets in a point's model.
 #[derive(Clone, Debug)]
 enum AdhesionValue {

@@ -225,13 +225,8 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
     let paper: Vec<Option<f64>> =
         results.column("paper_accuracy")?.as_any().downcast_ref::<arrow_array::Float64Array>().map(|a| a.iter().collect()).unwrap_or_default();
     let groups = results.nullable_string_column("group")?;
-    let grouped = groups.iter().any(Option::is_some);
-    let mut group_order: Vec<String> = Vec::new();
-    for g in groups.iter().flatten() {
-        if !group_order.contains(g) {
-            group_order.push(g.clone());
-        }
-    }
+    let group_order = super::results::group_order(results)?;
+    let grouped = !group_order.is_empty();
     let group_rank = |r: usize| groups[r].as_ref().map_or(0, |g| group_order.iter().position(|x| x == g).expect("listed"));
     let mut rows: Vec<usize> = (0..results.num_rows()).collect();
     rows.sort_by_key(|&r| (family[r].clone(), reduction[r].clone(), order(&CELL_ORDER, &cells[r]), order(&FEATURE_ORDER, &feature[r]), group_rank(r)));

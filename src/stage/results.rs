@@ -267,18 +267,27 @@ fn phase_table(results: &Table) -> Result<String, StageError> {
 /// by it orders the table).
 type RowKey = (String, String, String, String, String);
 
+/// The groups of a grouped analysis's rows (`analysis.group_by`), in order of first
+/// appearance, which is sweep order; empty for an ungrouped one.
+pub fn group_order(results: &Table) -> Result<Vec<String>, StageError> {
+    let mut order: Vec<String> = Vec::new();
+    for group in results.nullable_string_column("group")?.into_iter().flatten() {
+        if !order.contains(&group) {
+            order.push(group);
+        }
+    }
+    Ok(order)
+}
+
 /// One-to-one accuracy of every combination per group of a grouped analysis
 /// (`analysis.group_by`): rows the combinations, columns the groups in sweep order.
 fn group_table(results: &Table) -> Result<String, StageError> {
     let combinations = Combination::read_all(results)?;
     let accuracy = results.f64_column("accuracy")?;
-    let mut groups: Vec<String> = Vec::new();
+    let groups = group_order(results)?;
     let mut rows: BTreeMap<RowKey, BTreeMap<String, f64>> = BTreeMap::new();
     for (c, value) in combinations.into_iter().zip(accuracy) {
         let group = c.group.unwrap_or_default();
-        if !groups.contains(&group) {
-            groups.push(group.clone());
-        }
         rows.entry((c.population, c.family, c.cell_types, c.feature, reduction_display(&c.reduction))).or_default().insert(group, value);
     }
     let mut out = format!(

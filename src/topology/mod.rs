@@ -140,20 +140,20 @@ fn persistence_with_lookup_budget(points: &[[f64; 2]], opts: &RipsOptions, dense
         }
         RipsMethod::Planar => true,
     };
-    if planar {
-        let mut pairs = planar::zero_dimensional(points, opts.threshold)?;
-        pairs.sort_by(|x, y| x.birth.total_cmp(&y.birth).then(x.death.total_cmp(&y.death)));
-        return Ok(pairs);
-    }
-    let edges = graph::thresholded_edges(points, &opts.metric, opts.threshold);
-    // Ranks are u32 and u32::MAX marks "no edge".
-    if edges.len() >= graph::NO_EDGE as usize {
-        return Err(TopologyError::TooManyEdges { count: edges.len(), max: graph::NO_EDGE as usize - 1 });
-    }
-    let (mut pairs, merges) = h0::zero_dimensional(points.len(), &edges);
-    if opts.max_dim >= 1 {
-        pairs.extend(cohomology::one_dimensional(points, &opts.metric, &edges, &merges, dense_budget_bytes));
-    }
+    let mut pairs = if planar {
+        planar::zero_dimensional(points, opts.threshold)?
+    } else {
+        let edges = graph::thresholded_edges(points, &opts.metric, opts.threshold);
+        // Ranks are u32 and u32::MAX marks "no edge".
+        if edges.len() >= graph::NO_EDGE as usize {
+            return Err(TopologyError::TooManyEdges { count: edges.len(), max: graph::NO_EDGE as usize - 1 });
+        }
+        let (mut pairs, merges) = h0::zero_dimensional(points.len(), &edges);
+        if opts.max_dim >= 1 {
+            pairs.extend(cohomology::one_dimensional(points, &opts.metric, &edges, &merges, dense_budget_bytes));
+        }
+        pairs
+    };
     // Essential classes (death = +inf) always stay; `tolerance × inf` would drop them.
     pairs.retain(|p| p.death == f64::INFINITY || p.death - p.birth > opts.min_relative_persistence * p.death);
     pairs.sort_by(|x, y| x.dim.cmp(&y.dim).then(x.birth.total_cmp(&y.birth)).then(x.death.total_cmp(&y.death)));
