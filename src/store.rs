@@ -296,7 +296,11 @@ impl Store {
     /// no live process is writing them.
     pub fn remove_leftovers(&self, key: &Key) -> Result<(), StoreError> {
         // Both `.tmp-<key>-…` (artifacts) and `.tmp-<key>.json-…` (records and sidecars).
-        let prefix = format!(".tmp-{key}");
+        self.remove_temporaries(key, &format!(".tmp-{key}"))
+    }
+
+    /// Removes the files of `key`'s shard whose names start with `prefix`.
+    fn remove_temporaries(&self, key: &Key, prefix: &str) -> Result<(), StoreError> {
         let shard = self.shard(key);
         let entries = match fs::read_dir(&shard) {
             Ok(entries) => entries,
@@ -304,7 +308,7 @@ impl Store {
             Err(e) => return Err(io_err(&shard)(e)),
         };
         for entry in entries.filter_map(Result::ok) {
-            if entry.file_name().to_str().is_some_and(|name| name.starts_with(&prefix)) {
+            if entry.file_name().to_str().is_some_and(|name| name.starts_with(prefix)) {
                 let _ = fs::remove_file(entry.path());
             }
         }
@@ -467,6 +471,11 @@ impl Store {
         let taken_ns = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos() as i128);
         let fingerprint = Fingerprint { artifact: FileStat::of(artifact), record: FileStat::of(&record), taken_ns };
         let bytes = serde_json::to_vec(&fingerprint).expect("fingerprints serialise");
+        // Fingerprints are written without the key's lock (lookups refresh them), so a killed
+        // lookup's temporary is not cleared by the next task run, which a cached key never
+        // has: clear it here, on the slow path that has just re-hashed the whole artifact. A
+        // concurrent writer whose temporary this removes only loses its cache write.
+        let _ = self.remove_temporaries(key, &format!(".tmp-{key}.stat-"));
         let _ = write_atomically(&self.fingerprint_path(key), &bytes, false);
     }
 
@@ -680,6 +689,21 @@ mod tests {
         assert!(store.verify_all().unwrap().is_empty());
         assert_eq!(store.lookup(&preimage(2).key().unwrap()).unwrap(), Lookup::Missing);
         assert_eq!(store.recorded_keys().unwrap(), vec![record.key]);
+        let leftovers: Vec<_> = store.object_files().unwrap().into_iter().filter(|(_, n)| n.starts_with(".tmp-")).collect();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
+    }
+
+    #[test]
+    fn a_killed_fingerprint_write_leaves_nothing_after_the_next_lookup() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).unwrap();
+        let key = publish(&store, 1).key;
+        // What a lookup killed inside `write_atomically` leaves: the temporary, no fingerprint.
+        fs::remove_file(store.fingerprint_path(&key)).unwrap();
+        let stray = store.shard(&key).join(format!(".tmp-{key}.stat-AbC123"));
+        fs::write(&stray, b"{\"artif").unwrap();
+        assert_eq!(store.lookup(&key).unwrap(), Lookup::Valid);
+        assert!(store.fingerprint_path(&key).exists(), "the re-hash fingerprints it again");
         let leftovers: Vec<_> = store.object_files().unwrap().into_iter().filter(|(_, n)| n.starts_with(".tmp-")).collect();
         assert!(leftovers.is_empty(), "{leftovers:?}");
     }
