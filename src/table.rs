@@ -106,19 +106,39 @@ pub struct Table {
 }
 
 impl Table {
+    /// Reads a Parquet file, or a directory of Parquet parts as Dask, SpatialData
+    /// (`points/<name>/points.parquet/part.N.parquet`) and Spark write them: every `*.parquet`
+    /// file in it, in natural order of their names (part.2 before part.10), as one table. The
+    /// footer metadata is the first part's.
     pub fn read(path: &Path) -> Result<Table, TableError> {
-        let file = File::open(path).map_err(|source| TableError::Io { path: path.to_path_buf(), source })?;
-        if file.metadata().map_err(|source| TableError::Io { path: path.to_path_buf(), source })?.len() == 0 {
-            return Err(TableError::Empty { path: path.to_path_buf(), expected: "a Parquet file" });
+        if path.is_dir() {
+            return Table::read_parts(path);
         }
-        let parquet = |source| TableError::Parquet { path: path.to_path_buf(), source };
-        let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(parquet)?;
-        let metadata = key_value_map(builder.metadata().file_metadata().key_value_metadata());
-        let schema = builder.schema().clone();
-        let reader = builder.build().map_err(parquet)?;
-        let batches: Vec<RecordBatch> = reader.collect::<Result<_, _>>().map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;
+        let ParquetBatches { schema, batches, metadata } = read_parquet_batches(path)?;
         let batch = arrow_select_concat(&schema, &batches).map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;
         Ok(Table { path: path.to_path_buf(), batch, metadata })
+    }
+
+    fn read_parts(directory: &Path) -> Result<Table, TableError> {
+        let parts = parquet_parts(directory)?;
+        let Some(first) = parts.first() else {
+            return Err(TableError::Empty { path: directory.to_path_buf(), expected: "a Parquet file or a directory of *.parquet parts" });
+        };
+        let ParquetBatches { schema, mut batches, metadata } = read_parquet_batches(first)?;
+        for part in &parts[1..] {
+            let ParquetBatches { schema: part_schema, batches: part_batches, .. } = read_parquet_batches(part)?;
+            if part_schema.fields() != schema.fields() {
+                return Err(TableError::BadValue {
+                    path: part.clone(),
+                    column: String::new(),
+                    row: 0,
+                    message: format!("its columns differ from the first part's ({}): {part_schema} against {schema}", first.display()),
+                });
+            }
+            batches.extend(part_batches);
+        }
+        let batch = arrow_select_concat(&schema, &batches).map_err(|source| TableError::Arrow { path: directory.to_path_buf(), source })?;
+        Ok(Table { path: directory.to_path_buf(), batch, metadata })
     }
 
     /// Reads a CSV file with a header row (e.g. positions segmented from microscopy): a column
@@ -275,22 +295,32 @@ impl Table {
             .collect()
     }
 
-    /// A string column (Utf8, LargeUtf8 or Utf8View, as Polars writes) whose nulls stay `None`.
+    /// Whether column `name` holds text: Utf8, LargeUtf8 or Utf8View (as Polars writes), or a
+    /// dictionary of those (a pandas categorical, as AnnData and SpatialData write cell types).
+    pub fn is_text_column(&self, name: &str) -> Result<bool, TableError> {
+        let text = |t: &DataType| matches!(t, DataType::Utf8 | DataType::LargeUtf8 | DataType::Utf8View);
+        Ok(match self.column(name)?.data_type() {
+            DataType::Dictionary(_, values) => text(values),
+            other => text(other),
+        })
+    }
+
+    /// A text column (see `is_text_column`) whose nulls stay `None`.
     pub fn nullable_string_column(&self, name: &str) -> Result<Vec<Option<String>>, TableError> {
         use arrow_array::cast::AsArray;
         let column = self.column(name)?;
-        let owned = |v: Option<&str>| v.map(String::from);
-        let strings = column
-            .as_string_opt::<i32>()
-            .map(|a| a.iter().map(owned).collect())
-            .or_else(|| column.as_string_opt::<i64>().map(|a| a.iter().map(owned).collect()))
-            .or_else(|| column.as_string_view_opt().map(|a| a.iter().map(owned).collect()));
-        strings.ok_or_else(|| TableError::WrongType {
+        let wrong_type = || TableError::WrongType {
             path: self.path.clone(),
             column: name.into(),
             found: column.data_type().to_string(),
-            expected: "Utf8".into(),
-        })
+            expected: "text (Utf8, or a dictionary of Utf8)".into(),
+        };
+        if let Some(dictionary) = column.as_any_dictionary_opt() {
+            let names = plain_strings(dictionary.values().as_ref()).ok_or_else(wrong_type)?;
+            let keys = dictionary.normalized_keys();
+            return Ok((0..column.len()).map(|row| if column.is_null(row) { None } else { names[keys[row]].clone() }).collect());
+        }
+        plain_strings(column.as_ref()).ok_or_else(wrong_type)
     }
 
     pub fn string_column(&self, name: &str) -> Result<Vec<String>, TableError> {
@@ -375,6 +405,77 @@ impl Table {
             None => Ok(()),
         }
     }
+}
+
+/// The `*.parquet` files of a directory of parts (see [`Table::read`]), in natural order of
+/// their names.
+pub fn parquet_parts(directory: &Path) -> Result<Vec<PathBuf>, TableError> {
+    let io = |source| TableError::Io { path: directory.to_path_buf(), source };
+    let mut parts: Vec<PathBuf> = std::fs::read_dir(directory)
+        .map_err(io)?
+        .map(|entry| entry.map(|e| e.path()))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(io)?
+        .into_iter()
+        .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "parquet"))
+        .collect();
+    parts.sort_by(|a, b| natural_order(&a.to_string_lossy(), &b.to_string_lossy()));
+    Ok(parts)
+}
+
+/// The values of a Utf8, LargeUtf8 or Utf8View array; None for any other type.
+fn plain_strings(column: &dyn Array) -> Option<Vec<Option<String>>> {
+    use arrow_array::cast::AsArray;
+    let owned = |v: Option<&str>| v.map(String::from);
+    column
+        .as_string_opt::<i32>()
+        .map(|a| a.iter().map(owned).collect())
+        .or_else(|| column.as_string_opt::<i64>().map(|a| a.iter().map(owned).collect()))
+        .or_else(|| column.as_string_view_opt().map(|a| a.iter().map(owned).collect()))
+}
+
+/// One Parquet file as read: its schema, record batches and footer metadata.
+struct ParquetBatches {
+    schema: arrow_schema::SchemaRef,
+    batches: Vec<RecordBatch>,
+    metadata: BTreeMap<String, String>,
+}
+
+fn read_parquet_batches(path: &Path) -> Result<ParquetBatches, TableError> {
+    let file = File::open(path).map_err(|source| TableError::Io { path: path.to_path_buf(), source })?;
+    if file.metadata().map_err(|source| TableError::Io { path: path.to_path_buf(), source })?.len() == 0 {
+        return Err(TableError::Empty { path: path.to_path_buf(), expected: "a Parquet file" });
+    }
+    let parquet = |source| TableError::Parquet { path: path.to_path_buf(), source };
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(parquet)?;
+    let metadata = key_value_map(builder.metadata().file_metadata().key_value_metadata());
+    let schema = builder.schema().clone();
+    let reader = builder.build().map_err(parquet)?;
+    let batches = reader.collect::<Result<_, _>>().map_err(|source| TableError::Arrow { path: path.to_path_buf(), source })?;
+    Ok(ParquetBatches { schema, batches, metadata })
+}
+
+/// Orders names with their digit runs compared as numbers ("part.2" < "part.10"), then as text.
+fn natural_order(a: &str, b: &str) -> std::cmp::Ordering {
+    // Each digit run becomes a fixed-width number (runs beyond 20 digits compare as text), so
+    // the keys compare as strings.
+    let key = |name: &str| {
+        let mut key = String::new();
+        let mut digits = String::new();
+        for c in name.chars().chain(std::iter::once('\0')) {
+            if c.is_ascii_digit() {
+                digits.push(c);
+                continue;
+            }
+            if !digits.is_empty() {
+                key.push_str(&format!("{:0>20}", digits.trim_start_matches('0')));
+                digits.clear();
+            }
+            key.push(c);
+        }
+        key
+    };
+    key(a).cmp(&key(b)).then_with(|| a.cmp(b))
 }
 
 fn arrow_select_concat(schema: &arrow_schema::SchemaRef, batches: &[RecordBatch]) -> Result<RecordBatch, ArrowError> {
@@ -474,5 +575,39 @@ mod tests {
         assert!(wrong.contains("`sim` has type Utf8"), "{wrong}");
         let fraction = table.u64_column("x").unwrap_err().to_string();
         assert!(fraction.contains("row 0") && fraction.contains("0.5"), "{fraction}");
+    }
+
+    #[test]
+    fn a_directory_of_parts_reads_in_natural_order_and_a_stray_schema_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let parts = dir.path().join("points.parquet");
+        std::fs::create_dir(&parts).unwrap();
+        let rows = |names: Vec<&str>, x: Vec<f64>| {
+            let schema = Schema::new(vec![Field::new("sim", DataType::Utf8, false), Field::new("x", DataType::Float64, false)]);
+            RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(names)), f64_array(x)]).unwrap()
+        };
+        // Written out of order; part.2 comes before part.10 (not as text), and other files are
+        // not parts.
+        write_parquet(&parts.join("part.10.parquet"), &rows(vec!["c"], vec![3.0]), &BTreeMap::new()).unwrap();
+        write_parquet(&parts.join("part.2.parquet"), &rows(vec!["a", "b"], vec![1.0, 2.0]), &BTreeMap::new()).unwrap();
+        std::fs::write(parts.join("_SUCCESS"), "").unwrap();
+        let table = Table::read(&parts).unwrap();
+        assert_eq!(table.string_column("sim").unwrap(), ["a", "b", "c"]);
+        assert_eq!(table.f64_column("x").unwrap(), [1.0, 2.0, 3.0]);
+
+        write_parquet(&parts.join("part.11.parquet"), &sample(), &BTreeMap::new()).unwrap();
+        let error = Table::read(&parts).err().expect("a part with other columns").to_string();
+        assert!(error.contains("part.11.parquet") && error.contains("its columns differ from the first part's"), "{error}");
+    }
+
+    #[test]
+    fn a_categorical_text_column_reads_as_its_names_with_nulls_kept() {
+        use arrow_array::{DictionaryArray, types::Int8Type};
+        let types: DictionaryArray<Int8Type> = vec![Some("tumour"), None, Some("T cell"), Some("tumour")].into_iter().collect();
+        let table = test_table(vec![("celltype", Arc::new(types) as ArrayRef), ("x", f64_array(vec![0.0; 4]))]);
+        assert!(table.is_text_column("celltype").unwrap());
+        assert!(!table.is_text_column("x").unwrap());
+        let names = table.nullable_string_column("celltype").unwrap();
+        assert_eq!(names, [Some("tumour".to_string()), None, Some("T cell".to_string()), Some("tumour".to_string())]);
     }
 }

@@ -14,13 +14,17 @@ use celltopo::topology::RipsMethod;
 /// Persistence diagrams (H0, H1) of the Vietoris–Rips filtration of cell positions: for all
 /// cells, each type alone, and (K > 2) each pair of types.
 ///
-/// The input (Parquet, or CSV such as positions segmented from microscopy) needs columns `x`, `y`
-/// and `cell_type` (an index 0, 1, … or a name from --cell-types); optional `sim` and `frame`
-/// give one diagram set per (sim, frame). Output: `sim, frame, step, subset, dim, birth, death`
-/// (death = inf for classes alive at the threshold). Examples:
+/// The input (Parquet, a folder of Parquet parts such as SpatialData's points element, or CSV
+/// such as positions segmented from microscopy) needs columns `x`, `y` and `cell_type` (an index
+/// 0, 1, … or a name, text or categorical, from --cell-types); optional `sim` and `frame` give
+/// one diagram set per (sim, frame); AnnData: `scripts/h5ad_to_parquet.py` first. Output: `sim,
+/// frame, step, subset, dim, birth, death` (death = inf for classes alive at the threshold).
+/// Examples:
 ///   diagrams --input positions.parquet --out diagrams.parquet --frame final
 ///   diagrams --input cells.csv --x x_centroid --y y_centroid --type celltype --cell-types auto \
 ///     --max-dim 0 --out section.parquet            # a spatial-omics table, H0 of every type
+///   diagrams --input section.zarr/points/cells/points.parquet --type celltype --cell-types auto \
+///     --out section.parquet                        # SpatialData's points, read directly
 #[derive(Parser)]
 #[command(name = "diagrams", version, about, long_about, verbatim_doc_comment)]
 struct Args {
@@ -85,7 +89,7 @@ fn diagrams(args: Args) -> Result<ExitCode> {
     } else {
         args.cell_types.clone()
     };
-    if positions.column("cell_type")?.data_type() == &arrow_schema::DataType::Utf8 {
+    if positions.is_text_column("cell_type")? {
         // Names: map them to indices with --cell-types, refusing any other name.
         let names = positions.string_column("cell_type")?;
         let indices = names

@@ -36,6 +36,7 @@ mod report_html;
 mod report_palette;
 mod score_metrics;
 mod score_svm;
+mod spatial_input;
 mod standalone;
 mod steady;
 mod topology_api;

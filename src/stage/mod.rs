@@ -279,8 +279,7 @@ pub fn write_standalone<P: Serialize>(
 ) -> Result<(), StageError> {
     let mut refs = Vec::with_capacity(inputs.len());
     for (role, path) in inputs {
-        let digest = crate::store::hash_file(path).map_err(|source| StageError::Hash { path: path.to_path_buf(), source })?.0;
-        refs.push(InputRef { role: role.to_string(), key: digest.blake3 });
+        refs.push(InputRef { role: role.to_string(), key: input_key(path)? });
     }
     let params = serde_json::to_value(params).map_err(|source| StageError::Params { stage: stage.name(), source })?;
     let mut meta = footer(&standalone_preimage(stage, params, refs), None);
@@ -291,6 +290,22 @@ pub fn write_standalone<P: Serialize>(
     crate::output::refuse_input(out, &inputs.iter().map(|(_, path)| *path).collect::<Vec<_>>())?;
     table::write_parquet_atomically(out, batch, &meta)?;
     Ok(())
+}
+
+/// A standalone input's key: the blake3 of its bytes, or for a directory of Parquet parts (see
+/// `Table::read`) the blake3 of its parts' names and keys, in their reading order.
+fn input_key(path: &Path) -> Result<crate::canonical::Key, StageError> {
+    let hash =
+        |file: &Path| crate::store::hash_file(file).map(|(digest, _)| digest.blake3).map_err(|source| StageError::Hash { path: file.to_path_buf(), source });
+    if !path.is_dir() {
+        return hash(path);
+    }
+    let mut hasher = blake3::Hasher::new();
+    for part in table::parquet_parts(path)? {
+        let name = part.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        hasher.update(format!("{name}\0{}\n", hash(&part)?).as_bytes());
+    }
+    Ok(crate::canonical::Key::from_hash(hasher.finalize()))
 }
 
 /// The preimage of a standalone run: the same as the driver's except that inputs are keyed by
