@@ -24,4 +24,5 @@ pub mod stage;
 pub mod steady;
 pub mod store;
 pub mod table;
+pub mod tiling;
 pub mod topology;

@@ -92,6 +92,7 @@ impl Graph {
                 torus_half_width: section.periodic.then_some(point.model.half_width),
                 subsets: pipeline.subsets.clone(),
                 method: RipsMethod::Auto,
+                tiles: None,
             };
             let params = serde_json::to_value(&params).expect("parameters serialise");
             let diagrams = graph.push(format!("diagrams[{label}]"), StageKind::Diagrams, params, vec![("positions".into(), simulation)], Some(index))?;

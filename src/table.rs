@@ -323,6 +323,11 @@ impl Table {
         plain_strings(column.as_ref()).ok_or_else(wrong_type)
     }
 
+    /// A text column as it is, or an integer column as decimal text (cluster ids, sample ids).
+    pub fn string_or_number_column(&self, name: &str) -> Result<Vec<String>, TableError> {
+        if self.is_text_column(name)? { self.string_column(name) } else { Ok(self.u64_column(name)?.iter().map(u64::to_string).collect()) }
+    }
+
     pub fn string_column(&self, name: &str) -> Result<Vec<String>, TableError> {
         self.no_nulls(name, self.column(name)?)?;
         Ok(self.nullable_string_column(name)?.into_iter().map(Option::unwrap_or_default).collect())

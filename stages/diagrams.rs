@@ -6,7 +6,7 @@ use std::sync::Arc;
 use anyhow::{Context, Result, bail};
 use clap::Parser;
 
-use celltopo::stage::diagrams::{DiagramsParams, FrameSelection, default_subset_names, resolve_subsets, run};
+use celltopo::stage::diagrams::{DiagramsParams, FrameSelection, TileParams, default_subset_names, resolve_subsets, run};
 use celltopo::stage::{StageKind, write_standalone};
 use celltopo::table::Table;
 use celltopo::topology::RipsMethod;
@@ -63,6 +63,15 @@ struct Args {
     /// (planar where it applies from 200 points). All give the same diagram.
     #[arg(long, default_value = "auto", value_parser = ["auto", "dense", "planar"])]
     method: String,
+    /// Cut each section into square windows of this side (in the coordinates' unit), starting at
+    /// its lowest x and y: one diagram set per window, named `SIM@column,row`, with the window's
+    /// lower-left corner in `tile_x`, `tile_y`. The features, embedding and clustering of the
+    /// windows then map back to space (`tilemap`).
+    #[arg(long, value_name = "SIZE")]
+    tile: Option<f64>,
+    /// With --tile: windows with fewer cells get no diagrams (their topology is noise).
+    #[arg(long, default_value_t = 10, value_name = "N", requires = "tile")]
+    tile_min_cells: usize,
 }
 
 fn main() -> ExitCode {
@@ -134,7 +143,16 @@ fn diagrams(args: Args) -> Result<ExitCode> {
         "planar" => RipsMethod::Planar,
         _ => RipsMethod::Auto,
     };
-    let params = DiagramsParams { frames, max_dim: args.max_dim, threshold: args.threshold, torus_half_width: args.torus_half_width, subsets, method };
+    if let Some(size) = args.tile {
+        if !(size.is_finite() && size > 0.0) {
+            bail!("--tile {size}: allowed a finite window side > 0");
+        }
+        if args.torus_half_width.is_some() {
+            bail!("--tile with --torus-half-width: windows of a periodic box are not periodic; cut the section without the torus");
+        }
+    }
+    let tiles = args.tile.map(|size| TileParams { size, min_cells: args.tile_min_cells });
+    let params = DiagramsParams { frames, max_dim: args.max_dim, threshold: args.threshold, torus_half_width: args.torus_half_width, subsets, method, tiles };
     let batch = run(&positions, &params)?;
     write_standalone(StageKind::Diagrams, &params, &[("positions", input)], &batch, &[], &args.io.out)?;
     eprintln!("wrote {} ({} pairs)", args.io.out.display(), batch.num_rows());

@@ -39,6 +39,7 @@ mod score_svm;
 mod spatial_input;
 mod standalone;
 mod steady;
+mod tiles;
 mod topology_api;
 mod topology_planar;
 mod topology_vs_ripser;

@@ -18,7 +18,8 @@
 //!   parameter, optionally with each phase's fitted Gaussian drawn as a dashed ellipse;
 //! - [`swarm_box_png`]: beeswarm and box plot per group (distances to a phase's centre);
 //! - [`bar_chart_png`]: accuracy bars, ours beside the paper's;
-//! - [`confusion_png`]: confusion matrices.
+//! - [`confusion_png`]: confusion matrices;
+//! - [`tile_map_png`]: a tissue section's windows coloured by cluster.
 
 mod bars;
 mod canvas;
@@ -32,6 +33,7 @@ mod palette;
 mod scatter;
 mod snapshot;
 mod swarm;
+mod tilemap;
 pub use bars::bar_chart_png;
 pub use confusion::confusion_png;
 pub use curves::curves_png;
@@ -42,3 +44,4 @@ pub use palette::{ELLIPSE_HALO, PHASE_PALETTE, Rgb, cell_type_colour, phase_colo
 pub use scatter::{ColourBy, Ellipse, ordered_categories, scatter_png, scatter_with_ellipses_png};
 pub use snapshot::{DISC_RADIUS, PHASE_DIAGRAM_AXES, SheetAxes, SheetCell, Snapshot, TITLE_BAND_PX, animation_png, contact_sheet_png, snapshot_png, strip_png};
 pub use swarm::{percentile, swarm_box_png};
+pub use tilemap::{MapTile, tile_map_png};

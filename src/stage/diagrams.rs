@@ -4,7 +4,9 @@
 //! Input: a positions table with at least `x`, `y`, `cell_type` (and optionally `sim`, `frame`,
 //! `step`). Output columns: `sim` (Utf8), `frame` (UInt32), `step` (UInt64), `subset` (Utf8),
 //! `dim` (UInt8), `birth`, `death` (Float64; `+inf` for classes alive at the threshold,
-//! including H0's infinite bar, which the features that cannot use it drop later).
+//! including H0's infinite bar, which the features that cannot use it drop later); with
+//! windows (`tiles`), `sim` names the window (`section@column,row`) and `tile_x`, `tile_y`
+//! (Float64) hold its lower-left corner.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -16,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::StageError;
 use crate::table::{self, Table};
+use crate::tiling::Tiling;
 use crate::topology::{Metric, RipsMethod, RipsOptions, rips_persistence};
 
 /// Bump when the diagrams for the same positions and parameters change. 2: bars within
@@ -46,6 +49,18 @@ pub struct DiagramsParams {
     /// is left out of the parameters (and of the task keys).
     #[serde(default, skip_serializing_if = "is_auto")]
     pub method: RipsMethod,
+    /// Windows: each (sim, frame) cut into square tiles, one diagram set per tile (absent: the
+    /// whole cloud, and the task keys of pipelines do not change).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tiles: Option<TileParams>,
+}
+
+/// `diagrams --tile`: the windows' side and the fewest cells a window needs to get diagrams.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TileParams {
+    pub size: f64,
+    pub min_cells: usize,
 }
 
 fn is_auto(method: &RipsMethod) -> bool {
@@ -123,12 +138,35 @@ pub fn default_subset_names(cell_types: &[String]) -> Vec<String> {
     names
 }
 
-/// The cells of one (sim, frame).
+/// The cells of one (sim, frame), or of one window of it.
 pub struct Cloud {
     pub sim: String,
     pub frame: u32,
     pub step: u64,
     pub points: Vec<([f64; 2], u8)>,
+    /// The window's lower-left corner, for the clouds of a tiled section.
+    pub tile_corner: Option<[f64; 2]>,
+}
+
+/// Each cloud cut into windows (see `crate::tiling`): window (column, row) of sim `s` becomes
+/// sim `s@column,row`; windows with fewer than `min_cells` cells are left out.
+pub fn tiled(clouds: Vec<Cloud>, params: &TileParams) -> Result<Vec<Cloud>, StageError> {
+    let mut windows = Vec::new();
+    for cloud in clouds {
+        let positions: Vec<[f64; 2]> = cloud.points.iter().map(|(p, _)| *p).collect();
+        let tiling = Tiling::covering(&positions, params.size)
+            .map_err(|e| StageError::Unsatisfiable { stage: "diagrams", message: format!("sim {:?}: {e}", cloud.sim) })?;
+        for (tile, members) in tiling.assign(&positions, params.min_cells) {
+            windows.push(Cloud {
+                sim: format!("{}@{},{}", cloud.sim, tile.column, tile.row),
+                frame: cloud.frame,
+                step: cloud.step,
+                points: members.iter().map(|&i| cloud.points[i]).collect(),
+                tile_corner: Some(tile.corner),
+            });
+        }
+    }
+    Ok(windows)
 }
 
 /// Groups a positions table by (sim, frame), sorted by (sim, frame), keeping the selected frames.
@@ -167,7 +205,7 @@ pub fn frames(positions: &Table, selection: &FrameSelection) -> Result<Vec<Cloud
         })?;
         groups
             .entry((sim[row].clone(), frame[row]))
-            .or_insert_with(|| Cloud { sim: sim[row].clone(), frame: frame_index, step: step[row], points: Vec::new() })
+            .or_insert_with(|| Cloud { sim: sim[row].clone(), frame: frame_index, step: step[row], points: Vec::new(), tile_corner: None })
             .points
             .push(([x[row], y[row]], t));
     }
@@ -205,7 +243,10 @@ pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, St
         method: params.method,
         ..RipsOptions::default()
     };
-    let clouds = frames(positions, &params.frames)?;
+    let mut clouds = frames(positions, &params.frames)?;
+    if let Some(tiles) = &params.tiles {
+        clouds = tiled(clouds, tiles)?;
+    }
     let work: Vec<(&Cloud, &Subset)> = clouds.iter().flat_map(|c| params.subsets.iter().map(move |s| (c, s))).collect();
     let results: Vec<Vec<crate::topology::PersistencePair>> = work
         .par_iter()
@@ -215,6 +256,7 @@ pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, St
         })
         .collect::<Result<_, _>>()?;
     let rows: usize = results.iter().map(Vec::len).sum();
+    let mut corners: Vec<[f64; 2]> = Vec::with_capacity(if params.tiles.is_some() { rows } else { 0 });
     let (mut sim, mut frame, mut step, mut subset, mut dim, mut birth, mut death) = (
         Vec::with_capacity(rows),
         Vec::with_capacity(rows),
@@ -233,9 +275,12 @@ pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, St
             dim.push(pair.dim);
             birth.push(pair.birth);
             death.push(pair.death);
+            if let Some(corner) = cloud.tile_corner {
+                corners.push(corner);
+            }
         }
     }
-    let schema = Schema::new(vec![
+    let mut fields = vec![
         Field::new("sim", DataType::Utf8, false),
         Field::new("frame", DataType::UInt32, false),
         Field::new("step", DataType::UInt64, false),
@@ -243,8 +288,8 @@ pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, St
         Field::new("dim", DataType::UInt8, false),
         Field::new("birth", DataType::Float64, false),
         Field::new("death", DataType::Float64, false),
-    ]);
-    let columns: Vec<ArrayRef> = vec![
+    ];
+    let mut columns: Vec<ArrayRef> = vec![
         Arc::new(StringArray::from(sim)),
         Arc::new(UInt32Array::from(frame)),
         Arc::new(UInt64Array::from(step)),
@@ -253,7 +298,13 @@ pub fn run(positions: &Table, params: &DiagramsParams) -> Result<RecordBatch, St
         table::f64_array(birth),
         table::f64_array(death),
     ];
-    Ok(RecordBatch::try_new(Arc::new(schema), columns)?)
+    if params.tiles.is_some() {
+        for (axis, name) in ["tile_x", "tile_y"].into_iter().enumerate() {
+            fields.push(Field::new(name, DataType::Float64, false));
+            columns.push(table::f64_array(corners.iter().map(|c| c[axis]).collect()));
+        }
+    }
+    Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
 }
 
 /// Runs a task file from the driver.

@@ -19,6 +19,7 @@ pub mod score;
 pub mod simulate;
 pub mod steady;
 pub mod svm;
+pub mod tilemap;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
