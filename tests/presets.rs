@@ -42,6 +42,8 @@ fn every_preset_has_the_papers_number_of_simulations() {
         ("population-ratio.yaml", 8 * 5),
         // The box experiment's four slices in three boxes.
         ("domain-size.yaml", 8 * 8 * 4 * 3),
+        // The same with proliferation, on the proliferating sweep's grid.
+        ("domain-size-proliferation.yaml", 6 * 6 * 4 * 3),
         // The same slices with a third type, at N = 100 and 200.
         ("three-types.yaml", 8 * 8 * 4 * 2),
     ] {
@@ -49,7 +51,7 @@ fn every_preset_has_the_papers_number_of_simulations() {
     }
     let shipped: BTreeSet<_> =
         std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
-    assert_eq!(shipped.len(), 12, "a preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), 13, "a preset was added without a check here: {shipped:?}");
 }
 
 #[test]
@@ -78,6 +80,12 @@ fn smaller_constant_presets_are_slices_of_the_full_sweep() {
     let at_l10: BTreeSet<String> =
         domain.tasks.iter().filter(|t| t.point.is_some_and(|p| domain.pipeline.points[p].model.half_width == 10.0)).map(|t| t.key.to_string()).collect();
     assert_eq!(at_l10, per_simulation_keys(&graph("box-L10.yaml")));
+    // With proliferation, the L = 10 box is replicate 0 of four slices of the proliferating sweep.
+    let growing = graph("domain-size-proliferation.yaml");
+    let growing_at_l10: BTreeSet<String> =
+        growing.tasks.iter().filter(|t| t.point.is_some_and(|p| growing.pipeline.points[p].model.half_width == 10.0)).map(|t| t.key.to_string()).collect();
+    assert_eq!(growing_at_l10.len(), 6 * 6 * 4 * 7, "144 simulations, 7 per-simulation tasks each");
+    assert!(growing_at_l10.is_subset(&per_simulation_keys(&graph("paper-proliferation.yaml"))));
 }
 
 #[test]
