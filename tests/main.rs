@@ -21,6 +21,7 @@ mod embed_ward;
 mod features_curves;
 mod features_images;
 mod features_orderparams;
+mod features_spatialstats;
 mod model_api;
 mod model_lammps;
 mod model_physics;

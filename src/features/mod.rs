@@ -3,7 +3,9 @@
 //! * [`images`] — persistence images (H1: 2-D over birth × persistence; H0: 1-D over persistence),
 //!   with persim 0.4.1's semantics;
 //! * [`curves`] — Gaussian persistence curves, and the Betti and life curves;
-//! * [`orderparams`] — the authors' radial (homotypic / heterotypic) and angular distributions.
+//! * [`orderparams`] — the authors' radial (homotypic / heterotypic) and angular distributions;
+//!
+//! and, beside them, [`spatialstats`]: the statistics biologists already use (Ripley's K and L).
 //!
 //! Everything is computed in `f64` and returned as `f32`. Every function is deterministic and
 //! single-threaded: callers parallelise over simulations. Subsets (all cells / one type) are
@@ -14,6 +16,7 @@ pub mod curves;
 pub mod images;
 pub mod normal;
 pub mod orderparams;
+pub mod spatialstats;
 
 /// Errors of the `features` module. Each names the offending field or input, its value and what
 /// is allowed.
