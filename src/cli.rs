@@ -1,7 +1,13 @@
 //! What every binary shares at its edge.
 
 use std::error::Error;
+use std::path::Path;
 use std::process::ExitCode;
+use std::sync::Arc;
+
+use anyhow::{Context, bail};
+
+use crate::table::Table;
 
 /// Runs a binary's body and turns its result into the exit status, printing an error as one
 /// readable line with its chain of causes instead of a debug dump. SIGPIPE gets its default
@@ -47,6 +53,85 @@ pub struct StageIo {
     /// The input table (see the description above).
     #[arg(long)]
     pub input: std::path::PathBuf,
+}
+
+/// How a positions table names its columns and cell types: the flags of every binary that reads
+/// cell positions (`diagrams`, `spatialstats`), with their whole story here.
+#[derive(clap::Args, Debug)]
+pub struct PositionsArgs {
+    /// Cell type names in index order; `auto`: the distinct names of a text type column,
+    /// sorted (any spatial-omics annotation: "T cell", "tumour", …).
+    #[arg(long, value_delimiter = ',', default_value = "blue,orange")]
+    pub cell_types: Vec<String>,
+    /// The input's x column (a spatial-omics table's `x_centroid`, `X`, …).
+    #[arg(long = "x", default_value = "x", value_name = "COLUMN")]
+    pub x_column: String,
+    /// The input's y column.
+    #[arg(long = "y", default_value = "y", value_name = "COLUMN")]
+    pub y_column: String,
+    /// The input's cell-type column (indices 0, 1, … or names).
+    #[arg(long = "type", default_value = "cell_type", value_name = "COLUMN")]
+    pub type_column: String,
+}
+
+impl PositionsArgs {
+    /// Reads `input` (Parquet, a folder of parts, or CSV) with its columns renamed to `x`, `y`,
+    /// `cell_type` and the types as indices into the returned names. A name not among
+    /// --cell-types, or an index without a name, is refused with the row that holds it.
+    pub fn read(&self, input: &Path) -> anyhow::Result<(Table, Vec<String>)> {
+        let mut positions = Table::read_any(input)?;
+        for (column, standard) in [(&self.x_column, "x"), (&self.y_column, "y"), (&self.type_column, "cell_type")] {
+            positions.rename_column(column, standard).with_context(|| format!("--{} {column}", if standard == "cell_type" { "type" } else { standard }))?;
+        }
+        let auto_types = self.cell_types == ["auto"];
+        let cell_types = if auto_types {
+            let mut names = positions.string_column("cell_type").context("--cell-types auto needs a text cell-type column")?;
+            names.sort();
+            names.dedup();
+            // '+' joins types in subset names (blue+orange), so a type cannot contain it.
+            if let Some(name) = names.iter().find(|n| n.contains('+')) {
+                bail!("{}: cell type {name:?} contains '+', which joins types in subset names; rename it (e.g. \"CD4 pos\")", input.display());
+            }
+            names
+        } else {
+            self.cell_types.clone()
+        };
+        if positions.is_text_column("cell_type")? {
+            // Names: map them to indices with --cell-types, refusing any other name.
+            let names = positions.string_column("cell_type")?;
+            let indices = names
+                .iter()
+                .enumerate()
+                .map(|(row, name)| {
+                    cell_types.iter().position(|t| t == name).map(|i| i as u8).with_context(|| {
+                        format!(
+                            "{}: column `cell_type`, row {row}: unknown cell type {name:?} (known: {}; set --cell-types)",
+                            input.display(),
+                            cell_types.join(", ")
+                        )
+                    })
+                })
+                .collect::<anyhow::Result<Vec<u8>>>()?;
+            positions.replace_column("cell_type", Arc::new(arrow_array::UInt8Array::from(indices)))?;
+        } else {
+            let largest = positions.u64_column("cell_type")?.into_iter().max().unwrap_or(0);
+            if largest > u8::MAX as u64 {
+                bail!("{}: column `cell_type` holds {largest}; cell type indices go up to 255", input.display());
+            }
+            // A type index without a name is refused, not given an invented one: a 1-based file or
+            // a stray value would otherwise become an extra cell type silently.
+            if largest as usize >= cell_types.len() {
+                bail!(
+                    "{}: column `cell_type` holds {largest}, but --cell-types names {} types ({}); allowed 0 ..= {}, or name every type with --cell-types",
+                    input.display(),
+                    cell_types.len(),
+                    cell_types.join(","),
+                    cell_types.len().saturating_sub(1)
+                );
+            }
+        }
+        Ok((positions, cell_types))
+    }
 }
 
 impl StageIo {

@@ -1,14 +1,12 @@
 //! `diagrams`: Vietoris–Rips persistence diagrams of cell positions, per cell-type subset.
 
 use std::process::ExitCode;
-use std::sync::Arc;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use clap::Parser;
 
 use celltopo::stage::diagrams::{DiagramsParams, FrameSelection, TileParams, default_subset_names, resolve_subsets, run};
 use celltopo::stage::{StageKind, write_standalone};
-use celltopo::table::Table;
 use celltopo::topology::RipsMethod;
 
 /// Persistence diagrams (H0, H1) of the Vietoris–Rips filtration of cell positions: for all
@@ -42,19 +40,8 @@ struct Args {
     /// Use minimum-image distances in the periodic box [-L, L)^2 of this half-width L.
     #[arg(long, value_name = "L")]
     torus_half_width: Option<f64>,
-    /// Cell type names in index order; `auto`: the distinct names of a text type column,
-    /// sorted (any spatial-omics annotation: "T cell", "tumour", …).
-    #[arg(long, value_delimiter = ',', default_value = "blue,orange")]
-    cell_types: Vec<String>,
-    /// The input's x column (a spatial-omics table's `x_centroid`, `X`, …).
-    #[arg(long = "x", default_value = "x", value_name = "COLUMN")]
-    x_column: String,
-    /// The input's y column.
-    #[arg(long = "y", default_value = "y", value_name = "COLUMN")]
-    y_column: String,
-    /// The input's cell-type column (indices 0, 1, … or names).
-    #[arg(long = "type", default_value = "cell_type", value_name = "COLUMN")]
-    type_column: String,
+    #[command(flatten)]
+    positions: celltopo::cli::PositionsArgs,
     /// Subsets to analyse (default: all, each type, and pairs when there are more than 2 types).
     #[arg(long, value_delimiter = ',')]
     subsets: Option<Vec<String>>,
@@ -81,57 +68,8 @@ fn main() -> ExitCode {
 fn diagrams(args: Args) -> Result<ExitCode> {
     args.io.check(&[])?;
     let input = args.io.input.as_path();
-    let mut positions = Table::read_any(input)?;
-    for (column, standard) in [(&args.x_column, "x"), (&args.y_column, "y"), (&args.type_column, "cell_type")] {
-        positions.rename_column(column, standard).with_context(|| format!("--{} {column}", if standard == "cell_type" { "type" } else { standard }))?;
-    }
-    let auto_types = args.cell_types == ["auto"];
-    let cell_types = &if auto_types {
-        let mut names = positions.string_column("cell_type").context("--cell-types auto needs a text cell-type column")?;
-        names.sort();
-        names.dedup();
-        // '+' joins types in subset names (blue+orange), so a type cannot contain it.
-        if let Some(name) = names.iter().find(|n| n.contains('+')) {
-            bail!("{}: cell type {name:?} contains '+', which joins types in subset names; rename it (e.g. \"CD4 pos\")", input.display());
-        }
-        names
-    } else {
-        args.cell_types.clone()
-    };
-    if positions.is_text_column("cell_type")? {
-        // Names: map them to indices with --cell-types, refusing any other name.
-        let names = positions.string_column("cell_type")?;
-        let indices = names
-            .iter()
-            .enumerate()
-            .map(|(row, name)| {
-                cell_types.iter().position(|t| t == name).map(|i| i as u8).with_context(|| {
-                    format!(
-                        "{}: column `cell_type`, row {row}: unknown cell type {name:?} (known: {}; set --cell-types)",
-                        input.display(),
-                        cell_types.join(", ")
-                    )
-                })
-            })
-            .collect::<Result<Vec<u8>>>()?;
-        positions.replace_column("cell_type", Arc::new(arrow_array::UInt8Array::from(indices)))?;
-    } else {
-        let largest = positions.u64_column("cell_type")?.into_iter().max().unwrap_or(0);
-        if largest > u8::MAX as u64 {
-            bail!("{}: column `cell_type` holds {largest}; cell type indices go up to 255", input.display());
-        }
-        // A type index without a name is refused, not given an invented one: a 1-based file or
-        // a stray value would otherwise become an extra cell type silently.
-        if largest as usize >= cell_types.len() {
-            bail!(
-                "{}: column `cell_type` holds {largest}, but --cell-types names {} types ({}); allowed 0 ..= {}, or name every type with --cell-types",
-                input.display(),
-                cell_types.len(),
-                cell_types.join(","),
-                cell_types.len().saturating_sub(1)
-            );
-        }
-    }
+    let (positions, cell_types) = args.positions.read(input)?;
+    let cell_types = &cell_types;
     let frames: FrameSelection = args.frame.parse().map_err(|e| anyhow::anyhow!("--frame {e}"))?;
     if !args.threshold.is_finite() || args.threshold <= 0.0 {
         bail!("--threshold {}: allowed a finite value > 0", args.threshold);

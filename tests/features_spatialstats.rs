@@ -58,3 +58,47 @@ fn on_the_torus_uniform_points_give_pi_r_squared_and_independent_types_cross_at_
         assert!((x - y).abs() <= 1e-12 * x, "{x} vs {y}");
     }
 }
+
+#[test]
+fn the_spatialstats_binary_gives_each_subsets_l_and_the_cross_type_l_by_hand() {
+    let scratch = crate::common::Scratch::new();
+    // A unit square on the torus [−5, 5)² (area 100): blue on one diagonal, orange on the other.
+    // All cells: 8 ordered pairs at distance 1, 4 at √2. Blue alone: one pair at √2. Across:
+    // each blue has both oranges at distance 1.
+    scratch.write("cells.csv", "x,y,cell_type\n0,0,blue\n1,1,blue\n1,0,orange\n0,1,orange\n");
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_spatialstats"))
+        .args(["--input", "cells.csv", "--periodic", "5", "--r-max", "1.5", "--n-r", "3", "--out", "l.parquet"])
+        .current_dir(scratch.path())
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", crate::common::stderr(&output));
+    let table = celltopo::table::Table::read(&scratch.path().join("l.parquet")).unwrap();
+    assert_eq!(table.string_column("subset").unwrap(), ["all", "blue", "orange", "blue+orange"]);
+    let (width, l) = table.vector_column("l").unwrap();
+    assert_eq!(width, 3);
+    let l_of = |k: f64| (k / std::f64::consts::PI).sqrt() as f32;
+    let expected = [
+        [0.0, l_of(100.0 / 12.0 * 8.0), l_of(100.0 / 12.0 * 12.0)],
+        [0.0, 0.0, l_of(100.0 / 2.0 * 2.0)],
+        [0.0, 0.0, l_of(100.0 / 2.0 * 2.0)],
+        [0.0, l_of(100.0 / 4.0 * 4.0), l_of(100.0 / 4.0 * 4.0)],
+    ];
+    for (row, want) in expected.iter().enumerate() {
+        for (k, &w) in want.iter().enumerate() {
+            let got = l[row * width + k];
+            assert!((got - w).abs() <= 1e-6 * w.max(1.0), "row {row} radius {k}: {got} vs {w}");
+        }
+    }
+    // A subset of three types is not a Ripley statistic; a radius beyond the torus is refused.
+    scratch.write("three.csv", "x,y,cell_type\n0,0,a\n1,1,b\n1,0,c\n");
+    let refused = |args: &[&str], says: &str| {
+        let output = std::process::Command::new(env!("CARGO_BIN_EXE_spatialstats")).args(args).current_dir(scratch.path()).output().unwrap();
+        assert!(!output.status.success() && crate::common::stderr(&output).contains(says), "{}", crate::common::stderr(&output));
+    };
+    refused(
+        &["--input", "three.csv", "--cell-types", "auto", "--subsets", "a+b+c", "--out", "bad.parquet"],
+        "Ripley's L is of one type, all cells, or across two types",
+    );
+    refused(&["--input", "cells.csv", "--periodic", "5", "--r-max", "6", "--out", "bad.parquet"], "at most the torus half-width 5");
+    assert!(!scratch.path().join("bad.parquet").exists());
+}

@@ -69,7 +69,13 @@ fn fallback(task: &Task) -> (f64, u64, u64) {
             (cells * number(&model["steps"]) * SECONDS_PER_PARTICLE_STEP, 1_000, 1)
         }
         // Well under a second each at N = 200 (BENCHMARKS.md); minutes at N in the thousands.
-        StageKind::Diagrams | StageKind::Images | StageKind::Curves | StageKind::Orderparams | StageKind::Phases | StageKind::Steady => (120.0, 2_000, 1),
+        StageKind::Diagrams
+        | StageKind::Images
+        | StageKind::Curves
+        | StageKind::Orderparams
+        | StageKind::Spatialstats
+        | StageKind::Phases
+        | StageKind::Steady => (120.0, 2_000, 1),
         StageKind::Catalog | StageKind::Labels | StageKind::Results => (300.0, 2_000, 1),
         // The autoencoder dominates: ~6 s per epoch at 1,536 × 60,000 on one core; faer's
         // packing buffers add ~1 GB on machines that report a large cache.

@@ -1,9 +1,9 @@
-//! The three feature stages — `images`, `curves` (from diagrams) and `orderparams` (from
-//! positions) — and the table layout they share.
+//! The feature stages — `images`, `curves` (from diagrams), `orderparams` and `spatialstats`
+//! (from positions) — and the table layout they share.
 //!
 //! Output: one row per (sim, frame, subset), columns `sim` (Utf8), `frame` (UInt32), `step`
 //! (UInt64), `subset` (Utf8), then one `FixedSizeList<Float32>` column per block: `h0`, `h1`
-//! (images, curves) or `rdf`, `adf` (order parameters). A fixed-size list has one width per
+//! (images, curves), `rdf`, `adf` (order parameters) or `l` (Ripley's L, spatialstats). A fixed-size list has one width per
 //! column, so blocks of different widths (an H0 image has 200 values, an H1 image 200 × 100) are
 //! columns, not rows. 2-D blocks are flattened row-major; the footer key `celltopo.shapes`
 //! gives each block's shape, e.g. `{"h0":[200],"h1":[200,100]}`.
@@ -30,6 +30,9 @@ pub const IMAGES_VERSION: u32 = 1;
 pub const CURVES_VERSION: u32 = 1;
 /// Bump when the order parameters for the same positions and parameters change.
 pub const ORDERPARAMS_VERSION: u32 = 1;
+
+/// Bump when the spatial statistics for the same positions and parameters change.
+pub const SPATIALSTATS_VERSION: u32 = 1;
 
 /// The footer key holding each block's shape.
 pub const META_SHAPES: &str = "celltopo.shapes";
@@ -62,6 +65,28 @@ pub struct OrderparamsParams {
     /// "all" and single-type subsets (order parameters are defined per type).
     pub subsets: Vec<Subset>,
     pub order: OrderParams,
+}
+
+/// Parameters of a `spatialstats` task.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpatialstatsParams {
+    pub frames: FrameSelection,
+    /// "all" or one type: Ripley's L of those cells; two types (`a+b`): the cross-type L.
+    pub subsets: Vec<Subset>,
+    /// Radii of the L function (strictly increasing, > 0).
+    pub radii: Vec<f64>,
+    pub window: StatsWindow,
+}
+
+/// The window of the spatial statistics.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum StatsWindow {
+    /// The periodic box [−L, L)² (the simulations).
+    Torus { half_width: f64 },
+    /// Each (sim, frame)'s bounding rectangle (a tissue section), translation-corrected or not.
+    BoundingBox { translation: bool },
 }
 
 /// The (sim, frame, subset) a feature row describes.
@@ -224,11 +249,53 @@ pub fn orderparams(positions: &Table, params: &OrderparamsParams) -> Result<(Rec
     Ok((feature_batch(&rows, vectors, &names, &[2 * params.order.n_r, params.order.n_theta])?, shapes_json(&names, &shapes)))
 }
 
-/// Runs an images, curves or orderparams task file from the driver.
+/// Ripley's L of every frame selected, per subset (see [`SpatialstatsParams`]): block `l`, one
+/// value per radius (NaN where a subset has too few cells for a pair).
+pub fn spatialstats(positions: &Table, params: &SpatialstatsParams) -> Result<(RecordBatch, String), StageError> {
+    use crate::features::spatialstats::{EdgeCorrection, Window, ripley_l};
+    let clouds = crate::stage::diagrams::frames(positions, &params.frames)?;
+    for subset in &params.subsets {
+        if subset.name != "all" && !(1..=2).contains(&subset.types.len()) {
+            return Err(StageError::Unsatisfiable {
+                stage: "spatialstats",
+                message: format!("subset {:?}: Ripley's L is of one type, all cells, or across two types", subset.name),
+            });
+        }
+    }
+    let work: Vec<(&crate::stage::diagrams::Cloud, &Subset)> = clouds.iter().flat_map(|c| params.subsets.iter().map(move |s| (c, s))).collect();
+    let blocks = work
+        .par_iter()
+        .map(|(cloud, subset)| {
+            let window = match params.window {
+                StatsWindow::Torus { half_width } => Window::Torus { half_width },
+                StatsWindow::BoundingBox { translation } => {
+                    let along = |axis: usize| cloud.points.iter().map(move |(p, _)| p[axis]);
+                    let span = |axis: usize| [along(axis).fold(f64::INFINITY, f64::min), along(axis).fold(f64::NEG_INFINITY, f64::max)];
+                    let correction = if translation { EdgeCorrection::Translation } else { EdgeCorrection::None };
+                    Window::Rectangle { x: span(0), y: span(1), correction }
+                }
+            };
+            let of_types = |types: &[u8]| cloud.points.iter().filter(|(_, t)| types.contains(t)).map(|(p, _)| *p).collect::<Vec<[f64; 2]>>();
+            let l = match subset.types.as_slice() {
+                [a, b] if subset.name != "all" => ripley_l(&of_types(&[*a]), Some(&of_types(&[*b])), &params.radii, window),
+                types => ripley_l(&of_types(types), None, &params.radii, window),
+            }
+            .map_err(|e| StageError::Unsatisfiable { stage: "spatialstats", message: format!("sim {:?}, subset {:?}: {e}", cloud.sim, subset.name) })?;
+            Ok(vec![l.into_iter().map(|v| v as f32).collect::<Vec<f32>>()])
+        })
+        .collect::<Result<Vec<_>, StageError>>()?;
+    let rows: Vec<RowId> = work.iter().map(|(c, s)| RowId { sim: c.sim.clone(), frame: c.frame, step: c.step, subset: s.name.clone() }).collect();
+    let names = vec!["l".to_string()];
+    let width = params.radii.len();
+    Ok((feature_batch(&rows, blocks, &names, &[width])?, shapes_json(&names, &[vec![width]])))
+}
+
+/// Runs an images, curves, orderparams or spatialstats task file from the driver.
 pub fn run_task(stage: super::StageKind, task: &super::TaskSpec, out: &std::path::Path) -> Result<(), StageError> {
     let (batch, shapes) = match stage {
         super::StageKind::Images => images(&Table::read(&task.input("diagrams")?.path)?, &task.params(stage)?)?,
         super::StageKind::Curves => curves(&Table::read(&task.input("diagrams")?.path)?, &task.params(stage)?)?,
+        super::StageKind::Spatialstats => spatialstats(&Table::read(&task.input("positions")?.path)?, &task.params(stage)?)?,
         _ => orderparams(&Table::read(&task.input("positions")?.path)?, &task.params(stage)?)?,
     };
     let mut footer = task.footer();

@@ -92,6 +92,8 @@ pub enum StageKind {
     Images,
     Curves,
     Orderparams,
+    /// Ripley's L functions of the positions (the statistics biologists already use).
+    Spatialstats,
     /// The objective phase annotator on the final frame.
     Phases,
     /// Every frame summarised, and the step from which the summaries stop drifting.
@@ -112,12 +114,13 @@ pub enum StageKind {
 }
 
 /// Every stage, in pipeline order.
-pub const ALL_STAGES: [StageKind; 15] = [
+pub const ALL_STAGES: [StageKind; 16] = [
     StageKind::Simulate,
     StageKind::Diagrams,
     StageKind::Images,
     StageKind::Curves,
     StageKind::Orderparams,
+    StageKind::Spatialstats,
     StageKind::Phases,
     StageKind::Steady,
     StageKind::Catalog,
@@ -142,6 +145,7 @@ impl StageKind {
             StageKind::Images => "images",
             StageKind::Curves => "curves",
             StageKind::Orderparams => "orderparams",
+            StageKind::Spatialstats => "spatialstats",
             StageKind::Phases => "phases",
             StageKind::Steady => "steady",
             StageKind::Catalog => "catalog",
@@ -162,6 +166,7 @@ impl StageKind {
             StageKind::Images => features::IMAGES_VERSION,
             StageKind::Curves => features::CURVES_VERSION,
             StageKind::Orderparams => features::ORDERPARAMS_VERSION,
+            StageKind::Spatialstats => features::SPATIALSTATS_VERSION,
             StageKind::Phases => phases::VERSION,
             StageKind::Steady => steady::VERSION,
             StageKind::Catalog => CATALOG_VERSION,
@@ -193,7 +198,7 @@ pub fn run_task_file(stage: StageKind, task_path: &Path, out: &Path) -> Result<(
     match stage {
         StageKind::Simulate => simulate::run_task(&task, out),
         StageKind::Diagrams => diagrams::run_task(&task, out),
-        StageKind::Images | StageKind::Curves | StageKind::Orderparams => features::run_task(stage, &task, out),
+        StageKind::Images | StageKind::Curves | StageKind::Orderparams | StageKind::Spatialstats => features::run_task(stage, &task, out),
         StageKind::Phases => phases::run_task(&task, out),
         StageKind::Steady => steady::run_task(&task, out),
         StageKind::Embed => embed::run_task(&task, out),
