@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result, bail};
+use anyhow::Result;
 use clap::Parser;
 
 use celltopo::stage::tilemap::{section_tiles, tile_map};
@@ -17,13 +17,14 @@ use celltopo::table::Table;
 /// `tile_y` the corners); --clusters is `cluster`'s output (`sim, cluster`) for those windows,
 /// one row per window (so diagrams of one subset, or features joined per window).
 /// Windows without a cluster are drawn as "none". --positions (optional) draws the cells, read
-/// with the same --x, --y, --type as `diagrams`.
+/// with the same --x, --y, --type, --cell-types as `diagrams`.
 /// Example:
 ///   diagrams --input section.parquet --cell-types auto --subsets all --tile 100 --out d.parquet
 ///   images --input d.parquet --out i.parquet
 ///   embed --input i.parquet --method pca --dims 10 --out e.parquet
 ///   cluster --input e.parquet --k 4 --out c.parquet
-///   tilemap --diagrams d.parquet --clusters c.parquet --positions section.parquet --out map.png
+///   tilemap --diagrams d.parquet --clusters c.parquet --positions section.parquet \
+///     --cell-types auto --out map.png
 #[derive(Parser)]
 #[command(name = "tilemap", version, about, long_about, verbatim_doc_comment)]
 struct Args {
@@ -36,15 +37,9 @@ struct Args {
     /// The section's cells, drawn over the windows.
     #[arg(long)]
     positions: Option<PathBuf>,
-    /// With --positions: the x column.
-    #[arg(long, default_value = "x", value_name = "COLUMN")]
-    x: String,
-    /// With --positions: the y column.
-    #[arg(long, default_value = "y", value_name = "COLUMN")]
-    y: String,
-    /// With --positions: the cell-type column (indices, or names coloured in sorted order).
-    #[arg(long = "type", default_value = "cell_type", value_name = "COLUMN")]
-    type_column: String,
+    /// With --positions: how the table names its columns and types (as for `diagrams`).
+    #[command(flatten)]
+    columns: celltopo::cli::PositionsArgs,
     /// The section to draw when the diagrams hold several (their sims are `SECTION@column,row`).
     #[arg(long)]
     section: Option<String>,
@@ -69,18 +64,10 @@ fn tilemap(args: Args) -> Result<ExitCode> {
     let (tiles, size, unclustered) = section_tiles(&diagrams, &clusters, args.section.as_deref())?;
     let cells = match &args.positions {
         Some(path) => {
-            let positions = Table::read_any(path)?;
-            let x = positions.f64_column(&args.x).context("--x")?;
-            let y = positions.f64_column(&args.y).context("--y")?;
-            let types = positions.string_or_number_column(&args.type_column).context("--type")?;
-            let mut names = types.clone();
-            names.sort();
-            names.dedup();
-            if names.len() > usize::from(u8::MAX) + 1 {
-                bail!("{}: column `{}` has {} distinct cell types; at most 256 can be coloured", path.display(), args.type_column, names.len());
-            }
-            let index = |name: &String| names.binary_search(name).expect("every name is listed") as u8;
-            x.into_iter().zip(y).zip(&types).map(|((x, y), t)| ([x, y], index(t))).collect()
+            let (positions, _) = args.columns.read(path)?;
+            let (x, y, types) = (positions.f64_column("x")?, positions.f64_column("y")?, positions.u64_column("cell_type")?);
+            // Indices below 256: `PositionsArgs::read` checked them against the type names.
+            x.into_iter().zip(y).zip(types).map(|((x, y), t)| ([x, y], t as u8)).collect()
         }
         None => Vec::new(),
     };

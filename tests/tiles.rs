@@ -55,7 +55,7 @@ fn windows_of_a_section_cluster_by_pattern_and_map_back_to_space() {
     ok(env!("CARGO_BIN_EXE_cluster"), &["--input", "e.parquet", "--k", "2", "--out", "c.parquet"], &scratch);
     ok(
         env!("CARGO_BIN_EXE_tilemap"),
-        &["--diagrams", "d.parquet", "--clusters", "c.parquet", "--positions", "section.csv", "--type", "celltype", "--out", "map.png"],
+        &["--diagrams", "d.parquet", "--clusters", "c.parquet", "--positions", "section.csv", "--type", "celltype", "--cell-types", "auto", "--out", "map.png"],
         &scratch,
     );
 
