@@ -1,4 +1,4 @@
-//! `spatialstats`: Ripley's L functions of cell positions, on their own.
+//! `spatialstats`: Ripley's L and pair correlation functions of cell positions, on their own.
 
 use std::process::ExitCode;
 
@@ -9,14 +9,16 @@ use celltopo::stage::diagrams::{FrameSelection, default_subset_names, resolve_su
 use celltopo::stage::features::{META_SHAPES, SpatialstatsParams, StatsWindow, spatialstats};
 use celltopo::stage::{StageKind, write_standalone};
 
-/// Ripley's L function, the spatial statistic biologists already use, of every (sim, frame):
-/// per subset, L(r) = √(K(r)/π) at r = r_max·k/n_r for k = 1 … n_r — of all cells or of one
-/// type, or across two types for a pair subset (`T cell+tumour`: the cross-type L). Under
-/// complete spatial randomness L(r) = r; above it, clustering at that scale; below, dispersion.
+/// Ripley's L function and the pair correlation function, the spatial statistics biologists
+/// already use, of every (sim, frame): per subset, L(r) = √(K(r)/π) at r = r_max·k/n_r for
+/// k = 1 … n_r, and g on each ring between consecutive radii (the first from 0) — of all cells
+/// or of one type, or across two types for a pair subset (`T cell+tumour`: cross-type). Under
+/// complete spatial randomness L(r) = r and g = 1; above, clustering at that scale; below,
+/// dispersion.
 /// The window is the periodic box with --periodic (simulations), else each frame's bounding
 /// rectangle with the translation edge correction (a section; --correction none to drop it).
-/// Input: positions as `diagrams` reads them. Output: `sim, frame, step, subset, l` (one value
-/// per radius; NaN where a subset has fewer than two cells, or no pair across).
+/// Input: positions as `diagrams` reads them. Output: `sim, frame, step, subset, l, g` (one
+/// value per radius or ring; NaN where a subset has fewer than two cells, or no pair across).
 /// Examples:
 ///   spatialstats --input positions.parquet --periodic 10 --frame final --out l.parquet
 ///   spatialstats --input cells.csv --type celltype --cell-types auto --r-max 50 --out l.parquet

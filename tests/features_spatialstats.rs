@@ -7,7 +7,7 @@ use std::path::Path;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use celltopo::features::spatialstats::{EdgeCorrection, Window, ripley_k, ripley_l};
+use celltopo::features::spatialstats::{EdgeCorrection, Window, pair_correlation, ripley_k, ripley_l};
 
 #[test]
 fn ripley_k_in_a_rectangle_matches_astropy_with_and_without_the_translation_correction() {
@@ -52,6 +52,12 @@ fn on_the_torus_uniform_points_give_pi_r_squared_and_independent_types_cross_at_
     for (r, l) in radii.iter().zip(&l) {
         assert!((l / r - 1.0).abs() < 0.03, "L_ab({r}) = {l}");
     }
+    // The pair correlation function is 1 on every ring (each holds hundreds of pairs per point
+    // pair type: a few per cent of noise at most).
+    let g = pair_correlation(&points, None, &[1.0, 2.0, 3.0, 4.0, 6.0], torus).unwrap();
+    for (ring, g) in g.iter().enumerate() {
+        assert!((g - 1.0).abs() < 0.05, "g on ring {ring} = {g}");
+    }
     // Symmetric: K_ab = K_ba exactly (the same pairs, summed in another order: to rounding).
     let (ab, ba) = (ripley_k(a, Some(b), &radii, torus).unwrap(), ripley_k(b, Some(a), &radii, torus).unwrap());
     for (x, y) in ab.iter().zip(&ba) {
@@ -60,7 +66,7 @@ fn on_the_torus_uniform_points_give_pi_r_squared_and_independent_types_cross_at_
 }
 
 #[test]
-fn the_spatialstats_binary_gives_each_subsets_l_and_the_cross_type_l_by_hand() {
+fn the_spatialstats_binary_gives_each_subsets_l_and_g_and_the_cross_type_ones_by_hand() {
     let scratch = crate::common::Scratch::new();
     // A unit square on the torus [−5, 5)² (area 100): blue on one diagonal, orange on the other.
     // All cells: 8 ordered pairs at distance 1, 4 at √2. Blue alone: one pair at √2. Across:
@@ -87,6 +93,21 @@ fn the_spatialstats_binary_gives_each_subsets_l_and_the_cross_type_l_by_hand() {
         for (k, &w) in want.iter().enumerate() {
             let got = l[row * width + k];
             assert!((got - w).abs() <= 1e-6 * w.max(1.0), "row {row} radius {k}: {got} vs {w}");
+        }
+    }
+    // g on the rings (0, 0.5], (0.5, 1], (1, 1.5]: K's increments over the rings' areas.
+    let (_, g) = table.vector_column("g").unwrap();
+    let ring = |dk: f64, inner: f64, outer: f64| (dk / (std::f64::consts::PI * (outer * outer - inner * inner))) as f32;
+    let expected_g = [
+        [0.0, ring(100.0 / 12.0 * 8.0, 0.5, 1.0), ring(100.0 / 12.0 * 4.0, 1.0, 1.5)],
+        [0.0, 0.0, ring(100.0, 1.0, 1.5)],
+        [0.0, 0.0, ring(100.0, 1.0, 1.5)],
+        [0.0, ring(100.0, 0.5, 1.0), 0.0],
+    ];
+    for (row, want) in expected_g.iter().enumerate() {
+        for (k, &w) in want.iter().enumerate() {
+            let got = g[row * width + k];
+            assert!((got - w).abs() <= 1e-5 * w.max(1.0), "g: row {row} ring {k}: {got} vs {w}");
         }
     }
     // A subset of three types is not a Ripley statistic; a radius beyond the torus is refused.

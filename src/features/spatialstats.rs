@@ -1,13 +1,15 @@
 //! The spatial statistics biologists already use, beside the topological features: Ripley's K
-//! and L functions, of one cell type (or all cells) and across two types. The first part of the
-//! `spatialstats` family (issue 18); the pair correlation function and neighbourhood enrichment
-//! are to follow.
+//! and L functions and the pair correlation function, of one cell type (or all cells) and across
+//! two types. Part of the `spatialstats` family (issue 18); neighbourhood enrichment is to follow.
 //!
 //! Definitions (spatstat's `Kest`/`Kcross`, Baddeley, Rubak and Turner 2015, ch. 7):
 //!
 //! * K(r) = |W| / (n (n − 1)) · Σ_{i ≠ j} w_ij · 1[d_ij ≤ r] for one pattern of n points;
 //! * K_ab(r) = |W| / (n_a n_b) · Σ_{i ∈ a} Σ_{j ∈ b} w_ij · 1[d_ij ≤ r] across two patterns;
-//! * L(r) = √(K(r) / π), which is r for complete spatial randomness (CSR).
+//! * L(r) = √(K(r) / π), which is r for complete spatial randomness (CSR);
+//! * g on the ring (r_{k−1}, r_k] = (K(r_k) − K(r_{k−1})) / (π (r_k² − r_{k−1}²)), r_0 = 0: the
+//!   pair correlation function as the ring estimator of dK / (2πr dr), 1 under CSR (above 1:
+//!   pairs at that separation are more frequent than at random).
 //!
 //! The window W is a periodic box (the simulations: minimum-image distances, no edge effect,
 //! w = 1) or a rectangle (a tissue section), where a pair near the border is up-weighted by the
@@ -150,7 +152,31 @@ pub fn ripley_k(first: &[[f64; 2]], second: Option<&[[f64; 2]]>, radii: &[f64], 
 
 /// Ripley's L = √(K / π) at each radius (see [`ripley_k`]); r under complete spatial randomness.
 pub fn ripley_l(first: &[[f64; 2]], second: Option<&[[f64; 2]]>, radii: &[f64], window: Window) -> Result<Vec<f64>, FeatureError> {
-    Ok(ripley_k(first, second, radii, window)?.into_iter().map(|k| (k / std::f64::consts::PI).sqrt()).collect())
+    Ok(l_from_k(&ripley_k(first, second, radii, window)?))
+}
+
+/// The pair correlation function on the rings between consecutive `radii` (the first ring
+/// starts at 0; see the module's definition), from the same pairs as [`ripley_k`].
+pub fn pair_correlation(first: &[[f64; 2]], second: Option<&[[f64; 2]]>, radii: &[f64], window: Window) -> Result<Vec<f64>, FeatureError> {
+    Ok(pair_correlation_from_k(&ripley_k(first, second, radii, window)?, radii))
+}
+
+/// [`pair_correlation`] from K already computed at `radii`.
+pub fn pair_correlation_from_k(k: &[f64], radii: &[f64]) -> Vec<f64> {
+    let (mut inner_k, mut inner_r) = (0.0, 0.0);
+    k.iter()
+        .zip(radii)
+        .map(|(&outer_k, &outer_r)| {
+            let g = (outer_k - inner_k) / (std::f64::consts::PI * (outer_r * outer_r - inner_r * inner_r));
+            (inner_k, inner_r) = (outer_k, outer_r);
+            g
+        })
+        .collect()
+}
+
+/// [`ripley_l`] from K already computed.
+pub fn l_from_k(k: &[f64]) -> Vec<f64> {
+    k.iter().map(|k| (k / std::f64::consts::PI).sqrt()).collect()
 }
 
 fn check_radii(radii: &[f64]) -> Result<(), FeatureError> {
@@ -268,6 +294,16 @@ mod tests {
         assert_eq!(k, vec![100.0 / 2.0 * w1, 100.0 / 2.0 * (w1 + w2)]);
         let plain = Window::Rectangle { x: [-1.0, 9.0], y: [-1.0, 9.0], correction: EdgeCorrection::None };
         assert_eq!(ripley_k(&[[0.0, 0.0]], Some(&[[1.0, 0.0], [0.0, 3.0]]), &[2.0, 3.0], plain).unwrap(), vec![50.0, 100.0]);
+    }
+
+    #[test]
+    fn the_pair_correlation_is_the_ring_difference_of_k() {
+        // The three points of the torus test: K = 0, 2·100/6, 6·100/6 at r = 0.5, 1, 4.5.
+        let points = [[-4.5, 0.0], [4.5, 0.0], [0.0, 0.0]];
+        let g = pair_correlation(&points, None, &[0.5, 1.0, 4.5], Window::Torus { half_width: 5.0 }).unwrap();
+        let pi = std::f64::consts::PI;
+        let (k1, k2) = (2.0 * 100.0 / 6.0, 6.0 * 100.0 / 6.0);
+        assert_eq!(g, vec![0.0, k1 / (pi * (1.0 - 0.25)), (k2 - k1) / (pi * (4.5 * 4.5 - 1.0))]);
     }
 
     #[test]

@@ -3,7 +3,8 @@
 //!
 //! Output: one row per (sim, frame, subset), columns `sim` (Utf8), `frame` (UInt32), `step`
 //! (UInt64), `subset` (Utf8), then one `FixedSizeList<Float32>` column per block: `h0`, `h1`
-//! (images, curves), `rdf`, `adf` (order parameters) or `l` (Ripley's L, spatialstats). A fixed-size list has one width per
+//! (images, curves), `rdf`, `adf` (order parameters) or `l`, `g` (Ripley's L and the pair
+//! correlation function, spatialstats). A fixed-size list has one width per
 //! column, so blocks of different widths (an H0 image has 200 values, an H1 image 200 × 100) are
 //! columns, not rows. 2-D blocks are flattened row-major; the footer key `celltopo.shapes`
 //! gives each block's shape, e.g. `{"h0":[200],"h1":[200,100]}`.
@@ -249,10 +250,11 @@ pub fn orderparams(positions: &Table, params: &OrderparamsParams) -> Result<(Rec
     Ok((feature_batch(&rows, vectors, &names, &[2 * params.order.n_r, params.order.n_theta])?, shapes_json(&names, &shapes)))
 }
 
-/// Ripley's L of every frame selected, per subset (see [`SpatialstatsParams`]): block `l`, one
-/// value per radius (NaN where a subset has too few cells for a pair).
+/// Ripley's L and the pair correlation function of every frame selected, per subset (see
+/// [`SpatialstatsParams`]): blocks `l` (one value per radius) and `g` (one per ring between
+/// consecutive radii, the first from 0); NaN where a subset has too few cells for a pair.
 pub fn spatialstats(positions: &Table, params: &SpatialstatsParams) -> Result<(RecordBatch, String), StageError> {
-    use crate::features::spatialstats::{EdgeCorrection, Window, ripley_l};
+    use crate::features::spatialstats::{EdgeCorrection, Window, l_from_k, pair_correlation_from_k, ripley_k};
     let clouds = crate::stage::diagrams::frames(positions, &params.frames)?;
     for subset in &params.subsets {
         if subset.name != "all" && !(1..=2).contains(&subset.types.len()) {
@@ -276,18 +278,19 @@ pub fn spatialstats(positions: &Table, params: &SpatialstatsParams) -> Result<(R
                 }
             };
             let of_types = |types: &[u8]| cloud.points.iter().filter(|(_, t)| types.contains(t)).map(|(p, _)| *p).collect::<Vec<[f64; 2]>>();
-            let l = match subset.types.as_slice() {
-                [a, b] if subset.name != "all" => ripley_l(&of_types(&[*a]), Some(&of_types(&[*b])), &params.radii, window),
-                types => ripley_l(&of_types(types), None, &params.radii, window),
+            let k = match subset.types.as_slice() {
+                [a, b] if subset.name != "all" => ripley_k(&of_types(&[*a]), Some(&of_types(&[*b])), &params.radii, window),
+                types => ripley_k(&of_types(types), None, &params.radii, window),
             }
             .map_err(|e| StageError::Unsatisfiable { stage: "spatialstats", message: format!("sim {:?}, subset {:?}: {e}", cloud.sim, subset.name) })?;
-            Ok(vec![l.into_iter().map(|v| v as f32).collect::<Vec<f32>>()])
+            let single = |values: Vec<f64>| values.into_iter().map(|v| v as f32).collect::<Vec<f32>>();
+            Ok(vec![single(l_from_k(&k)), single(pair_correlation_from_k(&k, &params.radii))])
         })
         .collect::<Result<Vec<_>, StageError>>()?;
     let rows: Vec<RowId> = work.iter().map(|(c, s)| RowId { sim: c.sim.clone(), frame: c.frame, step: c.step, subset: s.name.clone() }).collect();
-    let names = vec!["l".to_string()];
+    let names = vec!["l".to_string(), "g".to_string()];
     let width = params.radii.len();
-    Ok((feature_batch(&rows, blocks, &names, &[width])?, shapes_json(&names, &[vec![width]])))
+    Ok((feature_batch(&rows, blocks, &names, &[width, width])?, shapes_json(&names, &[vec![width], vec![width]])))
 }
 
 /// Runs an images, curves, orderparams or spatialstats task file from the driver.
