@@ -424,7 +424,10 @@ pub fn parquet_parts(directory: &Path) -> Result<Vec<PathBuf>, TableError> {
         .into_iter()
         .filter(|p| p.is_file() && p.extension().is_some_and(|e| e == "parquet"))
         .collect();
-    parts.sort_by(|a, b| natural_order(&a.to_string_lossy(), &b.to_string_lossy()));
+    parts.sort_by_cached_key(|p| {
+        let name = p.to_string_lossy().into_owned();
+        (natural_key(&name), name)
+    });
     Ok(parts)
 }
 
@@ -460,27 +463,23 @@ fn read_parquet_batches(path: &Path) -> Result<ParquetBatches, TableError> {
     Ok(ParquetBatches { schema, batches, metadata })
 }
 
-/// Orders names with their digit runs compared as numbers ("part.2" < "part.10"), then as text.
-fn natural_order(a: &str, b: &str) -> std::cmp::Ordering {
-    // Each digit run becomes a fixed-width number (runs beyond 20 digits compare as text), so
-    // the keys compare as strings.
-    let key = |name: &str| {
-        let mut key = String::new();
-        let mut digits = String::new();
-        for c in name.chars().chain(std::iter::once('\0')) {
-            if c.is_ascii_digit() {
-                digits.push(c);
-                continue;
-            }
-            if !digits.is_empty() {
-                key.push_str(&format!("{:0>20}", digits.trim_start_matches('0')));
-                digits.clear();
-            }
-            key.push(c);
+/// A name's sort key with each digit run as a fixed-width number ("part.2" before "part.10";
+/// runs beyond 20 digits compare as text), so the keys compare as strings.
+fn natural_key(name: &str) -> String {
+    let mut key = String::new();
+    let mut digits = String::new();
+    for c in name.chars().chain(std::iter::once('\0')) {
+        if c.is_ascii_digit() {
+            digits.push(c);
+            continue;
         }
-        key
-    };
-    key(a).cmp(&key(b)).then_with(|| a.cmp(b))
+        if !digits.is_empty() {
+            key.push_str(&format!("{:0>20}", digits.trim_start_matches('0')));
+            digits.clear();
+        }
+        key.push(c);
+    }
+    key
 }
 
 fn arrow_select_concat(schema: &arrow_schema::SchemaRef, batches: &[RecordBatch]) -> Result<RecordBatch, ArrowError> {

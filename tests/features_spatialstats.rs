@@ -58,7 +58,7 @@ fn on_the_torus_uniform_points_give_pi_r_squared_and_independent_types_cross_at_
     for (ring, g) in g.iter().enumerate() {
         assert!((g - 1.0).abs() < 0.05, "g on ring {ring} = {g}");
     }
-    // Symmetric: K_ab = K_ba exactly (the same pairs, summed in another order: to rounding).
+    // Symmetric: K_ab = K_ba (the same pairs, summed in another order: equal to rounding).
     let (ab, ba) = (ripley_k(a, Some(b), &radii, torus).unwrap(), ripley_k(b, Some(a), &radii, torus).unwrap());
     for (x, y) in ab.iter().zip(&ba) {
         assert!((x - y).abs() <= 1e-12 * x, "{x} vs {y}");

@@ -51,7 +51,6 @@ fn a_spatialdata_points_element_reads_whole_and_in_order_with_its_categorical_ty
     let all_h0: Vec<f64> = from_parts.iter().filter(|(s, d, _, _)| s == "all" && *d == 0).map(|r| r.3).collect();
     assert_eq!((all_h0.len(), all_h0.iter().filter(|d| d.is_infinite()).count()), (90, 1));
     let mut subsets: Vec<&str> = from_parts.iter().map(|r| r.0.as_str()).collect();
-    subsets.dedup();
     subsets.sort();
     subsets.dedup();
     assert_eq!(subsets, ["T cell", "T cell+stroma", "T cell+tumour", "all", "stroma", "stroma+tumour", "tumour"]);

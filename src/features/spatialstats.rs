@@ -206,6 +206,9 @@ struct BucketGrid {
     /// Point indices, grouped by cell (`start[c]..start[c + 1]`).
     members: Vec<usize>,
     start: Vec<usize>,
+    /// Per axis, each cell's neighbourhood along it (see `cells_around`): built once, so a query
+    /// allocates nothing.
+    around: [Vec<([usize; 3], u8)>; 2],
 }
 
 impl BucketGrid {
@@ -219,7 +222,8 @@ impl BucketGrid {
         let cells_along = |side: f64| ((side / reach).floor() as usize).clamp(1, most);
         let per_side = [cells_along(extent[0]), cells_along(extent[1])];
         let cell = (extent[0] / per_side[0] as f64).max(extent[1] / per_side[1] as f64);
-        let mut grid = BucketGrid { origin, cell, per_side, periodic, members: Vec::new(), start: Vec::new() };
+        let around = [cells_around(per_side[0], periodic), cells_around(per_side[1], periodic)];
+        let mut grid = BucketGrid { origin, cell, per_side, periodic, members: Vec::new(), start: Vec::new(), around };
         let cell_of: Vec<usize> = points.iter().map(|&p| grid.cell_index(p)).collect();
         let mut count = vec![0usize; per_side[0] * per_side[1] + 1];
         for &c in &cell_of {
@@ -251,20 +255,10 @@ impl BucketGrid {
 
     /// Calls `visit(j)` for every point in the 3 × 3 cells around `p`, each cell once.
     fn for_each_near(&self, p: [f64; 2], mut visit: impl FnMut(usize)) {
-        let (cx, cy) = (self.axis_cell(p[0], 0) as isize, self.axis_cell(p[1], 1) as isize);
-        let neighbours = |centre: isize, n: usize| -> Vec<usize> {
-            let mut cells: Vec<usize> = (-1..=1)
-                .filter_map(|d| {
-                    let k = centre + d;
-                    if self.periodic { Some(k.rem_euclid(n as isize) as usize) } else { (0..n as isize).contains(&k).then_some(k as usize) }
-                })
-                .collect();
-            cells.sort_unstable();
-            cells.dedup();
-            cells
-        };
-        for gy in neighbours(cy, self.per_side[1]) {
-            for gx in neighbours(cx, self.per_side[0]) {
+        let (rows, row_count) = self.around[1][self.axis_cell(p[1], 1)];
+        let (columns, column_count) = self.around[0][self.axis_cell(p[0], 0)];
+        for &gy in &rows[..row_count as usize] {
+            for &gx in &columns[..column_count as usize] {
                 let c = gy * self.per_side[0] + gx;
                 for &j in &self.members[self.start[c]..self.start[c + 1]] {
                     visit(j);
@@ -272,6 +266,28 @@ impl BucketGrid {
             }
         }
     }
+}
+
+/// Per cell of an axis of `n` cells, the distinct cells at offsets −1, 0, +1 (wrapped when
+/// `periodic`, cut at the ends otherwise): fewer than three on a short or bounded axis.
+fn cells_around(n: usize, periodic: bool) -> Vec<([usize; 3], u8)> {
+    (0..n as isize)
+        .map(|centre| {
+            let mut cells = [0usize; 3];
+            let mut count = 0;
+            for d in -1..=1 {
+                let k = centre + d;
+                let cell = if periodic { Some(k.rem_euclid(n as isize) as usize) } else { (0..n as isize).contains(&k).then_some(k as usize) };
+                if let Some(cell) = cell
+                    && !cells[..count].contains(&cell)
+                {
+                    cells[count] = cell;
+                    count += 1;
+                }
+            }
+            (cells, count as u8)
+        })
+        .collect()
 }
 
 #[cfg(test)]

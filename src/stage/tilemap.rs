@@ -29,6 +29,7 @@ pub fn section_tiles(diagrams: &Table, clusters: &Table, section: Option<&str>) 
     }
     let section_of = |sim: &str| sim.rsplit_once('@').map_or(sim.to_string(), |(s, _)| s.to_string());
     let mut sections: Vec<String> = windows.keys().map(|s| section_of(s)).collect();
+    sections.sort();
     sections.dedup();
     let chosen = match (section, sections.as_slice()) {
         (Some(wanted), _) if sections.iter().any(|s| s == wanted) => wanted.to_string(),
