@@ -5,9 +5,7 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use anyhow::{Context, bail};
-
-use crate::table::Table;
+use crate::table::{Table, TableError};
 
 /// Runs a binary's body and turns its result into the exit status, printing an error as one
 /// readable line with its chain of causes instead of a debug dump. SIGPIPE gets its default
@@ -74,28 +72,63 @@ pub struct PositionsArgs {
     pub type_column: String,
 }
 
+/// Why [`PositionsArgs::read`] refused a positions table; each names the file. (The table errors
+/// are boxed: they are large, and every other variant is small.)
+#[derive(Debug, thiserror::Error)]
+pub enum PositionsError {
+    #[error(transparent)]
+    Table(Box<TableError>),
+    /// A column flag names no column of the table.
+    #[error("--{flag} {column}")]
+    Column { flag: &'static str, column: String, source: Box<TableError> },
+    #[error("--cell-types auto needs a text cell-type column")]
+    AutoNeedsNames(#[source] Box<TableError>),
+    #[error("{file}: cell type {name:?} contains '+', which joins types in subset names; rename it (e.g. \"CD4 pos\")")]
+    PlusInName { file: String, name: String },
+    #[error("{file}: {count} cell types ({origin}); at most {max} are allowed", max = crate::model::MAX_TYPES)]
+    TooManyTypes { file: String, count: usize, origin: String },
+    #[error("{file}: column `cell_type`, row {row}: unknown cell type {name:?} (known: {known}; set --cell-types)")]
+    UnknownName { file: String, row: usize, name: String, known: String },
+    #[error("{file}: column `cell_type` holds {largest}; cell type indices go up to 255")]
+    IndexTooLarge { file: String, largest: u64 },
+    #[error("{file}: column `cell_type` holds {largest}, but --cell-types names {count} types ({names}); allowed 0 ..= {}, or name every type with --cell-types", count.saturating_sub(1))]
+    IndexWithoutName { file: String, largest: u64, count: usize, names: String },
+}
+
+impl From<TableError> for PositionsError {
+    fn from(error: TableError) -> Self {
+        PositionsError::Table(Box::new(error))
+    }
+}
+
 impl PositionsArgs {
     /// Reads `input` (Parquet, a folder of parts, or CSV) with its columns renamed to `x`, `y`,
     /// `cell_type` and the types as indices into the returned names. A name not among
     /// --cell-types, or an index without a name, is refused with the row that holds it.
-    pub fn read(&self, input: &Path) -> anyhow::Result<(Table, Vec<String>)> {
+    pub fn read(&self, input: &Path) -> Result<(Table, Vec<String>), PositionsError> {
+        let file = input.display().to_string();
         let mut positions = Table::read_any(input)?;
-        for (column, standard) in [(&self.x_column, "x"), (&self.y_column, "y"), (&self.type_column, "cell_type")] {
-            positions.rename_column(column, standard).with_context(|| format!("--{} {column}", if standard == "cell_type" { "type" } else { standard }))?;
+        for (column, standard, flag) in [(&self.x_column, "x", "x"), (&self.y_column, "y", "y"), (&self.type_column, "cell_type", "type")] {
+            positions.rename_column(column, standard).map_err(|source| PositionsError::Column { flag, column: column.clone(), source: Box::new(source) })?;
         }
         let auto_types = self.cell_types == ["auto"];
         let cell_types = if auto_types {
-            let mut names = positions.string_column("cell_type").context("--cell-types auto needs a text cell-type column")?;
+            let mut names = positions.string_column("cell_type").map_err(|e| PositionsError::AutoNeedsNames(Box::new(e)))?;
             names.sort();
             names.dedup();
             // '+' joins types in subset names (blue+orange), so a type cannot contain it.
             if let Some(name) = names.iter().find(|n| n.contains('+')) {
-                bail!("{}: cell type {name:?} contains '+', which joins types in subset names; rename it (e.g. \"CD4 pos\")", input.display());
+                return Err(PositionsError::PlusInName { file, name: name.clone() });
             }
             names
         } else {
             self.cell_types.clone()
         };
+        // Types are u8 indices everywhere downstream; more names would wrap around silently.
+        if cell_types.len() > crate::model::MAX_TYPES {
+            let origin = if auto_types { format!("the distinct names of column `{}`", self.type_column) } else { "--cell-types".to_string() };
+            return Err(PositionsError::TooManyTypes { file, count: cell_types.len(), origin });
+        }
         if positions.is_text_column("cell_type")? {
             // Names: map them to indices with --cell-types, refusing any other name.
             let names = positions.string_column("cell_type")?;
@@ -103,31 +136,24 @@ impl PositionsArgs {
                 .iter()
                 .enumerate()
                 .map(|(row, name)| {
-                    cell_types.iter().position(|t| t == name).map(|i| i as u8).with_context(|| {
-                        format!(
-                            "{}: column `cell_type`, row {row}: unknown cell type {name:?} (known: {}; set --cell-types)",
-                            input.display(),
-                            cell_types.join(", ")
-                        )
+                    cell_types.iter().position(|t| t == name).map(|i| i as u8).ok_or_else(|| PositionsError::UnknownName {
+                        file: file.clone(),
+                        row,
+                        name: name.clone(),
+                        known: cell_types.join(", "),
                     })
                 })
-                .collect::<anyhow::Result<Vec<u8>>>()?;
+                .collect::<Result<Vec<u8>, _>>()?;
             positions.replace_column("cell_type", Arc::new(arrow_array::UInt8Array::from(indices)))?;
         } else {
             let largest = positions.u64_column("cell_type")?.into_iter().max().unwrap_or(0);
             if largest > u8::MAX as u64 {
-                bail!("{}: column `cell_type` holds {largest}; cell type indices go up to 255", input.display());
+                return Err(PositionsError::IndexTooLarge { file, largest });
             }
             // A type index without a name is refused, not given an invented one: a 1-based file or
             // a stray value would otherwise become an extra cell type silently.
             if largest as usize >= cell_types.len() {
-                bail!(
-                    "{}: column `cell_type` holds {largest}, but --cell-types names {} types ({}); allowed 0 ..= {}, or name every type with --cell-types",
-                    input.display(),
-                    cell_types.len(),
-                    cell_types.join(","),
-                    cell_types.len().saturating_sub(1)
-                );
+                return Err(PositionsError::IndexWithoutName { file, largest, count: cell_types.len(), names: cell_types.join(",") });
             }
         }
         Ok((positions, cell_types))

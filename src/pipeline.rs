@@ -163,9 +163,14 @@ impl Graph {
                     graph.push(format!("phases[{label}]"), StageKind::Phases, to_value(&params), vec![("positions".into(), simulation)], Some(index))?;
                 per_simulation.push(("phases".to_string(), phases));
             }
-            let params = SteadyTaskParams { half_width: point.model.half_width, threshold: pipeline.diagrams.threshold, test: pipeline.steady.clone() };
-            let steady = graph.push(format!("steady[{label}]"), StageKind::Steady, to_value(&params), vec![("positions".into(), simulation)], Some(index))?;
-            per_simulation.push(("steady".to_string(), steady));
+            // A run that records too few frames for a trend (e.g. `snapshot_every: 0`, the final
+            // frame only) has no steady-state test; the report and results.md then leave it out.
+            if point.model.recorded_frames() >= crate::steady::MIN_FRAMES as u64 {
+                let params = SteadyTaskParams { half_width: point.model.half_width, threshold: pipeline.diagrams.threshold, test: pipeline.steady.clone() };
+                let steady =
+                    graph.push(format!("steady[{label}]"), StageKind::Steady, to_value(&params), vec![("positions".into(), simulation)], Some(index))?;
+                per_simulation.push(("steady".to_string(), steady));
+            }
         }
         let catalog_params = json!({
             "cell_types": pipeline.cell_types,
@@ -745,5 +750,17 @@ analysis:
         assert!(task.params["torus_half_width"].is_null());
         let error = Pipeline::parse(&text.replace("analysis:", "enrichment:\n  permutations: 0\nanalysis:"), "p.yaml", "p").unwrap_err().to_string();
         assert!(error.contains("`enrichment.permutations` = 0: allowed >= 1"), "{error}");
+    }
+
+    #[test]
+    fn a_run_with_too_few_frames_for_a_trend_has_no_steady_test() {
+        let steady_tasks = |simulate: &str| {
+            let text = format!("seed: 3\nsweep:\n  j_bb: [0.0, 0.25]\nsimulate:\n  {simulate}\n");
+            let graph = Graph::build(&Pipeline::parse(&text, "p.yaml", "p").unwrap()).unwrap();
+            graph.tasks.iter().filter(|t| t.stage == StageKind::Steady).count()
+        };
+        // Final frame only (and step 0): 2 frames; step 0, 100 and 200: 3.
+        assert_eq!(steady_tasks("{steps: 1000, snapshot_every: 0}"), 0);
+        assert_eq!(steady_tasks("{steps: 200, snapshot_every: 100}"), 2);
     }
 }

@@ -20,11 +20,19 @@ use celltopo::{archive, catalog, gc};
 /// blake3 over the stage, its version, its parameters and its inputs; `run` computes only what
 /// is missing and can be interrupted at any moment without losing finished work.
 #[derive(Parser)]
-#[command(name = "celltopo", version, about, long_about)]
+#[command(name = "celltopo", version, about, long_about, after_long_help = EXAMPLES)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
+
+const EXAMPLES: &str = "Examples:
+  celltopo run                                  # pipeline.yaml into data/, as many tasks as cores
+  celltopo run pipelines/paper-constant.yaml --store runs/paper --jobs 2
+  celltopo plan pipeline.yaml --explain         # what would run, and why
+  celltopo status pipeline.yaml                 # what the store holds of it
+  celltopo archive run.tar pipeline.yaml        # one file with the records and artifacts
+  celltopo export snakemake pipeline.yaml --out workflow/";
 
 #[derive(clap::Args)]
 struct Target {
@@ -39,6 +47,9 @@ struct Target {
 #[derive(Subcommand)]
 enum Command {
     /// Run what is missing, in parallel, with a progress bar; skip what is cached.
+    #[command(
+        after_long_help = "Examples:\n  celltopo run\n  celltopo run pipelines/paper-constant.yaml --store runs/paper --jobs 2\n  celltopo run pipeline.yaml --shard 3/10     # one SLURM array task; then a run without --shard"
+    )]
     Run {
         #[command(flatten)]
         target: Target,
@@ -63,6 +74,7 @@ enum Command {
         durability: Durability,
     },
     /// Show what would run, and (with --explain) why.
+    #[command(after_long_help = "Example:\n  celltopo plan pipeline.yaml --store data --explain")]
     Plan {
         #[command(flatten)]
         target: Target,
@@ -71,11 +83,13 @@ enum Command {
         explain: bool,
     },
     /// Summarise the store's state for a pipeline.
+    #[command(after_long_help = "Example:\n  celltopo status pipelines/paper-constant.yaml --store runs/paper")]
     Status {
         #[command(flatten)]
         target: Target,
     },
     /// Remove artifacts no pipeline references any more.
+    #[command(after_long_help = "Example:\n  celltopo gc pipeline.yaml --dry-run")]
     Gc {
         #[command(flatten)]
         target: Target,
@@ -84,6 +98,7 @@ enum Command {
         dry_run: bool,
     },
     /// Write one tar file with the pipeline file, its records, artifacts and checksums.
+    #[command(after_long_help = "Example:\n  celltopo archive run.tar pipeline.yaml --store data")]
     Archive {
         /// The archive to write.
         out: PathBuf,
@@ -91,6 +106,7 @@ enum Command {
         target: Target,
     },
     /// Re-hash an archive or a whole store; exits non-zero on any mismatch.
+    #[command(after_long_help = "Examples:\n  celltopo verify run.tar\n  celltopo verify --store data")]
     Verify {
         /// An archive written by `celltopo archive` (default: verify the store).
         archive: Option<PathBuf>,
@@ -99,6 +115,7 @@ enum Command {
         store: PathBuf,
     },
     /// Verify an archive and copy its artifacts into a store.
+    #[command(after_long_help = "Example:\n  celltopo restore run.tar --store data")]
     Restore {
         archive: PathBuf,
         #[arg(long, default_value = "data")]
@@ -106,6 +123,7 @@ enum Command {
     },
     /// Compute one task, given by its key, into the store; for workflow managers that schedule tasks
     /// themselves (the workflow `export snakemake` writes calls this). Its inputs must be there.
+    #[command(after_long_help = "Example (the key from the task table `export` writes):\n  celltopo task pipeline.yaml --store data --key 3f…(64 hex digits)")]
     Task {
         #[command(flatten)]
         target: Target,
@@ -117,6 +135,7 @@ enum Command {
         receipt: Option<PathBuf>,
     },
     /// Write a workflow that runs this pipeline on a workflow manager, into the same store.
+    #[command(after_long_help = "Examples:\n  celltopo export snakemake pipeline.yaml --out workflow/\n  celltopo export slurm pipeline.yaml --out slurm/")]
     Export {
         #[command(subcommand)]
         manager: WorkflowManager,

@@ -60,8 +60,8 @@ fn run(args: Args) -> Result<ExitCode> {
     if !(args.r_max.is_finite() && args.r_max > 0.0) {
         bail!("--r-max {}: allowed a finite value > 0", args.r_max);
     }
-    if args.n_r == 0 {
-        bail!("--n-r 0: allowed >= 1");
+    if !(1..=SpatialstatsSection::MAX_RADII).contains(&args.n_r) {
+        bail!("--n-r {}: allowed 1 ..= {}", args.n_r, SpatialstatsSection::MAX_RADII);
     }
     let frames: FrameSelection = args.frame.parse().map_err(|e| anyhow::anyhow!("--frame {e}"))?;
     let (positions, cell_types) = args.positions.read(input)?;

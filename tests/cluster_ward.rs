@@ -91,6 +91,8 @@ fn invalid_inputs_are_errors() {
     assert_eq!(ward_linkage(&[vec![], vec![]]), Err(ClusterError::ZeroDimension));
     assert_eq!(ward_linkage(&[vec![1.0, 2.0], vec![1.0]]), Err(ClusterError::RaggedRows { row: 1, expected: 2, found: 1 }));
     assert!(matches!(ward_linkage(&[vec![1.0], vec![f64::NAN]]), Err(ClusterError::NonFinite { row: 1, column: 0, .. })));
+    // Finite, but their distance squared is 1e400 = inf: refused, where it used to panic.
+    assert!(matches!(ward_linkage(&[vec![0.0], vec![1e200]]), Err(ClusterError::NonFinite { row: 1, column: 0, .. })));
     let linkage = ward_linkage(&[vec![0.0], vec![1.0]]).expect("valid");
     assert_eq!(cut_maxclust(&linkage, 0), Err(ClusterError::ZeroClusters));
     let reused = Linkage { merges: vec![[0.0, 1.0, 1.0, 2.0], [0.0, 2.0, 2.0, 3.0]] };

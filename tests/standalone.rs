@@ -168,6 +168,12 @@ fn diagrams_read_a_spatial_omics_table_by_its_own_column_and_type_names() {
     let output = run(diagrams, &["--input", "plus.csv", "--cell-types", "auto", "--out", "bad.parquet"], &scratch);
     assert!(stderr(&output).contains("cell type \"CD4+ T\" contains '+'"), "{}", stderr(&output));
     assert!(!scratch.path().join("bad.parquet").exists());
+    // Types are u8 indices: 300 distinct names would wrap around (type 256 becoming type 0).
+    let many: String = (0..300).map(|i| format!("{i},0,type{i}\n")).collect();
+    scratch.write("many.csv", &format!("x,y,cell_type\n{many}"));
+    let output = run(diagrams, &["--input", "many.csv", "--cell-types", "auto", "--max-dim", "0", "--out", "bad.parquet"], &scratch);
+    assert!(stderr(&output).contains("many.csv: 300 cell types (the distinct names of column `cell_type`); at most 256 are allowed"), "{}", stderr(&output));
+    assert!(!scratch.path().join("bad.parquet").exists());
 }
 
 #[test]

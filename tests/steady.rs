@@ -1,7 +1,7 @@
 //! The steady-state test: the trend against a hand calculation, the verdict on series whose
 //! answer is known by construction, and the frame summary of a hand-made frame.
 
-use celltopo::steady::{FrameSummary, SteadyParams, steady_from, summarise, trend, verdict};
+use celltopo::steady::{FrameSummary, SteadyError, SteadyParams, steady_from, summarise, trend, verdict};
 
 /// The paper's frames: step 0 to 5,000,000 every 50,000 (101 frames).
 fn steps() -> Vec<u64> {
@@ -18,10 +18,14 @@ fn trend_matches_a_hand_calculation() {
     // steps 0..3, values 0, 1, 1, 2: slope Sxy/Sxx = 3/5; residuals -0.1, 0.3, -0.3, 0.1,
     // SSR 0.2, standard error sqrt(0.2 / 2 / 5); change over the window 0.6 * 3 against the
     // mean level 1.
-    let t = trend(&[0, 1, 2, 3], &[0.0, 1.0, 1.0, 2.0]);
+    let t = trend(&[0, 1, 2, 3], &[0.0, 1.0, 1.0, 2.0]).expect("four points");
     assert!((t.slope - 0.6).abs() < 1e-12);
     assert!((t.t_statistic - 0.6 / (0.2f64 / 2.0 / 5.0).sqrt()).abs() < 1e-9);
     assert!((t.relative_change - 1.8).abs() < 1e-12);
+    // Two points leave no degree of freedom for the standard error: an error, not a NaN that
+    // `drifts` would read as steady.
+    assert!(matches!(trend(&[0, 1], &[0.0, 1.0]), Err(SteadyError::TooFewFrames { found: 2 })));
+    assert!(matches!(trend(&[0, 1, 2], &[0.0, 1.0]), Err(SteadyError::LengthMismatch { .. })));
 }
 
 #[test]

@@ -25,6 +25,11 @@ pub use ward::{Linkage, ward_linkage};
 
 /// The points' dimension, after checking that there are at least `needed` (>= 1) of them, that
 /// they have a coordinate, the same number each, and only finite values.
+/// The largest coordinate magnitude the methods accept: Ward's update squares distances and
+/// multiplies them by cluster sizes, which overflows to infinity from about 1e154 (and a linkage
+/// of infinite heights cuts into nothing). Embeddings are f32, so real inputs stay below 3.4e38.
+pub const MAX_COORDINATE: f64 = 1e100;
+
 fn point_dimension(points: &[Vec<f64>], needed: usize) -> Result<usize, ClusterError> {
     debug_assert!(needed >= 1, "every method needs a point");
     if points.len() < needed {
@@ -38,7 +43,7 @@ fn point_dimension(points: &[Vec<f64>], needed: usize) -> Result<usize, ClusterE
         if point.len() != dimension {
             return Err(ClusterError::RaggedRows { row, expected: dimension, found: point.len() });
         }
-        if let Some(column) = point.iter().position(|v| !v.is_finite()) {
+        if let Some(column) = point.iter().position(|v| !v.is_finite() || v.abs() > MAX_COORDINATE) {
             return Err(ClusterError::NonFinite { row, column, value: point[column] });
         }
     }
@@ -57,8 +62,8 @@ pub enum ClusterError {
     /// A row does not have the dimension of row 0.
     #[error("points: row {row} has {found} coordinates, row 0 has {expected}")]
     RaggedRows { row: usize, expected: usize, found: usize },
-    /// A coordinate is NaN or infinite.
-    #[error("points: row {row}, column {column} is {value}, only finite values are allowed")]
+    /// A coordinate is NaN, infinite or beyond [`MAX_COORDINATE`].
+    #[error("points: row {row}, column {column} is {value}, only finite values of magnitude at most 1e100 are allowed")]
     NonFinite { row: usize, column: usize, value: f64 },
     /// The number of clusters asked for is 0.
     #[error("k: 0 clusters requested, k must be at least 1")]

@@ -23,7 +23,7 @@ pub use sections::{
 use source_map::{Node, SourceMap, collect_positions};
 
 use crate::features::FeatureError;
-use crate::features::curves::{CurveParams, curve_grid};
+use crate::features::curves::CurveParams;
 use crate::features::images::{ImageParams, image_shape};
 use crate::features::orderparams::{OrderParams, radial_grid};
 use crate::model::{ModelError, ModelParams};
@@ -289,7 +289,10 @@ impl Pipeline {
             return Err(map.invalid("name", format!("{name:?}"), "a non-empty name of letters, digits, '-', '_' and '.', not starting with '.'"));
         }
         let points = expand(&raw, &map)?;
-        let k = raw.simulate.fractions.len().max(1);
+        // The number of cell types is the simulations' own: `sweep.fractions` or `sweep.adhesion`
+        // may set it instead of `simulate.fractions`. It is the same in every point: the sweep is
+        // a product of its axes, and each point's adhesion matrix must match its fractions.
+        let k = points.first().map_or(raw.simulate.fractions.len(), |p| p.model.fractions.len()).max(1);
         let cell_types = match &raw.cell_types {
             Some(names) => {
                 if names.len() != k {
@@ -309,6 +312,20 @@ impl Pipeline {
             None => default_type_names(k),
         };
         raw.diagrams.validate().map_err(|e| map.invalid(e.key, e.value, e.allowed))?;
+        if let (Some(step), Some(point)) = (raw.diagrams.frame_step, points.first()) {
+            // Steps and snapshots are not sweep axes, so every simulation records the same steps.
+            let model = &point.model;
+            if !model.records_step(step) {
+                return Err(map.invalid(
+                    "diagrams.frame_step",
+                    step,
+                    format!(
+                        "a recorded step: 0, a multiple of simulate.snapshot_every ({}) up to simulate.steps ({}), or steps itself",
+                        model.snapshot_every, model.steps
+                    ),
+                ));
+            }
+        }
         let diagrams = &raw.diagrams;
         let subset_names = diagrams.subsets.clone().unwrap_or_else(|| default_subset_names(&cell_types));
         if subset_names.is_empty() {
@@ -334,6 +351,12 @@ impl Pipeline {
         // The paper's phase map is the default ground truth of two-type sweeps only.
         if cell_types.len() != 2 && !map.positions.contains_key("labels.source") {
             raw.labels.source = LabelSource::None;
+        }
+        // The default cell types of the analysis are the paper's (both, blue, orange) in the
+        // names of this sweep: both, and each type alone.
+        if !map.positions.contains_key("analysis.cell_types") {
+            raw.analysis.cell_types =
+                std::iter::once("both".to_string()).chain(subsets.iter().filter(|s| s.types.len() == 1).map(|s| s.name.clone())).collect();
         }
         raw.analysis.validate(&raw.labels, &cell_types, &subsets).map_err(|e| map.invalid(e.key, e.value, e.allowed))?;
         if raw.analysis.families.iter().any(|f| f == "spatialstats") {
@@ -392,7 +415,7 @@ fn feature_error(map: &SourceMap, section: &str, error: FeatureError) -> ConfigE
 fn validate_features(raw: &RawPipeline, map: &SourceMap) -> Result<(), ConfigError> {
     raw.features.validate(raw.diagrams.max_dim).map_err(|e| map.invalid(e.key, e.value, e.allowed))?;
     image_shape(1, &raw.images).map_err(|e| feature_error(map, "images", e))?;
-    curve_grid(&raw.curves).map_err(|e| feature_error(map, "curves", e))?;
+    raw.curves.validate().map_err(|e| feature_error(map, "curves", e))?;
     if raw.orderparams.periodic.is_some() {
         return Err(map.invalid("orderparams.periodic", "a half-width", "unset: `features.periodic: true` uses each simulation's own box"));
     }
@@ -401,8 +424,8 @@ fn validate_features(raw: &RawPipeline, map: &SourceMap) -> Result<(), ConfigErr
     if !(stats.r_max.is_finite() && stats.r_max > 0.0) {
         return Err(map.invalid("spatialstats.r_max", stats.r_max, "a finite radius > 0"));
     }
-    if stats.n_r == 0 {
-        return Err(map.invalid("spatialstats.n_r", 0, ">= 1"));
+    if !(1..=SpatialstatsSection::MAX_RADII).contains(&stats.n_r) {
+        return Err(map.invalid("spatialstats.n_r", stats.n_r, format!("1 ..= {}", SpatialstatsSection::MAX_RADII)));
     }
     match raw.enrichment.graph {
         GraphParams::Radius { radius } if !(radius.is_finite() && radius > 0.0) => {
@@ -877,7 +900,10 @@ mod tests {
         let error = parse("seed: 1\nsweep:\n  half_width: [20, 15]\nspatialstats:\n  r_max: 16\n").unwrap_err().to_string();
         assert!(error.contains("`spatialstats.r_max` = 16: allowed at most the smallest box's half-width, 15"), "{error}");
         let error = parse("seed: 1\nsweep: {}\nspatialstats:\n  n_r: 0\n").unwrap_err().to_string();
-        assert!(error.contains("`spatialstats.n_r` = 0: allowed >= 1"), "{error}");
+        assert!(error.contains("`spatialstats.n_r` = 0: allowed 1 ..= 1000000"), "{error}");
+        // The upper bound: usize::MAX radii would abort on allocation, not give an error.
+        let error = parse("seed: 1\nsweep: {}\nspatialstats:\n  n_r: 18446744073709551615\n").unwrap_err().to_string();
+        assert!(error.contains("`spatialstats.n_r` = 18446744073709551615: allowed 1 ..= 1000000"), "{error}");
         assert!(parse("seed: 1\nsweep:\n  half_width: [20, 15]\nspatialstats:\n  r_max: 16\nanalysis:\n  families: [images]\n").is_ok(), "unused, not checked");
         let error = parse("seed: 1\nsweep: {}\norderparams:\n  n_r: 1\n").unwrap_err().to_string();
         assert!(error.contains("`orderparams.n_r` = 1"), "{error}");
@@ -942,6 +968,46 @@ mod tests {
         for source in ["paper", "grid", "phases"] {
             let error = parse(&format!("{one}labels:\n  source: {source}\n")).unwrap_err().to_string();
             assert!(error.contains(&format!("`labels.source` = {source}: allowed file or none")), "{error}");
+        }
+    }
+
+    #[test]
+    fn the_sweep_may_set_the_number_of_cell_types() {
+        // sweep.fractions / sweep.adhesion with three types: the pipeline has three types (its
+        // names, subsets and analysis follow), not simulate.fractions' two.
+        let text = "seed: 1\ncell_types: [a, b, c]\nsweep:\n  fractions: [[0.2, 0.3, 0.5]]\n  adhesion: [[[0, 0, 0], [0, 0, 0], [0, 0, 0]]]\ndiagrams:\n  subsets: [all, c, a+c]\n";
+        let pipeline = parse(text).unwrap();
+        assert_eq!(pipeline.cell_types, ["a", "b", "c"]);
+        let all = pipeline.subsets.iter().find(|s| s.name == "all").unwrap();
+        assert_eq!(all.types, [0, 1, 2]);
+        // The default analysis cell types are both and each type, in the sweep's own names.
+        assert_eq!(pipeline.analysis.cell_types, ["both", "c"]);
+        let named = parse("seed: 1\nsweep: {}\ncell_types: [tumour, immune]\n").unwrap();
+        assert_eq!(named.analysis.cell_types, ["both", "tumour", "immune"]);
+        assert_eq!(parse("seed: 1\nsweep: {}\n").unwrap().analysis.cell_types, ["both", "blue", "orange"]);
+    }
+
+    #[test]
+    fn values_a_stage_would_refuse_are_refused_before_any_simulation() {
+        for (yaml, expected) in [
+            ("curves:\n  sigma: -1\n", "`curves.sigma` = -1: allowed a finite number > 0"),
+            ("simulate:\n  steps: 1000\n  snapshot_every: 100\ndiagrams:\n  frame_step: 150\n", "`diagrams.frame_step` = 150: allowed a recorded step"),
+            ("analysis:\n  cell_types: []\n", "`analysis.cell_types` = []: allowed a non-empty list"),
+            ("analysis:\n  families: []\n", "`analysis.families` = []: allowed a non-empty list"),
+            ("analysis:\n  features: []\n", "`analysis.features` = []: allowed a non-empty list"),
+            ("analysis:\n  svm:\n    c: []\n", "`analysis.svm.c` = []: allowed a non-empty list"),
+            ("labels:\n  adjacent: [[iv, V]]\n", "`labels.adjacent[0]` = \"V\": allowed the paper's phase names"),
+            (
+                "analysis:\n  families: [orderparams]\n  features: [h0]\n",
+                "`analysis.features[0]` = \"h0\": allowed a feature of analysis.families: rdf, adf, rdf+adf (orderparams)",
+            ),
+        ] {
+            let error = parse(&format!("seed: 1\nsweep: {{}}\n{yaml}")).unwrap_err().to_string();
+            assert!(error.contains(expected), "{yaml}: {error}");
+        }
+        // Recorded steps are accepted: a multiple of the snapshot interval, and the last step.
+        for step in [0, 300, 1000] {
+            assert!(parse(&format!("seed: 1\nsweep: {{}}\nsimulate:\n  steps: 1000\n  snapshot_every: 100\ndiagrams:\n  frame_step: {step}\n")).is_ok());
         }
     }
 }

@@ -74,6 +74,10 @@ impl Default for SpatialstatsSection {
 }
 
 impl SpatialstatsSection {
+    /// The most radii allowed: each is a column of every row, per subset (the order parameters'
+    /// grid has the same bound).
+    pub const MAX_RADII: usize = 1_000_000;
+
     /// The radii, r_max·k/n_r for k = 1 … n_r.
     pub fn radii(&self) -> Vec<f64> {
         (1..=self.n_r).map(|k| self.r_max * k as f64 / self.n_r as f64).collect()
@@ -116,7 +120,8 @@ pub struct AnalysisSection {
     /// images, curves, orderparams, spatialstats, enrichment (not by default).
     pub families: Vec<String>,
     /// `both`: the blocks of every subset (the paper's B+O: all, blue, orange); a cell type name:
-    /// that type's block alone.
+    /// that type's block alone. Default: both, and each type alone (the paper's three for two
+    /// types, in the sweep's own type names).
     pub cell_types: Vec<String>,
     /// Features per family (default all three): images and curves `h0`, `h1`, `h0+h1`;
     /// orderparams `rdf`, `adf`, `rdf+adf`; spatialstats `l`, `g`, `l+g`; enrichment `zscore`
@@ -327,7 +332,28 @@ impl AnalysisSection {
                 return Err(invalid("labels.source", source, "file or none: the paper's phases need two cell types"));
             }
         }
+        // Names of the paper's phases in `adjacent`: a misspelt one would silently leave its
+        // pair out of the lenient score. A label file's names are only known when it is read.
+        if labels.source != LabelSource::File {
+            for (index, (a, b)) in labels.adjacent.iter().enumerate() {
+                if let Some(name) = [a, b].into_iter().find(|name| crate::phases::Phase::parse(name).is_none()) {
+                    return Err(invalid(format!("labels.adjacent[{index}]"), format!("{name:?}"), "the paper's phase names, i … xv in lower case"));
+                }
+            }
+        }
         let analysis = self;
+        // An empty list would silently leave the analysis out; `svm: null` is how to skip the SVM.
+        for (key, empty) in [
+            ("analysis.families", analysis.families.is_empty()),
+            ("analysis.cell_types", analysis.cell_types.is_empty()),
+            ("analysis.features", analysis.features.as_ref().is_some_and(Vec::is_empty)),
+            ("analysis.svm.c", analysis.svm.as_ref().is_some_and(|svm| svm.c.is_empty())),
+            ("analysis.svm.families", analysis.svm.as_ref().is_some_and(|svm| svm.families.is_empty())),
+        ] {
+            if empty {
+                return Err(invalid(key, "[]", "a non-empty list (analysis.svm: null turns the SVM off)"));
+            }
+        }
         for (index, family) in analysis.families.iter().enumerate() {
             if family_features(family).is_none() || analysis.families[..index].contains(family) {
                 return Err(invalid(
@@ -352,10 +378,16 @@ impl AnalysisSection {
             for (index, feature) in features.iter().enumerate() {
                 let known = analysis.families.iter().any(|f| family_features(f).is_some_and(|list| list.iter().any(|(name, _)| name == feature)));
                 if !known {
+                    // Only the features of the families this analysis declares.
+                    let offered: Vec<String> = analysis
+                        .families
+                        .iter()
+                        .filter_map(|f| family_features(f).map(|list| format!("{} ({f})", list.iter().map(|(name, _)| *name).collect::<Vec<_>>().join(", "))))
+                        .collect();
                     return Err(invalid(
                         format!("analysis.features[{index}]"),
                         format!("{feature:?}"),
-                        "h0, h1, h0+h1 (images, curves), rdf, adf, rdf+adf (orderparams), l, g, l+g (spatialstats) or zscore (enrichment)",
+                        format!("a feature of analysis.families: {}", offered.join("; ")),
                     ));
                 }
             }

@@ -68,6 +68,17 @@ impl Default for CurveParams {
     }
 }
 
+impl CurveParams {
+    /// Checks every field [`curve`] uses: the grid's, and `sigma` for the Gaussian curve.
+    pub fn validate(&self) -> Result<(), FeatureError> {
+        curve_grid(self)?;
+        if self.kind == CurveKind::GaussianPersistence {
+            require_positive("sigma", self.sigma)?;
+        }
+        Ok(())
+    }
+}
+
 /// The t values at which [`curve`] is evaluated (see the module docs).
 pub fn curve_grid(p: &CurveParams) -> Result<Vec<f64>, FeatureError> {
     require_positive("max_eps", p.max_eps)?;
@@ -79,10 +90,8 @@ pub fn curve_grid(p: &CurveParams) -> Result<Vec<f64>, FeatureError> {
 /// The persistence curve of a diagram of (birth, death) pairs; deaths may be +inf.
 /// Returns one value per t of [`curve_grid`] (200 at the defaults).
 pub fn curve(pairs: &[(f64, f64)], p: &CurveParams) -> Result<Vec<f32>, FeatureError> {
+    p.validate()?;
     let ts = curve_grid(p)?;
-    if p.kind == CurveKind::GaussianPersistence {
-        require_positive("sigma", p.sigma)?;
-    }
     for (index, &(birth, death)) in pairs.iter().enumerate() {
         check_pair(index, birth, death)?;
     }

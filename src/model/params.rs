@@ -253,6 +253,11 @@ impl ModelParams {
         Ok(())
     }
 
+    /// Whether the run records a frame at `step` (see [`Self::recorded_frames`]).
+    pub fn records_step(&self, step: u64) -> bool {
+        step == 0 || step == self.steps || (step < self.steps && self.snapshot_every > 0 && step.is_multiple_of(self.snapshot_every))
+    }
+
     /// Frames the run records: step 0, every multiple of `snapshot_every`, and the last step.
     pub fn recorded_frames(&self) -> u64 {
         match self.steps.checked_div(self.snapshot_every) {

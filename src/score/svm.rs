@@ -86,7 +86,8 @@ pub struct PairModel {
     /// class in input order: libsvm's dual coefficients for this pair.
     pub dual_coefficients: Vec<(usize, f64)>,
     /// libsvm's ρ; the decision function is `Σ αᵢyᵢK(xᵢ, x) − ρ` (sklearn's
-    /// `intercept_` for this pair is −ρ).
+    /// `intercept_` for this pair is −ρ with three or more classes; with two, sklearn negates
+    /// both its dual coefficients and its intercept, +ρ).
     pub rho: f64,
 }
 

@@ -10,7 +10,7 @@ use arrow_schema::{DataType, Field, Schema};
 use serde::{Deserialize, Serialize};
 
 use super::{StageError, StageKind, TaskSpec};
-use crate::cluster::{cut_maxclust, ward_linkage};
+use crate::cluster::{Linkage, cut_maxclust, ward_linkage};
 use crate::table::{self, Table};
 
 pub const VERSION: u32 = 3;
@@ -60,7 +60,11 @@ pub fn cluster(embedding: &Table, labels: Option<&Table>, params: &ClusterParams
         (ClusterOn::Scored, None) => return Err(StageError::Unsatisfiable { stage: "cluster", message: "on: scored needs labels".into() }),
     };
     if selected.is_empty() {
-        return Err(StageError::Unsatisfiable { stage: "cluster", message: "on: scored, but no simulation of the embedding is labelled".into() });
+        let message = match params.on {
+            ClusterOn::All => "on: all, but the embedding has no simulation",
+            ClusterOn::Scored => "on: scored, but no simulation of the embedding is labelled",
+        };
+        return Err(StageError::Unsatisfiable { stage: "cluster", message: message.into() });
     }
     let points: Vec<Vec<f64>> = selected.iter().map(|&r| values[r * width..(r + 1) * width].iter().map(|&v| v as f64).collect()).collect();
     let k = match (params.k, &phase_of) {
@@ -75,8 +79,14 @@ pub fn cluster(embedding: &Table, labels: Option<&Table>, params: &ClusterParams
         }
         (None, None) => return Err(StageError::Unsatisfiable { stage: "cluster", message: "no k and no labels to count phases from".into() }),
     };
-    let linkage = ward_linkage(&points)?;
-    let clusters = cut_maxclust(&linkage, k.min(points.len()).max(1))?;
+    // One simulation is one cluster (Ward needs two points to merge); score and svm take it.
+    let (linkage, clusters) = if points.len() == 1 {
+        (Linkage { merges: Vec::new() }, vec![1])
+    } else {
+        let linkage = ward_linkage(&points)?;
+        let clusters = cut_maxclust(&linkage, k.min(points.len()).max(1))?;
+        (linkage, clusters)
+    };
     let kept: Vec<String> = selected.iter().map(|&r| sims[r].clone()).collect();
     let schema = Schema::new(vec![Field::new("sim", DataType::Utf8, false), Field::new("cluster", DataType::UInt32, false)]);
     let batch = RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(kept)), Arc::new(UInt32Array::from(clusters))])?;

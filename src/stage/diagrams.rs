@@ -88,13 +88,19 @@ impl std::str::FromStr for FrameSelection {
     }
 }
 
-/// Resolves subset names against the cell type names; errors name the offending entry.
+/// Resolves subset names against the cell type names; errors name the offending entry. Cell types
+/// are `u8` indices, so more than [`MAX_TYPES`](crate::model::MAX_TYPES) names is an error (of the
+/// first subset), never a silent wrap.
 pub fn resolve_subsets(names: &[String], cell_types: &[String]) -> Result<Vec<Subset>, SubsetError> {
+    if cell_types.len() > crate::model::MAX_TYPES {
+        let name = names.first().cloned().unwrap_or_default();
+        return Err(SubsetError { index: 0, name, problem: format!("{} cell types; at most {} are allowed", cell_types.len(), crate::model::MAX_TYPES) });
+    }
     let mut subsets = Vec::with_capacity(names.len());
     for (index, name) in names.iter().enumerate() {
         let error = |problem: String| SubsetError { index, name: name.clone(), problem };
         let types = if name == "all" {
-            (0..cell_types.len() as u8).collect()
+            (0..cell_types.len()).map(|t| t as u8).collect()
         } else {
             let mut types = Vec::new();
             for part in name.split('+') {

@@ -367,6 +367,23 @@ mod tests {
     }
 
     #[test]
+    fn one_labelled_simulation_is_one_cluster_and_scores() {
+        // Ward needs two points; a group with one labelled simulation still gets its cluster
+        // (and its score row) instead of failing the task.
+        let (embedding, _) = line();
+        let labels = table(vec![("sim", strings(&["a", "b"])), ("phase", Arc::new(StringArray::from(vec![Some("i"), None])))]);
+        let (batch, linkage) = cluster(&embedding, Some(&labels), &ClusterParams { k: None, on: ClusterOn::Scored }).expect("clusters");
+        let clusters = Table { path: "c".into(), batch, metadata: Default::default() };
+        assert_eq!(clusters.string_column("sim").unwrap(), ["a"]);
+        assert_eq!(clusters.u64_column("cluster").unwrap(), [1]);
+        assert_eq!(linkage, "[]");
+        let scored =
+            score(&clusters, &labels, None, &ScoreParams { combination: Combination::images_h0(None), cluster_on: ClusterOn::Scored }).expect("scores");
+        let s = Table { path: "s".into(), batch: scored, metadata: Default::default() };
+        assert_eq!(s.f64_column("accuracy").unwrap(), [1.0]);
+    }
+
+    #[test]
     fn a_group_is_cut_and_scored_at_its_own_phases() {
         // The embedding holds one group (a, b: phase i; c, d: phase ii); the labels name a third
         // phase for simulations of another group (g, h: iii), which must neither raise k nor

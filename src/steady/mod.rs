@@ -45,12 +45,15 @@ impl Default for SteadyParams {
     }
 }
 
+/// The fewest frames a run must record for the test: a least-squares trend needs 3 points.
+pub const MIN_FRAMES: usize = 3;
+
 /// Errors of the `steady` module.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SteadyError {
     #[error("{name}: {value} is out of range, allowed: {allowed}")]
     InvalidParameter { name: &'static str, value: f64, allowed: &'static str },
-    #[error("series: {found} frames, at least 3 are needed for a trend")]
+    #[error("series: {found} frames, at least {MIN_FRAMES} are needed for a trend")]
     TooFewFrames { found: usize },
     #[error("steps: not strictly increasing at frame {index}")]
     UnorderedSteps { index: usize },
@@ -151,8 +154,15 @@ pub struct Trend {
     pub relative_change: f64,
 }
 
-/// Ordinary least squares of `values` on `steps` (at least 3 points).
-pub fn trend(steps: &[u64], values: &[f64]) -> Trend {
+/// Ordinary least squares of `values` on `steps`: at least [`MIN_FRAMES`] points (two leave no
+/// residual degree of freedom, so no standard error), one value per step.
+pub fn trend(steps: &[u64], values: &[f64]) -> Result<Trend, SteadyError> {
+    if steps.len() < MIN_FRAMES {
+        return Err(SteadyError::TooFewFrames { found: steps.len() });
+    }
+    if values.len() != steps.len() {
+        return Err(SteadyError::LengthMismatch { name: "values".into(), expected: steps.len(), found: values.len() });
+    }
     let n = steps.len() as f64;
     let t_mean = steps.iter().map(|&s| s as f64).sum::<f64>() / n;
     let y_mean = values.iter().sum::<f64>() / n;
@@ -171,7 +181,7 @@ pub fn trend(steps: &[u64], values: &[f64]) -> Trend {
         }
     };
     let span = (steps[steps.len() - 1] - steps[0]) as f64;
-    Trend { slope, t_statistic: ratio(slope.abs(), standard_error), relative_change: ratio(slope.abs() * span, y_mean.abs()) }
+    Ok(Trend { slope, t_statistic: ratio(slope.abs(), standard_error), relative_change: ratio(slope.abs() * span, y_mean.abs()) })
 }
 
 /// Whether a window's trend is drift rather than fluctuation.
@@ -183,14 +193,14 @@ pub fn drifts(trend: &Trend, params: &SteadyParams) -> bool {
 fn window_frames(steps: &[u64], params: &SteadyParams) -> usize {
     let span = (steps[steps.len() - 1] - steps[0]) as f64;
     let wanted = steps.iter().filter(|&&s| (s - steps[0]) as f64 <= params.window_fraction * span + 1e-9 * span).count();
-    wanted.clamp(3, steps.len())
+    wanted.clamp(MIN_FRAMES, steps.len())
 }
 
 /// The step from which `values` stop drifting: the last step of the last drifting window (every
 /// window of `window_fraction` of the run, sliding one frame at a time), or the first step when
 /// no window drifts. `None` when the final window still drifts: not at steady state by the end.
 pub fn steady_from(steps: &[u64], values: &[f64], params: &SteadyParams) -> Result<Option<u64>, SteadyError> {
-    if steps.len() < 3 {
+    if steps.len() < MIN_FRAMES {
         return Err(SteadyError::TooFewFrames { found: steps.len() });
     }
     if values.len() != steps.len() {
@@ -200,7 +210,13 @@ pub fn steady_from(steps: &[u64], values: &[f64], params: &SteadyParams) -> Resu
         return Err(SteadyError::UnorderedSteps { index });
     }
     let width = window_frames(steps, params);
-    let last_drifting_end = (width..=steps.len()).rev().find(|&end| drifts(&trend(&steps[end - width..end], &values[end - width..end]), params));
+    let mut last_drifting_end = None;
+    for end in (width..=steps.len()).rev() {
+        if drifts(&trend(&steps[end - width..end], &values[end - width..end])?, params) {
+            last_drifting_end = Some(end);
+            break;
+        }
+    }
     Ok(match last_drifting_end {
         Some(end) if end == steps.len() => None,
         Some(end) => Some(steps[end - 1]),
