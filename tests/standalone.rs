@@ -49,6 +49,12 @@ fn the_per_simulation_stages_chain_on_their_own() {
     ok(env!("CARGO_BIN_EXE_images"), &["--input", "d.parquet", "--out", "i.parquet"], &scratch);
     ok(env!("CARGO_BIN_EXE_curves"), &["--input", "d.parquet", "--kind", "betti", "--out", "c.parquet"], &scratch);
     ok(env!("CARGO_BIN_EXE_orderparams"), &["--input", "sim.parquet", "--frame", "final", "--out", "o.parquet"], &scratch);
+    // A dimension no diagram has (an all-zero block) or one given twice (two columns `h0`).
+    for (binary, dims) in [(env!("CARGO_BIN_EXE_images"), "7"), (env!("CARGO_BIN_EXE_curves"), "0,0")] {
+        let output = run(binary, &["--input", "d.parquet", "--dims", dims, "--out", "bad.parquet"], &scratch);
+        assert!(stderr(&output).contains("allowed distinct homology dimensions among 0 and 1"), "{}", stderr(&output));
+        assert!(!scratch.path().join("bad.parquet").exists());
+    }
 
     let positions = Table::read(&scratch.path().join("sim.parquet")).unwrap();
     // Frames at steps 0, 1000 and 2000, 30 cells each; 60 % blue by the largest-remainder rule.

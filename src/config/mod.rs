@@ -259,6 +259,17 @@ impl Pipeline {
                     allowed: format!("an existing CSV or Parquet file ({} does not exist)", resolved.display()),
                 });
             }
+            // Its contents too, so that a missing or mistyped column stops the run before the
+            // simulations, not at the labels stage after them.
+            if let Err(error) = crate::labels::read_label_file(&resolved) {
+                return Err(ConfigError::Invalid {
+                    file: path.display().to_string(),
+                    location: "(labels.file)".into(),
+                    key: "labels.file".into(),
+                    value: format!("{:?}", file.display().to_string()),
+                    allowed: format!("a label file of columns `sim, phase` or `j_bb, j_oo, j_bo, [proliferation], phase` ({error})"),
+                });
+            }
             pipeline.label_file = Some(resolved);
         }
         Ok(pipeline)
@@ -1009,5 +1020,18 @@ mod tests {
         for step in [0, 300, 1000] {
             assert!(parse(&format!("seed: 1\nsweep: {{}}\nsimulate:\n  steps: 1000\n  snapshot_every: 100\ndiagrams:\n  frame_step: {step}\n")).is_ok());
         }
+    }
+
+    #[test]
+    fn a_label_file_is_read_when_the_pipeline_is_loaded() {
+        let dir = tempfile::tempdir().unwrap();
+        let pipeline = dir.path().join("p.yaml");
+        std::fs::write(&pipeline, "seed: 1\nsweep: {}\nlabels:\n  source: file\n  file: labels.csv\n").unwrap();
+        std::fs::write(dir.path().join("labels.csv"), "sim,phase\nabc,iv\n").unwrap();
+        assert!(Pipeline::load(&pipeline).is_ok());
+        // A misspelt column: refused at load, naming the key, the file and the column.
+        std::fs::write(dir.path().join("labels.csv"), "sim,phse\nabc,iv\n").unwrap();
+        let error = Pipeline::load(&pipeline).unwrap_err().to_string();
+        assert!(error.contains("`labels.file` = \"labels.csv\": allowed a label file of columns") && error.contains("phase"), "{error}");
     }
 }

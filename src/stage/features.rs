@@ -180,6 +180,16 @@ type Vectorise<'a> = dyn Fn(u8, &[(f64, f64)]) -> Result<Vec<f32>, FeatureError>
 /// The rows of a feature table, and for each row one vector per feature column.
 type FeatureRows = (Vec<RowId>, Vec<Vec<Vec<f32>>>);
 
+/// Refuses homology dimensions that name no diagram column: each of 0 and 1 at most once (a
+/// dimension 7 would give an all-zero block, a repeated one two columns of the same name).
+fn check_dims(stage: &'static str, dims: &[u8]) -> Result<(), StageError> {
+    let repeated = dims.iter().enumerate().any(|(i, d)| dims[..i].contains(d));
+    if dims.is_empty() || repeated || dims.iter().any(|&d| d > 1) {
+        return Err(StageError::Unsatisfiable { stage, message: format!("dims {dims:?}: allowed distinct homology dimensions among 0 and 1") });
+    }
+    Ok(())
+}
+
 /// Turns each (sim, frame, subset) diagram into one vector per dimension with `vectorise`.
 fn diagram_features(diagrams: &Table, dims: &[u8], subsets: Option<&[String]>, vectorise: &Vectorise<'_>) -> Result<FeatureRows, StageError> {
     let grouped = group_diagrams(diagrams)?;
@@ -236,6 +246,7 @@ fn shapes_json(names: &[String], shapes: &[Vec<usize>]) -> String {
 
 /// Persistence images of every diagram; returns the table and the block shapes (for the footer).
 pub fn images(diagrams: &Table, params: &ImagesParams) -> Result<(RecordBatch, String), StageError> {
+    check_dims("images", &params.dims)?;
     let shapes: Vec<Vec<usize>> = params.dims.iter().map(|&d| image_shape(d, &params.image)).collect::<Result<_, _>>()?;
     let (rows, vectors) = diagram_features(diagrams, &params.dims, params.subsets.as_deref(), &|dim, pairs| image(dim, pairs, &params.image))?;
     let names: Vec<String> = params.dims.iter().map(|d| format!("h{d}")).collect();
@@ -246,6 +257,7 @@ pub fn images(diagrams: &Table, params: &ImagesParams) -> Result<(RecordBatch, S
 /// Persistence curves of every diagram.
 pub fn curves(diagrams: &Table, params: &CurvesParams) -> Result<(RecordBatch, String), StageError> {
     let width = curve_grid(&params.curve)?.len();
+    check_dims("curves", &params.dims)?;
     let (rows, vectors) = diagram_features(diagrams, &params.dims, params.subsets.as_deref(), &|_, pairs| curve(pairs, &params.curve))?;
     let names: Vec<String> = params.dims.iter().map(|d| format!("h{d}")).collect();
     let shapes = vec![vec![width]; names.len()];
