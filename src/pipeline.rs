@@ -655,7 +655,8 @@ mod tests {
 
     #[test]
     fn each_reduction_but_none_gets_a_joint_2d_embedding_for_the_report() {
-        let text = "seed: 3\nsweep:\n  j_bb: [0.0, 0.25]\nanalysis:\n  families: [curves]\n  svm: null\n  reductions:\n    - method: none\n    - method: pca\n    - method: umap\n";
+        // Four simulations: the fewest a 2-d UMAP (spectral initialisation: rows − 2) embeds.
+        let text = "seed: 3\nsweep:\n  j_bb: [0.0, 0.05, 0.1, 0.25]\nanalysis:\n  families: [curves]\n  svm: null\n  dims: 2\n  reductions:\n    - method: none\n    - method: pca\n    - method: umap\n      n_neighbors: 3\n";
         let graph = Graph::build(&Pipeline::parse(text, "p.yaml", "p").unwrap()).unwrap();
         let joint: Vec<&Task> = graph.tasks.iter().filter(|t| t.id.starts_with("embed2d[")).collect();
         let ids: Vec<&str> = joint.iter().map(|t| t.id.as_str()).collect();

@@ -2,7 +2,7 @@
 
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Parser;
 
 use celltopo::phases::PhaseParams;
@@ -42,11 +42,17 @@ fn run(args: Args) -> Result<ExitCode> {
     let annotator: PhaseParams = match &args.thresholds {
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
-            serde_saphyr::from_str(&text).with_context(|| format!("{}: not a table of phase thresholds", path.display()))?
+            // The parser calls its input `<input>`; name the file instead.
+            serde_saphyr::from_str(&text).map_err(|e| {
+                anyhow::anyhow!("{}: not a table of phase thresholds: {}", path.display(), e.to_string().replace("<input>", &path.display().to_string()))
+            })?
         }
         None => PhaseParams::default(),
     };
     let half_width = args.half_width;
+    if !(half_width.is_finite() && half_width > 0.0) {
+        bail!("--half-width {half_width}: allowed a finite half-width > 0");
+    }
     let params = PhasesParams { half_width, annotator };
     let batch = phases(&Table::read_any(input)?, &params)?;
     write_standalone(StageKind::Phases, &params, &[("positions", input)], &batch, &[], &args.io.out)?;

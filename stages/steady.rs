@@ -2,7 +2,7 @@
 
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Parser;
 
 use celltopo::stage::steady::{SteadyTaskParams, steady};
@@ -45,11 +45,21 @@ fn run(args: Args) -> Result<ExitCode> {
     let test: SteadyParams = match &args.test {
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
-            serde_saphyr::from_str(&text).with_context(|| format!("{}: not a table of steady-state test parameters", path.display()))?
+            // The parser calls its input `<input>`; name the file instead.
+            serde_saphyr::from_str(&text).map_err(|e| {
+                anyhow::anyhow!(
+                    "{}: not a table of steady-state test parameters: {}",
+                    path.display(),
+                    e.to_string().replace("<input>", &path.display().to_string())
+                )
+            })?
         }
         None => SteadyParams::default(),
     };
     let half_width = args.half_width;
+    if !(half_width.is_finite() && half_width > 0.0) {
+        bail!("--half-width {half_width}: allowed a finite half-width > 0");
+    }
     let params = SteadyTaskParams { half_width, threshold: args.threshold, test };
     let batch = steady(&Table::read_any(input)?, &params)?;
     write_standalone(StageKind::Steady, &params, &[("positions", input)], &batch, &[], &args.io.out)?;

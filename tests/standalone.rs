@@ -234,6 +234,9 @@ fn the_phase_annotator_runs_on_a_microscopy_csv_and_refuses_bad_thresholds() {
     scratch.write("t.yaml", "contact_distanse: 1.2\n");
     let output = run(phases, &["--input", "cells.csv", "--half-width", "10", "--thresholds", "t.yaml", "--out", "q.parquet"], &scratch);
     assert!(stderr(&output).contains("unknown field `contact_distanse`"), "{}", stderr(&output));
+    assert!(!stderr(&output).contains("<input>"), "the parser's placeholder, not the file: {}", stderr(&output));
+    let output = run(phases, &["--input", "cells.csv", "--half-width=-1", "--out", "q.parquet"], &scratch);
+    assert!(stderr(&output).contains("--half-width -1: allowed a finite half-width > 0"), "{}", stderr(&output));
 }
 
 #[test]

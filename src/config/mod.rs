@@ -391,7 +391,7 @@ impl Pipeline {
                 return Err(map.invalid("analysis.group_by", format!("{axis:?}"), allowed));
             }
         }
-        Ok(Pipeline {
+        let pipeline = Pipeline {
             name,
             seed: raw.seed,
             sweep: raw.sweep,
@@ -411,7 +411,33 @@ impl Pipeline {
             labels: raw.labels,
             label_file: None,
             analysis: raw.analysis,
-        })
+        };
+        pipeline.check_reductions(&map)?;
+        Ok(pipeline)
+    }
+
+    /// Refuses a reduction that `embed` would refuse for the number of simulations it gets (the
+    /// smallest analysis group at `analysis.dims`; the whole sweep at 2 for the report's
+    /// scatter), so that e.g. `n_neighbors: 50` on 40 simulations stops the run before them.
+    fn check_reductions(&self, map: &SourceMap) -> Result<(), ConfigError> {
+        let smallest = self.analysis_groups().iter().map(|(_, members)| members.len()).min().unwrap_or(0);
+        // Enrichment's types × types matrix is clustered unreduced, so its reductions never run.
+        let mut checks = Vec::new();
+        if self.analysis.families.iter().any(|f| f != "enrichment") {
+            checks.push((smallest, self.analysis.dims, "analysis.dims"));
+        }
+        if !self.analysis.scatter.is_empty() {
+            checks.push((self.points.len(), 2, "analysis.scatter (the report's 2-d embeddings)"));
+        }
+        for (index, method) in self.analysis.reductions.iter().enumerate() {
+            for &(rows, dims, dims_key) in &checks {
+                if let Err(crate::embed::EmbedError::InvalidParam { field, value, allowed }) = method.check_rows(rows, dims) {
+                    let key = if field == "dims" { dims_key.to_string() } else { format!("analysis.reductions[{index}].{field}") };
+                    return Err(map.invalid(key, value, format!("{allowed}, for {} on {rows} simulations", method.name())));
+                }
+            }
+        }
+        Ok(())
     }
 }
 
@@ -1020,6 +1046,16 @@ mod tests {
         for step in [0, 300, 1000] {
             assert!(parse(&format!("seed: 1\nsweep: {{}}\nsimulate:\n  steps: 1000\n  snapshot_every: 100\ndiagrams:\n  frame_step: {step}\n")).is_ok());
         }
+    }
+
+    #[test]
+    fn a_reduction_that_cannot_embed_this_many_simulations_is_refused_at_load() {
+        let two = "seed: 1\nsweep:\n  j_bb: [0.0, 0.25]\nanalysis:\n  svm: null\n  scatter: null\n";
+        let error = parse(&format!("{two}  reductions: [{{method: umap, n_neighbors: 50}}]\n")).unwrap_err().to_string();
+        assert!(error.contains("`analysis.reductions[0].n_neighbors` = 50: allowed 2..=2 (the number of rows), for umap on 2 simulations"), "{error}");
+        let error = parse(&format!("{two}  reductions: [{{method: pca}}]\n")).unwrap_err().to_string();
+        assert!(error.contains("`analysis.dims` = 20: allowed 1..=2 (min of rows and cols), for pca on 2 simulations"), "{error}");
+        assert!(parse(&format!("{two}  dims: 2\n  reductions: [{{method: pca}}]\n")).is_ok());
     }
 
     #[test]

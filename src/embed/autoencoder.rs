@@ -382,7 +382,7 @@ fn gather(x: &Matrix, rows: &[usize]) -> Dense {
     batch
 }
 
-fn check_params(p: &AeParams, n: usize) -> Result<(), EmbedError> {
+pub(super) fn check_params(p: &AeParams, n: usize) -> Result<(), EmbedError> {
     if let Some(&w) = p.hidden.iter().find(|&&w| w == 0) {
         return Err(invalid("hidden", w, "widths ≥ 1"));
     }

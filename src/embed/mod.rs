@@ -80,6 +80,24 @@ pub enum Method {
 }
 
 impl Method {
+    /// The checks of `self` that need only the number of rows: what [`embed`] would refuse in any
+    /// matrix of `rows` rows (the column count, known only from the features, is checked there).
+    /// The pipeline calls this before any simulation runs.
+    pub fn check_rows(&self, rows: usize, dims: usize) -> Result<(), EmbedError> {
+        if !matches!(self, Method::None {}) && dims == 0 {
+            return Err(invalid("dims", dims, "≥ 1"));
+        }
+        match self {
+            Method::None {} => Ok(()),
+            Method::Pca(p) if p.n_oversamples == 0 => Err(invalid("n_oversamples", 0, "≥ 1")),
+            Method::Pca(_) if dims > rows => Err(invalid("dims", dims, format!("1..={rows} (min of rows and cols)"))),
+            Method::Pca(_) => Ok(()),
+            Method::Umap(p) => umap::check_params(p, rows, dims),
+            Method::Phate(p) => phate::check_params(p, rows, dims),
+            Method::Autoencoder(p) => autoencoder::check_params(p, rows),
+        }
+    }
+
     /// The method's tag, as results tables and keys name it.
     pub fn name(&self) -> &'static str {
         match self {

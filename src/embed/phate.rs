@@ -101,7 +101,7 @@ pub fn phate(x: &Matrix, dims: usize, params: &PhateParams) -> Result<Embedding,
     })
 }
 
-fn check_params(p: &PhateParams, n: usize, dims: usize) -> Result<(), EmbedError> {
+pub(super) fn check_params(p: &PhateParams, n: usize, dims: usize) -> Result<(), EmbedError> {
     if p.knn == 0 || p.knn >= n {
         return Err(invalid("knn", p.knn, format!("1..={} (rows - 1)", n.saturating_sub(1))));
     }

@@ -79,7 +79,7 @@ pub fn umap(x: &Matrix, dims: usize, params: &UmapParams, seed: u64) -> Result<E
     })
 }
 
-fn check_params(p: &UmapParams, n: usize, dims: usize) -> Result<(), EmbedError> {
+pub(super) fn check_params(p: &UmapParams, n: usize, dims: usize) -> Result<(), EmbedError> {
     if p.n_neighbors < 2 || p.n_neighbors > n {
         return Err(invalid("n_neighbors", p.n_neighbors, format!("2..={n} (the number of rows)")));
     }
