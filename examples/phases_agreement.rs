@@ -1,22 +1,31 @@
 //! Classifies the final frames extracted by `benches/peers/phases_agreement.py` and scores the labels
 //! against the paper's non-conflicting constant-population claims (paper_phase_claims.csv).
 //!
-//! Usage: cargo run --release --example phases_agreement -- DATA_DIR [CLAIMS_CSV] [--csv OUT] [--params JSON]
-//!   DATA_DIR      has index.csv and frames/ (from benches/peers/phases_agreement.py)
-//!   CLAIMS_CSV    default reference/paper_phase_claims.csv of this crate, else /work/main/reference/
-//!   --csv OUT     also writes one row per simulation (labels, reason and all measures)
-//!   --params JSON annotator thresholds that differ from the defaults, e.g. '{"domain_shell": 0}'
+//! Usage: cargo run --release --example phases_agreement -- DATA_DIR [CLAIMS_CSV] [--csv OUT] [--params JSON] [--pipeline YAML]...
+//!   DATA_DIR        has index.csv and frames/ (from benches/peers/phases_agreement.py)
+//!   CLAIMS_CSV      default reference/paper_phase_claims.csv of this crate, else /work/main/reference/
+//!   --csv OUT       also writes one row per simulation (labels, reason and all measures)
+//!   --params JSON   annotator thresholds that differ from the defaults, e.g. '{"domain_shell": 0}'
+//!   --pipeline YAML a pipeline whose simulations are in DATA_DIR (repeatable): its seeds tell
+//!                   which replicate each simulation is, and the tables are split by replicate
 //!
-//! Prints, per J_BO slice, n / agreed / fraction, separately for the calibration slices
-//! (J_BO ∈ {0.00, 0.05, 0.13}: the only ones any threshold may have been revisited on) and the
-//! held-out ones, a confusion table per group, and for the slices without Results claims the
-//! share of labels that the SI caption lists for that slice.
+//! Prints, per J_BO slice (and replicate, when known), n / agreed / fraction, separately for the
+//! calibration slices (J_BO ∈ {0.00, 0.05, 0.13}: the only ones any threshold may have been
+//! revisited on) and the held-out ones, a confusion table per group, and for the slices without
+//! Results claims the share of labels that the SI caption lists for that slice. With replicates,
+//! also how often two replicates of one grid point get the same name (`s`), and `√s`: no fixed
+//! labelling of the grid (the paper's claims included) can be expected to agree with the
+//! annotator on a fresh replicate more often than that (a point named c with probability p_c
+//! agrees with a fixed claim at most max p_c ≤ √(Σ p_c²), and Σ p_c² is the chance that two
+//! replicates agree; the mean of √s_i is at most √ of the mean).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
+use celltopo::config::Pipeline;
 use celltopo::phases::{Phase, PhaseParams, classify, measure};
+use celltopo::stage::simulate::derive_seed;
 
 const CALIBRATION_SLICES: [&str; 3] = ["0.00", "0.05", "0.13"];
 
@@ -78,17 +87,24 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut positional = Vec::new();
     let mut csv_out: Option<PathBuf> = None;
     let mut params = PhaseParams::default();
+    // A simulation's seed -> its replicate index, from the pipelines named by --pipeline.
+    let mut replicate_of_seed: BTreeMap<u64, u32> = BTreeMap::new();
     let mut it = args.iter();
     while let Some(a) = it.next() {
         if a == "--csv" {
             csv_out = Some(PathBuf::from(it.next().ok_or("--csv needs a path")?));
         } else if a == "--params" {
             params = serde_json::from_str(it.next().ok_or("--params needs a JSON object")?)?;
+        } else if a == "--pipeline" {
+            let pipeline = Pipeline::load(Path::new(it.next().ok_or("--pipeline needs a file")?))?;
+            for point in &pipeline.points {
+                replicate_of_seed.insert(derive_seed(pipeline.seed, &point.model, point.replicate), point.replicate);
+            }
         } else {
             positional.push(a.clone());
         }
     }
-    let data = PathBuf::from(positional.first().ok_or("usage: phases_agreement DATA_DIR [CLAIMS_CSV] [--csv OUT] [--params JSON]")?);
+    let data = PathBuf::from(positional.first().ok_or("usage: phases_agreement DATA_DIR [CLAIMS_CSV] [--csv OUT] [--params JSON] [--pipeline YAML]...")?);
     let claims_path = positional.get(1).map(PathBuf::from).unwrap_or_else(|| {
         let local = Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/paper_phase_claims.csv");
         if local.exists() { local } else { PathBuf::from("/work/main/reference/paper_phase_claims.csv") }
@@ -116,9 +132,14 @@ fn main() -> Result<(), Box<dyn Error>> {
         let measures = measure(&points, &types, half_width, &params)?;
         let label = classify(&measures, &params);
         let key = (grid_key(field(&row, "j_bb")?)?, grid_key(field(&row, "j_oo")?)?, grid_key(field(&row, "j_bo")?)?);
-        results.push((key, label, measures));
+        // The replicate, when a --pipeline names this simulation's seed ("-" otherwise: an index
+        // written before the seed column, or a simulation of no pipeline given).
+        let seed = row.get("seed").and_then(|s| s.parse::<u64>().ok());
+        let replicate = seed.and_then(|s| replicate_of_seed.get(&s)).map_or("-".to_string(), u32::to_string);
+        let point = (key.0.clone(), key.1.clone(), key.2.clone(), format!("{half_width}, N = {}", field(&row, "n_cells")?));
+        results.push((key, label, measures, replicate, point));
     }
-    results.sort_by(|a, b| (&a.0.2, &a.0.0, &a.0.1).cmp(&(&b.0.2, &b.0.0, &b.0.1)));
+    results.sort_by(|a, b| (&a.0.2, &a.3, &a.0.0, &a.0.1).cmp(&(&b.0.2, &b.3, &b.0.0, &b.0.1)));
 
     if let Some(out) = &csv_out {
         let mut text = String::new();
@@ -127,7 +148,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         text.push_str("j_bb,j_oo,j_bo,paper,ours,");
         text.push_str(&names.join(","));
         text.push_str(",reason\n");
-        for (key, label, measures) in &results {
+        for (key, label, measures, _, _) in &results {
             let values = serde_json::to_value(measures)?;
             let paper = claims.get(key).map(String::as_str).unwrap_or("");
             let cols: Vec<String> = names.iter().map(|n| values[n].to_string()).collect();
@@ -139,15 +160,15 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!("{} simulations classified; claims from {}", results.len(), claims_path.display());
     for (group, calibration) in [("calibration slices (J_BO in {0.00, 0.05, 0.13})", true), ("held-out slices", false)] {
         println!("\n## {group}\n");
-        println!("| J_BO | sims | n (with claim) | agreed | fraction |");
-        println!("|---|---|---|---|---|");
-        let mut per_slice: BTreeMap<&str, (usize, usize, usize)> = BTreeMap::new();
+        println!("| J_BO | replicate | sims | n (with claim) | agreed | fraction |");
+        println!("|---|---|---|---|---|---|");
+        let mut per_slice: BTreeMap<(&str, &str), (usize, usize, usize)> = BTreeMap::new();
         let mut confusion: BTreeMap<(Phase, Phase), usize> = BTreeMap::new();
-        for (key, label, _) in &results {
+        for (key, label, _, replicate, _) in &results {
             if CALIBRATION_SLICES.contains(&key.2.as_str()) != calibration {
                 continue;
             }
-            let entry = per_slice.entry(key.2.as_str()).or_default();
+            let entry = per_slice.entry((key.2.as_str(), replicate.as_str())).or_default();
             entry.0 += 1;
             if let Some(paper) = claims.get(key) {
                 entry.1 += 1;
@@ -157,14 +178,14 @@ fn main() -> Result<(), Box<dyn Error>> {
             }
         }
         let (mut n, mut agreed) = (0, 0);
-        for (slice, (sims, with_claim, ok)) in &per_slice {
+        for ((slice, replicate), (sims, with_claim, ok)) in &per_slice {
             let fraction = if *with_claim == 0 { "-".to_string() } else { format!("{:.2}", *ok as f64 / *with_claim as f64) };
-            println!("| {slice} | {sims} | {with_claim} | {ok} | {fraction} |");
+            println!("| {slice} | {replicate} | {sims} | {with_claim} | {ok} | {fraction} |");
             n += with_claim;
             agreed += ok;
         }
         if n > 0 {
-            println!("| all | | {n} | {agreed} | {:.2} |", agreed as f64 / n as f64);
+            println!("| all | | | {n} | {agreed} | {:.2} |", agreed as f64 / n as f64);
         }
         let paper_labels: BTreeSet<Phase> = confusion.keys().map(|k| k.0).collect();
         let our_labels: BTreeSet<Phase> = confusion.keys().map(|k| k.1).collect();
@@ -184,7 +205,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!("| J_BO | sims | in caption list | fraction | our labels |");
     println!("|---|---|---|---|---|");
     let mut slices: BTreeMap<&str, Vec<Phase>> = BTreeMap::new();
-    for (key, label, _) in &results {
+    for (key, label, _, _, _) in &results {
         slices.entry(key.2.as_str()).or_default().push(label.phase);
     }
     for (slice, labels) in &slices {
@@ -196,6 +217,50 @@ fn main() -> Result<(), Box<dyn Error>> {
         }
         let summary: Vec<String> = counts.iter().map(|(p, c)| format!("{p}:{c}")).collect();
         println!("| {slice} | {} | {inside} | {:.2} | {} |", labels.len(), inside as f64 / labels.len() as f64, summary.join(" "));
+    }
+
+    // Two replicates of one grid point (same J's and box, different seeds) named alike.
+    // A point: (J_BB, J_OO, J_BO, "half-width, N = cells").
+    let mut names_of_point: BTreeMap<&(String, String, String, String), Vec<Phase>> = BTreeMap::new();
+    for (_, label, _, _, point) in &results {
+        names_of_point.entry(point).or_default().push(label.phase);
+    }
+    if names_of_point.values().any(|names| names.len() > 1) {
+        println!("\n## Replicate consistency (pairs of replicates of one grid point named alike)\n");
+        println!(
+            "| J_BO | box half-width, cells | points with ≥ 2 replicates | pairs | alike (s) | claimed points' pairs | alike (s) | √s: the most a fresh replicate can agree with the claims |"
+        );
+        println!("|---|---|---|---|---|---|---|---|");
+        let mut per_slice: BTreeMap<(&str, &str), [usize; 5]> = BTreeMap::new();
+        for (point, names) in &names_of_point {
+            if names.len() < 2 {
+                continue;
+            }
+            let claimed = claims.contains_key(&(point.0.clone(), point.1.clone(), point.2.clone()));
+            let entry = per_slice.entry((point.2.as_str(), point.3.as_str())).or_default();
+            entry[0] += 1;
+            for a in 0..names.len() {
+                for b in a + 1..names.len() {
+                    let alike = (names[a] == names[b]) as usize;
+                    entry[1] += 1;
+                    entry[2] += alike;
+                    if claimed {
+                        entry[3] += 1;
+                        entry[4] += alike;
+                    }
+                }
+            }
+        }
+        for ((slice, half_width), [points, pairs, alike, claimed_pairs, claimed_alike]) in &per_slice {
+            let s = *alike as f64 / *pairs as f64;
+            let (claimed, bound) = if *claimed_pairs == 0 {
+                ("-".to_string(), "-".to_string())
+            } else {
+                let s = *claimed_alike as f64 / *claimed_pairs as f64;
+                (format!("{s:.2}"), format!("{:.2}", s.sqrt()))
+            };
+            println!("| {slice} | {half_width} | {points} | {pairs} | {s:.2} | {claimed_pairs} | {claimed} | {bound} |");
+        }
     }
     Ok(())
 }

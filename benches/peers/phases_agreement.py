@@ -5,12 +5,14 @@ Usage: /work/main/.venv/bin/python benches/peers/phases_agreement.py [STORE] [OU
   STORE   default /work/runs/store (opened read-only; nothing is ever written there)
   OUT_DIR default data/ next to this script's crate
 
-Only two-type simulations are extracted (the paper's claims are of two-type runs).
+Only constant-population two-type simulations are extracted (the claims the example scores are
+of such runs).
 A simulation is "finished" when its parquet file has its sibling `<key>.json` record (a parquet
 file without the record is still being written). For each one this writes
   OUT_DIR/frames/<j_bb>_<j_oo>_<j_bo>_<key8>.csv   columns cell,cell_type,x,y (final frame)
 and OUT_DIR/index.csv with one row per simulation:
-  file,key,j_bb,j_oo,j_bo,half_width,n_cells,frame,step
+  file,key,j_bb,j_oo,j_bo,half_width,n_cells,frame,step,seed
+(seed: the simulation's own seed, from which the example tells replicates apart).
 Already extracted keys are skipped, so the script can be rerun while a sweep is running.
 Then `cargo run --release --example phases_agreement -- OUT_DIR` classifies them.
 """
@@ -29,7 +31,7 @@ out = sys.argv[2] if len(sys.argv) > 2 else os.path.join(CRATE, "data")
 frames_dir = os.path.join(out, "frames")
 os.makedirs(frames_dir, exist_ok=True)
 index_path = os.path.join(out, "index.csv")
-FIELDS = ["file", "key", "j_bb", "j_oo", "j_bo", "half_width", "n_cells", "frame", "step"]
+FIELDS = ["file", "key", "j_bb", "j_oo", "j_bo", "half_width", "n_cells", "frame", "step", "seed"]
 
 rows = {}
 if os.path.exists(index_path):
@@ -47,8 +49,8 @@ for path in sorted(glob.glob(os.path.join(store, "objects", "*", "*.parquet"))):
         continue
     params = json.loads(meta[b"celltopo.params"])
     model = params["model"]
-    if len(model["adhesion"]) != 2:
-        continue  # the claims are of two-type runs; a three-type run's are not comparable
+    if len(model["adhesion"]) != 2 or model.get("proliferation"):
+        continue  # the claims are of constant two-type runs; other runs' are not comparable
     (j_bb, j_bo), (j_ob, j_oo) = model["adhesion"]
     assert j_bo == j_ob, f"{path}: asymmetric adhesion {model['adhesion']}"
     table = pq.read_table(path, columns=["frame", "step", "cell", "cell_type", "x", "y"])
@@ -64,7 +66,7 @@ for path in sorted(glob.glob(os.path.join(store, "objects", "*", "*.parquet"))):
         "file": os.path.join("frames", name), "key": key,
         "j_bb": f"{j_bb:.2f}", "j_oo": f"{j_oo:.2f}", "j_bo": f"{j_bo:.2f}",
         "half_width": model["half_width"], "n_cells": final.num_rows,
-        "frame": last, "step": final["step"][0].as_py(),
+        "frame": last, "step": final["step"][0].as_py(), "seed": params["seed"],
     }
     new += 1
 
