@@ -201,6 +201,9 @@ fn wrong_scalar(error: &serde_saphyr::Error, text: &str, file: &str) -> Option<C
     let allowed = match error.without_snippet() {
         serde_saphyr::Error::InvalidScalar { ty, .. } => messages::scalar_kind(ty),
         serde_saphyr::Error::NonFiniteFloat { .. } => "a finite number".to_string(),
+        // A scalar where a list or a section belongs (`j_bb: 0.1`).
+        serde_saphyr::Error::Unexpected { expected: "sequence start", .. } => "a list, e.g. [0.1, 0.25]".to_string(),
+        serde_saphyr::Error::Unexpected { expected: "mapping start", .. } => "a section of keys, e.g. {n_cells: 200}".to_string(),
         _ => return None,
     };
     let location = error.location()?;
@@ -1056,6 +1059,12 @@ mod tests {
         let error = parse(&format!("{two}  reductions: [{{method: pca}}]\n")).unwrap_err().to_string();
         assert!(error.contains("`analysis.dims` = 20: allowed 1..=2 (min of rows and cols), for pca on 2 simulations"), "{error}");
         assert!(parse(&format!("{two}  dims: 2\n  reductions: [{{method: pca}}]\n")).is_ok());
+    }
+
+    #[test]
+    fn a_scalar_where_a_list_belongs_names_its_key() {
+        let error = parse("seed: 1\nsweep: {j_bb: 0.1}\n").unwrap_err().to_string();
+        assert!(error.contains("`sweep.j_bb` = 0.1: allowed a list, e.g. [0.1, 0.25]"), "{error}");
     }
 
     #[test]
