@@ -340,9 +340,11 @@ fn gc_never_follows_a_symlinked_shard_out_of_the_store() {
     // A folder outside the store holding a key-named file, linked in as a shard.
     let outside = scratch.path().join("elsewhere");
     std::fs::create_dir(&outside).unwrap();
-    let name = format!("{}.parquet", "f".repeat(64));
+    // A shard name no artifact of the run uses (which ones do depends on the keys).
+    let shard = (0..=255u8).map(|b| format!("{b:02x}")).find(|s| !scratch.path().join("data/objects").join(s).exists()).expect("a free shard");
+    let name = format!("{shard}{}.parquet", "f".repeat(62));
     std::fs::write(outside.join(&name), b"someone else's file").unwrap();
-    std::os::unix::fs::symlink(&outside, scratch.path().join("data/objects/ff")).unwrap();
+    std::os::unix::fs::symlink(&outside, scratch.path().join("data/objects").join(&shard)).unwrap();
     scratch.ok(&["gc"]);
     scratch.ok(&["verify"]);
     assert_eq!(std::fs::read(outside.join(&name)).unwrap(), b"someone else's file");
@@ -362,6 +364,9 @@ fn a_sweep_of_one_phase_runs_and_reports_the_svm_as_not_applicable() {
     let results = std::fs::read_to_string(scratch.path().join("data/pipelines/pipeline/results.md")).unwrap();
     assert!(results.contains("| constant | images | both | h0+h1 | none | n/a | n/a | n/a |"), "{results}");
     assert!(results.contains("- constant / images / both / h0+h1 / none: all 3 labelled simulations are phase i; an SVM needs two phases"), "{results}");
+    // Three replicates of one point: three pairs of the annotator's names compared.
+    assert!(results.contains(celltopo::stage::phases::REPLICATES_CAPTION), "{results}");
+    assert!(results.contains("| J_BO | points | pairs | named alike (s) | √s |\n|---|---:|---:|---:|---:|\n| 0.00 | 1 | 3 | "), "{results}");
 }
 
 #[test]

@@ -17,7 +17,8 @@ use crate::report::{self, SheetCell, Snapshot};
 use crate::stage::diagrams::{Cloud, FrameSelection, frames};
 use crate::table::{self, Table};
 
-pub const VERSION: u32 = 7;
+/// Bump when the report of the same inputs changes. (8: the annotator's replicate consistency.)
+pub const VERSION: u32 = 8;
 
 /// Parameters of the report task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -357,6 +358,18 @@ fn phases_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result
         )),
         Block::Table(table),
     ];
+    if !agreement.replicates.is_empty() {
+        blocks.push(Block::Table(HtmlTable {
+            caption: super::phases::REPLICATES_CAPTION.into(),
+            header_groups: vec![],
+            header: ["J_BO", "points", "pairs", "named alike (s)", "√s"].map(String::from).to_vec(),
+            rows: agreement
+                .replicates
+                .iter()
+                .map(|r| vec![r.slice.clone(), r.points.to_string(), r.pairs.to_string(), format!("{:.2}", r.alike_share()), format!("{:.2}", r.bound())])
+                .collect(),
+        }));
+    }
     if !agreement.names.is_empty() {
         let f = files.add(
             "figures/phases_vs_paper.png".into(),
