@@ -24,7 +24,7 @@ use std::error::Error;
 use std::path::{Path, PathBuf};
 
 use celltopo::config::Pipeline;
-use celltopo::phases::{Phase, PhaseParams, classify, measure};
+use celltopo::phases::{Phase, PhaseParams, classify, measure, replicate_consistency};
 use celltopo::stage::simulate::derive_seed;
 
 const CALIBRATION_SLICES: [&str; 3] = ["0.00", "0.05", "0.13"];
@@ -219,47 +219,29 @@ fn main() -> Result<(), Box<dyn Error>> {
         println!("| {slice} | {} | {inside} | {:.2} | {} |", labels.len(), inside as f64 / labels.len() as f64, summary.join(" "));
     }
 
-    // Two replicates of one grid point (same J's and box, different seeds) named alike.
-    // A point: (J_BB, J_OO, J_BO, "half-width, N = cells").
-    let mut names_of_point: BTreeMap<&(String, String, String, String), Vec<Phase>> = BTreeMap::new();
-    for (_, label, _, _, point) in &results {
-        names_of_point.entry(point).or_default().push(label.phase);
-    }
-    if names_of_point.values().any(|names| names.len() > 1) {
+    // Two replicates of one grid point (same J's and box, different seeds) named alike, per
+    // (J_BO, box) "slice"; a point is (J_BB, J_OO, J_BO, "half-width, N = cells").
+    let named = |claimed_only: bool| {
+        replicate_consistency(
+            results
+                .iter()
+                .filter(|(key, ..)| !claimed_only || claims.contains_key(key))
+                .map(|(_, label, _, _, point)| (format!("{} | {}", point.2, point.3), point, label.phase)),
+        )
+    };
+    let (all, claimed) = (named(false), named(true));
+    if !all.is_empty() {
         println!("\n## Replicate consistency (pairs of replicates of one grid point named alike)\n");
         println!(
             "| J_BO | box half-width, cells | points with ≥ 2 replicates | pairs | alike (s) | claimed points' pairs | alike (s) | √s: the most a fresh replicate can agree with the claims |"
         );
         println!("|---|---|---|---|---|---|---|---|");
-        let mut per_slice: BTreeMap<(&str, &str), [usize; 5]> = BTreeMap::new();
-        for (point, names) in &names_of_point {
-            if names.len() < 2 {
-                continue;
-            }
-            let claimed = claims.contains_key(&(point.0.clone(), point.1.clone(), point.2.clone()));
-            let entry = per_slice.entry((point.2.as_str(), point.3.as_str())).or_default();
-            entry[0] += 1;
-            for a in 0..names.len() {
-                for b in a + 1..names.len() {
-                    let alike = (names[a] == names[b]) as usize;
-                    entry[1] += 1;
-                    entry[2] += alike;
-                    if claimed {
-                        entry[3] += 1;
-                        entry[4] += alike;
-                    }
-                }
-            }
-        }
-        for ((slice, half_width), [points, pairs, alike, claimed_pairs, claimed_alike]) in &per_slice {
-            let s = *alike as f64 / *pairs as f64;
-            let (claimed, bound) = if *claimed_pairs == 0 {
-                ("-".to_string(), "-".to_string())
-            } else {
-                let s = *claimed_alike as f64 / *claimed_pairs as f64;
-                (format!("{s:.2}"), format!("{:.2}", s.sqrt()))
+        for r in &all {
+            let (pairs, alike, bound) = match claimed.iter().find(|c| c.slice == r.slice) {
+                Some(c) => (c.pairs.to_string(), format!("{:.2}", c.alike_share()), format!("{:.2}", c.bound())),
+                None => ("0".into(), "-".into(), "-".into()),
             };
-            println!("| {slice} | {half_width} | {points} | {pairs} | {s:.2} | {claimed_pairs} | {claimed} | {bound} |");
+            println!("| {} | {} | {} | {:.2} | {pairs} | {alike} | {bound} |", r.slice, r.points, r.pairs, r.alike_share());
         }
     }
     Ok(())

@@ -23,13 +23,14 @@ pub use cut::cut_maxclust;
 pub use mixture::{Component, Mixture, MixtureParams, components_from_labels, ellipse_2d, fit_mixture};
 pub use ward::{Linkage, ward_linkage};
 
-/// The points' dimension, after checking that there are at least `needed` (>= 1) of them, that
-/// they have a coordinate, the same number each, and only finite values.
 /// The largest coordinate magnitude the methods accept: Ward's update squares distances and
 /// multiplies them by cluster sizes, which overflows to infinity from about 1e154 (and a linkage
 /// of infinite heights cuts into nothing). Embeddings are f32, so real inputs stay below 3.4e38.
 pub const MAX_COORDINATE: f64 = 1e100;
 
+/// The points' dimension, after checking that there are at least `needed` (>= 1) of them, that
+/// they have a coordinate, the same number each, and only finite values of magnitude at most
+/// [`MAX_COORDINATE`].
 fn point_dimension(points: &[Vec<f64>], needed: usize) -> Result<usize, ClusterError> {
     debug_assert!(needed >= 1, "every method needs a point");
     if points.len() < needed {

@@ -89,9 +89,7 @@ impl Method {
         }
         match self {
             Method::None {} => Ok(()),
-            Method::Pca(p) if p.n_oversamples == 0 => Err(invalid("n_oversamples", 0, "≥ 1")),
-            Method::Pca(_) if dims > rows => Err(invalid("dims", dims, format!("1..={rows} (min of rows and cols)"))),
-            Method::Pca(_) => Ok(()),
+            Method::Pca(p) => pca::check_params(p, rows, dims),
             Method::Umap(p) => umap::check_params(p, rows, dims),
             Method::Phate(p) => phate::check_params(p, rows, dims),
             Method::Autoencoder(p) => autoencoder::check_params(p, rows),
@@ -209,9 +207,7 @@ pub fn preprocess(x: &Matrix, p: &Preprocess) -> Result<Matrix, EmbedError> {
 /// Reduces `x` to `dims` dimensions with `method`; `seed` drives every random choice.
 pub fn embed(x: &Matrix, method: &Method, dims: usize, seed: u64) -> Result<Embedding, EmbedError> {
     x.validate()?;
-    if !matches!(method, Method::None {}) && dims == 0 {
-        return Err(invalid("dims", dims, "≥ 1"));
-    }
+    method.check_rows(x.rows, dims)?;
     match method {
         Method::None {} => Ok(Embedding { rows: x.rows, dims: x.cols, data: x.data.clone(), info: serde_json::json!({}) }),
         Method::Pca(p) => Ok(pca(x, dims, p, seed)?.into_embedding()),

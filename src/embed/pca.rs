@@ -129,18 +129,25 @@ impl PcaFit {
     }
 }
 
-/// Fits PCA with `dims` components (at most `min(rows, cols)`) and returns the scores of `x`.
-/// `seed` drives the randomised solver's test matrix (the exact solver ignores it).
-pub fn pca(x: &Matrix, dims: usize, params: &PcaParams, seed: u64) -> Result<PcaFit, EmbedError> {
-    x.validate()?;
-    let (n, p) = (x.rows, x.cols);
-    let max_dims = n.min(p);
+/// The parameter checks of [`pca`] for a matrix whose rows and columns allow `max_dims`
+/// components (`usize::MAX` columns when only the rows are known).
+pub(super) fn check_params(params: &PcaParams, max_dims: usize, dims: usize) -> Result<(), EmbedError> {
     if dims == 0 || dims > max_dims {
         return Err(invalid("dims", dims, format!("1..={max_dims} (min of rows and cols)")));
     }
     if params.n_oversamples == 0 {
         return Err(invalid("n_oversamples", 0, "≥ 1"));
     }
+    Ok(())
+}
+
+/// Fits PCA with `dims` components (at most `min(rows, cols)`) and returns the scores of `x`.
+/// `seed` drives the randomised solver's test matrix (the exact solver ignores it).
+pub fn pca(x: &Matrix, dims: usize, params: &PcaParams, seed: u64) -> Result<PcaFit, EmbedError> {
+    x.validate()?;
+    let (n, p) = (x.rows, x.cols);
+    let max_dims = n.min(p);
+    check_params(params, max_dims, dims)?;
     let mean = column_means(x);
     let solver = params.solver.resolve(n, p, dims);
     let (mut truncated, n_iter) = match solver {

@@ -72,6 +72,10 @@ impl CurveParams {
     /// Checks every field [`curve`] uses: the grid's, and `sigma` for the Gaussian curve.
     pub fn validate(&self) -> Result<(), FeatureError> {
         curve_grid(self)?;
+        self.check_sigma()
+    }
+
+    fn check_sigma(&self) -> Result<(), FeatureError> {
         if self.kind == CurveKind::GaussianPersistence {
             require_positive("sigma", self.sigma)?;
         }
@@ -90,8 +94,8 @@ pub fn curve_grid(p: &CurveParams) -> Result<Vec<f64>, FeatureError> {
 /// The persistence curve of a diagram of (birth, death) pairs; deaths may be +inf.
 /// Returns one value per t of [`curve_grid`] (200 at the defaults).
 pub fn curve(pairs: &[(f64, f64)], p: &CurveParams) -> Result<Vec<f32>, FeatureError> {
-    p.validate()?;
     let ts = curve_grid(p)?;
+    p.check_sigma()?;
     for (index, &(birth, death)) in pairs.iter().enumerate() {
         check_pair(index, birth, death)?;
     }

@@ -13,8 +13,10 @@ mod error;
 pub(crate) mod geometry;
 mod measure;
 mod params;
+mod replicates;
 
 pub use classify::{Classification, Phase, classify};
 pub use error::PhasesError;
 pub use measure::{Measures, measure};
 pub use params::PhaseParams;
+pub use replicates::{ReplicateConsistency, replicate_consistency};

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::StageError;
 use crate::labels::{self, Conflicts, Population};
-use crate::phases::{PhaseParams, classify, measure};
+use crate::phases::{PhaseParams, ReplicateConsistency, classify, measure, replicate_consistency};
 use crate::stage::diagrams::{FrameSelection, frames};
 use crate::table::{self, Table};
 
@@ -77,33 +77,6 @@ pub struct Agreement {
     pub replicates: Vec<ReplicateConsistency>,
 }
 
-/// The annotator's names of the replicates of one J_BO slice's sweep points, compared in pairs.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReplicateConsistency {
-    pub slice: String,
-    /// Sweep points with at least two annotated replicates.
-    pub points: usize,
-    /// Pairs of replicates of one point, over those points.
-    pub pairs: usize,
-    /// Pairs named alike.
-    pub alike: usize,
-}
-
-impl ReplicateConsistency {
-    /// `s`, the share of pairs named alike: the chance that two replicates of a point agree.
-    pub fn alike_share(&self) -> f64 {
-        self.alike as f64 / self.pairs as f64
-    }
-
-    /// √s: no fixed labelling of the sweep points (the paper's claims included) can be expected
-    /// to agree with the annotator on a new replicate more often. A point named c with
-    /// probability p_c agrees with a fixed claim at most max p_c ≤ √(Σ p_c²), Σ p_c² is the
-    /// chance that two replicates agree, and the mean of √s_i is at most the √ of their mean.
-    pub fn bound(&self) -> f64 {
-        self.alike_share().sqrt()
-    }
-}
-
 impl Agreement {
     /// (claimed, agreed) over every slice.
     pub fn total(&self) -> (usize, usize) {
@@ -132,36 +105,17 @@ impl Agreement {
 /// What the replicate table says, in results.md and the report.
 pub const REPLICATES_CAPTION: &str = "Replicates of one sweep point named alike by the annotator, in pairs, per J_BO slice: s is the chance that two replicates agree, and √s the most that any fixed labelling of the points (the paper's claims included) can be expected to agree with the annotator on a new replicate.";
 
-/// Pairs of replicates of each sweep point (the catalog's `label` without its `rep=`), named
-/// alike or not, per J_BO slice; slices with no point of two annotated replicates are left out.
-fn replicate_consistency(annotated: &std::collections::BTreeMap<String, String>, catalog: &Table) -> Result<Vec<ReplicateConsistency>, StageError> {
+/// Pairs of replicates of each sweep point (the catalog's `label` without its `rep=N`), named
+/// alike or not, per J_BO slice.
+fn catalog_replicates(annotated: &std::collections::BTreeMap<String, String>, catalog: &Table) -> Result<Vec<ReplicateConsistency>, StageError> {
     let (sims, point_labels) = (catalog.string_column("sim")?, catalog.string_column("label")?);
     let j_bo = if catalog.has_column("j_bo") { catalog.f64_column("j_bo")? } else { vec![f64::NAN; sims.len()] };
-    // (slice, point) -> the names of its annotated replicates.
-    let mut names: std::collections::BTreeMap<(String, &str), Vec<&String>> = Default::default();
-    for ((sim, label), j_bo) in sims.iter().zip(&point_labels).zip(&j_bo) {
-        let Some(name) = annotated.get(sim) else { continue };
-        let point = label.rsplit_once(",rep=").map_or(label.as_str(), |(point, _)| point);
-        names.entry((format!("{j_bo:.2}"), point)).or_default().push(name);
-    }
-    let mut per_slice: Vec<ReplicateConsistency> = Vec::new();
-    for ((slice, _), names) in &names {
-        if names.len() < 2 {
-            continue;
-        }
-        if per_slice.last().is_none_or(|r| r.slice != *slice) {
-            per_slice.push(ReplicateConsistency { slice: slice.clone(), points: 0, pairs: 0, alike: 0 });
-        }
-        let entry = per_slice.last_mut().expect("pushed");
-        entry.points += 1;
-        for a in 0..names.len() {
-            for b in a + 1..names.len() {
-                entry.pairs += 1;
-                entry.alike += usize::from(names[a] == names[b]);
-            }
-        }
-    }
-    Ok(per_slice)
+    let named = sims.iter().zip(&point_labels).zip(&j_bo).filter_map(|((sim, label), j_bo)| {
+        // Every label ends with `rep=N`, after a comma when the sweep has axes.
+        let point = label.rsplit_once("rep=").map_or(label.as_str(), |(point, _)| point);
+        annotated.get(sim).map(|name| (format!("{j_bo:.2}"), point, name))
+    });
+    Ok(replicate_consistency(named))
 }
 
 /// Compares the annotator's `phases` artifacts with the paper's phase map (the population of
@@ -194,7 +148,7 @@ pub fn agreement(paths: &[&std::path::Path], catalog: &Table) -> Result<Agreemen
         let col = names.iter().position(|n| n == ours).expect("listed");
         confusion[row][col] += 1;
     }
-    let replicates = replicate_consistency(&annotated, catalog)?;
+    let replicates = catalog_replicates(&annotated, catalog)?;
     Ok(Agreement { annotated: annotated.len(), per_slice: per_slice.into_iter().map(|(s, (n, a))| (s, n, a)).collect(), names, confusion, replicates })
 }
 
@@ -212,26 +166,16 @@ mod tests {
     use crate::table::test_table;
 
     #[test]
-    fn replicates_of_a_point_are_compared_in_pairs_per_slice() {
-        // Slice 0.05: point A named v, v, vii (3 pairs, 1 alike), point B v, v (1 pair, alike);
-        // slice 0.13: point C has one replicate only, so no pair and no row.
-        let rows = [
-            ("a0", "j_bb=0,j_bo=0.05,rep=0", 0.05, "v"),
-            ("a1", "j_bb=0,j_bo=0.05,rep=1", 0.05, "v"),
-            ("a2", "j_bb=0,j_bo=0.05,rep=2", 0.05, "vii"),
-            ("b0", "j_bb=0.25,j_bo=0.05,rep=0", 0.05, "v"),
-            ("b1", "j_bb=0.25,j_bo=0.05,rep=1", 0.05, "v"),
-            ("c0", "j_bb=0,j_bo=0.13,rep=0", 0.13, "xi"),
-        ];
+    fn the_catalogs_points_group_replicates_with_or_without_swept_axes() {
+        // A sweep with axes labels `j_bb=0,rep=1`; one without, `rep=1`.
+        let rows = [("a0", "j_bb=0,rep=0", "v"), ("a1", "j_bb=0,rep=1", "v"), ("b0", "rep=0", "iv"), ("b1", "rep=1", "ix"), ("c0", "j_bb=0.25,rep=0", "v")];
         let catalog = test_table(vec![
             ("sim", Arc::new(StringArray::from(rows.iter().map(|r| r.0).collect::<Vec<_>>()))),
             ("label", Arc::new(StringArray::from(rows.iter().map(|r| r.1).collect::<Vec<_>>()))),
-            ("j_bo", table::f64_array(rows.iter().map(|r| r.2).collect())),
+            ("j_bo", table::f64_array(vec![0.05; rows.len()])),
         ]);
-        let annotated = rows.iter().map(|r| (r.0.to_string(), r.3.to_string())).collect();
-        let consistency = replicate_consistency(&annotated, &catalog).unwrap();
-        assert_eq!(consistency, [ReplicateConsistency { slice: "0.05".into(), points: 2, pairs: 4, alike: 2 }]);
-        assert_eq!(consistency[0].alike_share(), 0.5);
-        assert_eq!(consistency[0].bound(), 0.5f64.sqrt());
+        let annotated = rows.iter().map(|r| (r.0.to_string(), r.2.to_string())).collect();
+        let consistency = catalog_replicates(&annotated, &catalog).unwrap();
+        assert_eq!(consistency, [ReplicateConsistency { slice: "0.05".into(), points: 2, pairs: 2, alike: 1 }]);
     }
 }
