@@ -39,17 +39,24 @@ fn deterministic_across_thread_counts_and_seeded() {
 #[test]
 fn early_stopping_keeps_the_best_held_out_epoch() {
     let f = fixture();
-    let params = AeParams { hidden: vec![64], epochs: 300, validation_fraction: 0.2, patience: 5, learning_rate: 1e-2, ..AeParams::default() };
-    let e = embed(&f.x, &Method::Autoencoder(params), 2, 0).unwrap();
+    let (epochs, patience) = (300, 5);
+    let params = AeParams { hidden: vec![64], epochs, validation_fraction: 0.2, patience, learning_rate: 1e-2, ..AeParams::default() };
+    // Snapshots do not change training, so the codes after every epoch show which weights the
+    // result holds.
+    let every_epoch: Vec<usize> = (1..=epochs).collect();
+    let (e, snapshots) = celltopo::embed::autoencoder_with_snapshots(&f.x, 2, &params, 0, &every_epoch).unwrap();
     let val = floats(&e.info["validation_loss"]);
     let kept = e.info["kept_epoch"].as_u64().unwrap() as usize;
     let run = e.info["epochs_run"].as_u64().unwrap() as usize;
     assert_eq!(val.len(), run);
     let best = val.iter().cloned().fold(f64::INFINITY, f64::min);
     assert_eq!(val[kept], best);
-    if run < 300 {
-        assert_eq!(run, kept + 5 + 1, "stops `patience` epochs after the best");
-    }
+    // At learning rate 1e-2 the held-out loss stops improving long before 300 epochs.
+    assert!(run < epochs, "early stopping never fired ({run} epochs run)");
+    assert_eq!(run, kept + patience + 1, "stops `patience` epochs after the best");
+    assert_eq!(snapshots.len(), run);
+    assert_eq!(e.data, snapshots[kept].1, "the result holds the best epoch's weights");
+    assert_ne!(e.data, snapshots[run - 1].1, "not the last epoch's");
 }
 
 #[test]

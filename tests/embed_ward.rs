@@ -1,15 +1,16 @@
-//! Downstream check: Ward clustering (kodama) of each method's 20-d embedding of structured
-//! synthetic data (12 clusters in a 4-d latent space mapped nonlinearly to 600 features) must
-//! recover the clusters. One floor for all methods, below the measured scores (printed
-//! with `--nocapture`); the raw features give the baseline.
+//! Downstream check: Ward clustering (kodama, checked against scipy in cluster_vs_scipy) of each
+//! method's 20-d embedding of structured synthetic data (12 clusters in a 4-d latent space mapped
+//! nonlinearly to 600 features) must recover the clusters about as well as Ward on the raw
+//! features does. The raw features are the reference: a reduction that keeps the clusters loses
+//! little of their ARI, one that mixes them loses much.
 
 use crate::embed_common::*;
 use celltopo::embed::{Method, embed};
 
-/// Measured here: raw 0.885, PCA 0.885, UMAP 0.915, PHATE 0.871, AE 0.881 with the default 50
-/// epochs (0.890 with the earlier 100) (the clusters overlap a little
-/// by construction, so no method reaches 1).
-const FLOOR: f64 = 0.85;
+/// How much ARI a reduction may lose against Ward on the raw features. The clusters overlap a
+/// little by construction, so the raw ARI is below 1 and a reduction may also land a little
+/// above it; 0.05 is about 18 of the 360 points assigned differently.
+const MARGIN: f64 = 0.05;
 
 fn ward_ari(method: &Method) -> f64 {
     let (x, labels) = synthetic(360, 12, 600, 11);
@@ -19,27 +20,34 @@ fn ward_ari(method: &Method) -> f64 {
     ari
 }
 
+fn keeps_the_clusters(method: Method) {
+    let (raw, reduced) = (ward_ari(&Method::None {}), ward_ari(&method));
+    assert!(reduced > raw - MARGIN, "{method:?}: ARI {reduced:.3} against the raw features' {raw:.3}");
+}
+
+/// The reference must itself show the clusters (chance gives ARI 0), or the comparisons below
+/// would say nothing.
 #[test]
 fn raw_features() {
-    assert!(ward_ari(&Method::None {}) > FLOOR);
+    assert!(ward_ari(&Method::None {}) > 0.5);
 }
 
 #[test]
 fn pca() {
-    assert!(ward_ari(&Method::Pca(Default::default())) > FLOOR);
+    keeps_the_clusters(Method::Pca(Default::default()));
 }
 
 #[test]
 fn umap() {
-    assert!(ward_ari(&Method::Umap(Default::default())) > FLOOR);
+    keeps_the_clusters(Method::Umap(Default::default()));
 }
 
 #[test]
 fn phate() {
-    assert!(ward_ari(&Method::Phate(Default::default())) > FLOOR);
+    keeps_the_clusters(Method::Phate(Default::default()));
 }
 
 #[test]
 fn autoencoder() {
-    assert!(ward_ari(&Method::Autoencoder(Default::default())) > FLOOR);
+    keeps_the_clusters(Method::Autoencoder(Default::default()));
 }

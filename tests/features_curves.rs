@@ -49,7 +49,9 @@ fn normal_cdf_matches_scipy_in_both_tails() {
 fn gaussian_curves_match_the_authors_scipy_formula() {
     let f = load("curves_scipy.json");
     assert!(f["versions"]["scipy"].is_string());
-    for case in f["cases"].as_array().unwrap() {
+    let cases = f["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 5, "the fixture's curve cases (make_fixtures.py)");
+    for case in cases {
         let name = case["name"].as_str().unwrap();
         let p = CurveParams {
             max_eps: case["max_eps"].as_f64().unwrap(),

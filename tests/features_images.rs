@@ -108,7 +108,9 @@ fn clipped_infinite_death_matches_persim_on_the_clipped_diagram() {
 
 #[test]
 fn h0_images_match_persim_both_variants() {
-    for case in cases(0) {
+    let cases = cases(0);
+    assert_eq!(cases.len(), 2, "the fixture's H0 cases (make_fixtures.py)");
+    for case in cases {
         let name = case["name"].as_str().unwrap();
         let p = params(&case);
         let diagram = pairs(&case["pairs"]);

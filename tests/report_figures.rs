@@ -389,9 +389,18 @@ fn oversized_figures_are_errors_not_overflows() {
 }
 
 #[test]
-fn characters_outside_the_embedded_font_do_not_fail() {
+fn characters_outside_the_embedded_font_are_drawn_as_placeholders() {
+    // The embedded font is a subset (src/report/fonts/make_subset.sh) without these characters:
+    // the figure must still come out whole, with a visible mark for each one in the title band.
     let (x, y, t) = ([0.0], [0.0], [0]);
-    let mut s = snapshot(&x, &y, &t);
-    s.title = "相分離 🧫 ∮".into();
-    assert!(snapshot_png(&s, 100).is_ok());
+    let mut foreign = snapshot(&x, &y, &t);
+    foreign.title = "相分離 🧫 ∮".into();
+    let mut untitled = snapshot(&x, &y, &t);
+    untitled.title = String::new();
+    let (foreign, untitled) = (decode(&snapshot_png(&foreign, 100).unwrap()), decode(&snapshot_png(&untitled, 100).unwrap()));
+    assert_eq!((foreign.width, foreign.height), (untitled.width, untitled.height));
+    let band = TITLE_BAND_PX as usize * foreign.width as usize * 3;
+    assert_eq!(foreign.rgb[band..], untitled.rgb[band..], "the box below the title is unchanged");
+    let dark = foreign.rgb[..band].chunks(3).filter(|p| p[0] < 100).count();
+    assert!(dark > 20, "the foreign title left {dark} dark pixels in its band");
 }

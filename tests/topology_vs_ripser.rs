@@ -124,7 +124,9 @@ fn fixtures_exercise_both_dimensions_and_essential_classes() {
 fn point_order_does_not_change_tie_heavy_diagrams() {
     // On lattices many edges tie; the engine breaks ties by vertex index, so relabelling the
     // points changes every tie-break. The diagram must come out bit-for-bit the same.
+    let (mut cases, mut relabellings) = (0, 0);
     for case in load_cases().iter().filter(|c| c.name.contains("lattice") || c.name.contains("collinear")) {
+        cases += 1;
         let reference = rips_persistence(&case.points, &case.options).unwrap();
         let n = case.points.len();
         for stride in [7usize, 13, 31] {
@@ -134,8 +136,12 @@ fn point_order_does_not_change_tie_heavy_diagrams() {
             let permuted: Vec<[f64; 2]> = (0..n).map(|i| case.points[(i * stride + 3) % n]).collect();
             let pairs = rips_persistence(&permuted, &case.options).unwrap();
             assert_eq!(pairs, reference, "{} relabelled with stride {stride}", case.name);
+            relabellings += 1;
         }
     }
+    // The fixture's 12 lattice and collinear cases; each has a size coprime to most strides.
+    assert_eq!(cases, 12, "the fixture's lattice and collinear cases (make_fixtures.py)");
+    assert!(relabellings >= 2 * cases, "only {relabellings} relabellings of {cases} cases compared");
 }
 
 fn gcd(a: usize, b: usize) -> usize {

@@ -510,8 +510,10 @@ pub fn autoencoder_with_snapshots(
 mod tests {
     use super::*;
 
-    /// The dispatched Adam update (AVX-512 or AVX2 where the CPU has them) gives the portable
-    /// loop's bits, including on a length that leaves a remainder for every vector width.
+    /// Each wide Adam update (AVX-512, AVX2) gives the portable loop's bits, including on a
+    /// length that leaves a remainder for every vector width. Each path is called directly, so
+    /// AVX2 is compared on a CPU that also has AVX-512; a path this CPU lacks is never dispatched
+    /// here, but an x86-64 CPU without even AVX2 fails the test rather than compare nothing.
     #[test]
     fn adam_update_is_the_same_on_every_instruction_set() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
@@ -520,13 +522,26 @@ mod tests {
         let (params, first, grads) = (draw(1.0), draw(0.1), draw(0.01));
         let second: Vec<f32> = draw(1e-4).iter().map(|v| v.abs()).collect();
         let step = AdamStep::new(1e-3, 7);
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         let (mut p1, mut m1, mut v1) = (params.clone(), first.clone(), second.clone());
         step.apply_portable(&mut p1, &mut m1, &mut v1, &grads);
-        let (mut p2, mut m2, mut v2) = (params.clone(), first.clone(), second.clone());
-        step.apply_chunk(&mut p2, &mut m2, &mut v2, &grads);
-        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!((bits(&p1), bits(&m1), bits(&v1)), (bits(&p2), bits(&m2), bits(&v2)));
         assert_ne!(bits(&p1), bits(&params), "the update moved the parameters");
+        let portable = (bits(&p1), bits(&m1), bits(&v1));
+        #[cfg(target_arch = "x86_64")]
+        {
+            type Path = unsafe fn(AdamStep, &mut [f32], &mut [f32], &mut [f32], &[f32]);
+            let wide: [(&str, bool, Path); 2] = [
+                ("avx512f", std::arch::is_x86_feature_detected!("avx512f"), AdamStep::apply_avx512),
+                ("avx2", std::arch::is_x86_feature_detected!("avx2"), AdamStep::apply_avx2),
+            ];
+            assert!(wide[1].1, "this x86-64 CPU has no AVX2: the wide Adam updates cannot be compared here");
+            for (name, _, apply) in wide.into_iter().filter(|(_, present, _)| *present) {
+                let (mut p2, mut m2, mut v2) = (params.clone(), first.clone(), second.clone());
+                // SAFETY: the CPU has this instruction set, detected above.
+                unsafe { apply(step, &mut p2, &mut m2, &mut v2, &grads) };
+                assert_eq!(portable, (bits(&p2), bits(&m2), bits(&v2)), "{name}");
+            }
+        }
     }
 
     /// Adam's first step moves every parameter by about the learning rate against its gradient's

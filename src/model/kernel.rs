@@ -259,7 +259,10 @@ mod tests {
     #[test]
     fn avx2_kernel_is_bit_identical_to_scalar() {
         if !KernelKind::Avx2.available() {
-            eprintln!("AVX2 and FMA not available: nothing to compare");
+            // Nothing to compare on this CPU, so the engine must refuse the kernel rather than
+            // fall back to the scalar one in silence.
+            let mut engine = crate::model::Engine::new(&ModelParams::default(), 1).unwrap();
+            assert!(engine.set_kernel(KernelKind::Avx2).is_err(), "AVX2 kernel accepted on a CPU without AVX2 and FMA");
             return;
         }
         let (list, x, y) = sample();

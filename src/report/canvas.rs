@@ -10,7 +10,8 @@ use super::error::ReportError;
 use super::palette::Rgb;
 
 /// DejaVu Sans, subset to Latin-1, Greek and a few symbols (see `fonts/make_subset.sh` and the
-/// licence beside it). Embedding it means no font has to be found on the machine.
+/// licence beside it). Embedding it means no font has to be found on the machine. A character
+/// outside the subset is drawn as the font's .notdef box, so it is visible, not dropped.
 static FONT_BYTES: &[u8] = include_bytes!("fonts/DejaVuSans-subset.ttf");
 
 /// Registered under plotters' default family name so that chart captions, tick labels and

@@ -17,8 +17,9 @@ use crate::report::{self, SheetCell, Snapshot};
 use crate::stage::diagrams::{Cloud, FrameSelection, frames};
 use crate::table::{self, Table};
 
-/// Bump when the report of the same inputs changes. (8: the annotator's replicate consistency.)
-pub const VERSION: u32 = 8;
+/// Bump when the report of the same inputs changes. (8: the annotator's replicate consistency;
+/// 9: characters outside the embedded font drawn as boxes.)
+pub const VERSION: u32 = 9;
 
 /// Parameters of the report task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

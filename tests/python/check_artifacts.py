@@ -33,6 +33,18 @@ EXPECTED = {
     "svm": {"c": pl.Float64, "strict_accuracy": pl.Float64, "lenient_accuracy": pl.Float64},
     "report": {"path": pl.String, "bytes": pl.Binary},
     "steady": {"sim": pl.String, "steady_from": pl.UInt64, "steady": pl.Boolean},
+    "phases": {
+        "sim": pl.String, "phase": pl.String, "reason": pl.String, "n_blue": pl.Float64, "n_orange": pl.Float64,
+        "segregation": pl.Float64, "radial_segregation": pl.Float64,
+    },
+    "spatialstats": {
+        "sim": pl.String, "frame": pl.UInt32, "step": pl.UInt64, "subset": pl.String,
+        "l": pl.Array(pl.Float32, 20), "g": pl.Array(pl.Float32, 20),
+    },
+    "enrichment": {
+        "sim": pl.String, "frame": pl.UInt32, "step": pl.UInt64, "subset": pl.String,
+        "zscore": pl.Array(pl.Float32, 4), "count": pl.Array(pl.Float32, 4),
+    },
     "catalog": {"sim": pl.String, "replicate": pl.UInt32, "seed": pl.UInt64, "label": pl.String},
 }
 MAX_COLUMNS = 64  # vectors are never spread over thousands of columns
@@ -63,7 +75,10 @@ def main(store: pathlib.Path) -> int:
             if isinstance(dtype, pl.List):
                 print(f"{path}: column {column} is a variable-length List, expected Array", file=sys.stderr)
                 return 1
-        for column, dtype in EXPECTED.get(stage, {}).items():
+        if stage not in EXPECTED:
+            print(f"{path}: stage {stage} has no expected schema here; add it to EXPECTED", file=sys.stderr)
+            return 1
+        for column, dtype in EXPECTED[stage].items():
             if frame.schema.get(column) != dtype:
                 print(f"{path}: {stage}.{column} is {frame.schema.get(column)}, expected {dtype}", file=sys.stderr)
                 return 1
