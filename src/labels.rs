@@ -51,6 +51,21 @@ pub enum Target {
     Sim(String),
 }
 
+impl Target {
+    /// Whether the two can match the same simulation: the same id, or the same grid point
+    /// (within [`GRID_TOLERANCE`]) with populations that overlap (`None` is either).
+    fn same_as(&self, other: &Target) -> bool {
+        let close = |a: f64, b: f64| (a - b).abs() <= GRID_TOLERANCE;
+        match (self, other) {
+            (Target::Sim(a), Target::Sim(b)) => a == b,
+            (Target::Grid { j_bb, j_oo, j_bo, proliferation }, Target::Grid { j_bb: bb, j_oo: oo, j_bo: bo, proliferation: p }) => {
+                close(*j_bb, *bb) && close(*j_oo, *oo) && close(*j_bo, *bo) && (proliferation.is_none() || p.is_none() || proliferation == p)
+            }
+            _ => false,
+        }
+    }
+}
+
 impl std::fmt::Display for Target {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -133,9 +148,10 @@ pub fn paper_grid() -> Result<LabelSet, LabelError> {
 /// A user's label file (CSV or Parquet): `sim, phase`, or `j_bb, j_oo, j_bo, [proliferation], phase`.
 pub fn read_label_file(path: &Path) -> Result<LabelSet, LabelError> {
     let table = Table::read_any(path)?;
-    let phases: Vec<String> = match table.string_column("phase") {
-        Ok(phases) => phases,
-        Err(TableError::WrongType { .. }) => table.f64_column("phase")?.iter().map(|p| p.to_string()).collect(),
+    // A file lists labelled simulations only: an empty phase is refused below, not unlabelled.
+    let phases: Vec<String> = match table.nullable_string_column("phase") {
+        Ok(phases) => phases.into_iter().map(Option::unwrap_or_default).collect(),
+        Err(TableError::WrongType { .. }) => table.nullable_f64_column("phase")?.iter().map(|p| p.map(|p| p.to_string()).unwrap_or_default()).collect(),
         Err(other) => return Err(other.into()),
     };
     let mut rows = Vec::with_capacity(phases.len());
@@ -172,9 +188,18 @@ pub fn read_label_file(path: &Path) -> Result<LabelSet, LabelError> {
         let found = table.batch.schema().fields().iter().map(|f| f.name().clone()).collect::<Vec<_>>().join(", ");
         return Err(LabelError::Columns { path: path.into(), found });
     }
-    for (row, (_, phase)) in rows.iter().enumerate() {
+    for (row, (target, phase)) in rows.iter().enumerate() {
         if phase.trim().is_empty() {
             return Err(LabelError::Row { path: path.into(), row, message: "empty phase".into() });
+        }
+        // Each simulation takes the last label that matches it, so a second, different label of
+        // the same target would silently replace the first.
+        if let Some(first) = rows[..row].iter().position(|(earlier, other)| earlier.same_as(target) && other != phase) {
+            return Err(LabelError::Row {
+                path: path.into(),
+                row,
+                message: format!("{target} is labelled {phase:?} here and {:?} at row {first}", rows[first].1),
+            });
         }
     }
     Ok(LabelSet { rows, dropped: Vec::new() })
@@ -370,5 +395,28 @@ mod tests {
         ];
         let lines = caption_disagreements(&stray, &[Some("vii".into()), Some("vii".into()), None]);
         assert_eq!(lines, ["j_bb=0.1, j_oo=0.2, j_bo=0.25: phase vii, which the SI caption of that slice does not list (v, vi, viii, x, xi, xii)"]);
+    }
+
+    #[test]
+    fn a_label_file_that_labels_a_target_twice_differently_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let write = |name: &str, text: &str| {
+            let path = dir.path().join(name);
+            std::fs::write(&path, text).unwrap();
+            path
+        };
+        let by_sim = write("sims.csv", "sim,phase\ns1,iv\ns2,v\ns1,v\n");
+        let message = read_label_file(&by_sim).unwrap_err().to_string();
+        assert!(message.contains("row 2") && message.contains("sim=s1 is labelled \"v\" here and \"iv\" at row 0"), "{message}");
+        // 0.05 and 5e-2 are the same grid point; a label without population covers both.
+        let by_point = write("grid.csv", "j_bb,j_oo,j_bo,phase\n0.05,0,0,iv\n5e-2,0,0,v\n");
+        assert!(read_label_file(&by_point).unwrap_err().to_string().contains("is labelled \"v\" here and \"iv\" at row 0"));
+        // The same label twice is harmless, and the two populations are different targets.
+        assert_eq!(read_label_file(&write("same.csv", "sim,phase\ns1,iv\ns1,iv\n")).unwrap().rows.len(), 2);
+        let populations = write("populations.csv", "j_bb,j_oo,j_bo,proliferation,phase\n0.05,0,0,true,iv\n0.05,0,0,false,v\n");
+        assert_eq!(read_label_file(&populations).unwrap().rows.len(), 2);
+        // An empty cell is an empty phase, refused as before.
+        let blank = write("blank.csv", "sim,phase\ns1,iv\ns2,\n");
+        assert!(read_label_file(&blank).unwrap_err().to_string().contains("empty phase"));
     }
 }

@@ -142,7 +142,8 @@ impl Table {
     }
 
     /// Reads a CSV file with a header row (e.g. positions segmented from microscopy): a column
-    /// whose every value parses as a number becomes Float64, any other column Utf8.
+    /// whose every value parses as a number becomes Float64, any other column Utf8; an empty cell
+    /// is null.
     pub fn read_csv(path: &Path) -> Result<Table, TableError> {
         let bytes = std::fs::read(path).map_err(|source| TableError::Io { path: path.to_path_buf(), source })?;
         Table::parse_csv(path, &bytes)
@@ -166,15 +167,20 @@ impl Table {
         let mut fields = Vec::with_capacity(headers.len());
         let mut columns: Vec<ArrayRef> = Vec::with_capacity(headers.len());
         for (name, values) in headers.iter().zip(cells) {
-            let numbers: Option<Vec<f64>> = values.iter().map(|v| v.parse::<f64>().ok()).collect();
+            // An empty cell is CSV's null (what pandas writes for NaN and None): a reader that
+            // needs a value names its row, one that allows nulls (a label's phase) sees none.
+            let present = |v: &String| !v.is_empty();
+            let nullable = !values.iter().all(present);
+            let numbers: Option<Vec<Option<f64>>> = values.iter().map(|v| if present(v) { v.parse::<f64>().ok().map(Some) } else { Some(None) }).collect();
             match numbers {
-                Some(numbers) => {
-                    fields.push(Field::new(name, DataType::Float64, false));
-                    columns.push(f64_array(numbers));
+                Some(numbers) if values.iter().any(present) => {
+                    fields.push(Field::new(name, DataType::Float64, nullable));
+                    columns.push(Arc::new(Float64Array::from(numbers)));
                 }
-                None => {
-                    fields.push(Field::new(name, DataType::Utf8, false));
-                    columns.push(Arc::new(arrow_array::StringArray::from(values)));
+                _ => {
+                    fields.push(Field::new(name, DataType::Utf8, nullable));
+                    let text: Vec<Option<String>> = values.into_iter().map(|v| Some(v).filter(present)).collect();
+                    columns.push(Arc::new(arrow_array::StringArray::from(text)));
                 }
             }
         }
@@ -331,6 +337,21 @@ impl Table {
     pub fn string_column(&self, name: &str) -> Result<Vec<String>, TableError> {
         self.no_nulls(name, self.column(name)?)?;
         Ok(self.nullable_string_column(name)?.into_iter().map(Option::unwrap_or_default).collect())
+    }
+
+    /// [`Table::vector_column`], refusing a NaN or infinite value with its row and position:
+    /// for the inputs of a reduction, a clustering or a classifier, where one would spoil all.
+    pub fn finite_vector_column(&self, name: &str) -> Result<(usize, Vec<f32>), TableError> {
+        let (width, values) = self.vector_column(name)?;
+        match values.iter().position(|v| !v.is_finite()) {
+            Some(at) => Err(TableError::BadValue {
+                path: self.path.clone(),
+                column: name.into(),
+                row: at / width.max(1),
+                message: format!("value {} of the vector is {}; every value must be finite", at % width.max(1), values[at]),
+            }),
+            None => Ok((width, values)),
+        }
     }
 
     /// A column of equal-length float vectors as (width, flat row-major values): a

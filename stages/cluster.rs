@@ -43,7 +43,8 @@ struct Args {
     /// The vector column of the input.
     #[arg(long, default_value = "embedding")]
     column: String,
-    /// Labels `sim, phase` (null phase = unlabelled), for K and for --on scored.
+    /// Labels `sim, phase` (a null or empty phase = unlabelled; a sim listed twice with different
+    /// phases is refused), for K and for --on scored.
     #[arg(long)]
     labels: Option<PathBuf>,
     /// Which rows Ward clusters: every row, or (with --labels) the labelled ones.
@@ -81,6 +82,9 @@ fn run(args: Args) -> Result<ExitCode> {
     let labels = args.labels.as_deref().map(Table::read_any).transpose()?;
     let params = ClusterParams { k: args.k, on };
     let (batch, linkage) = cluster(&embedding, labels.as_ref(), &params)?;
+    if let Some(k) = args.k.filter(|&k| k > batch.num_rows()) {
+        bail!("--k {k}: allowed 1 ..= the number of rows clustered, {} of {}", batch.num_rows(), args.input.display());
+    }
     let mut inputs = vec![("embedding", args.input.as_path())];
     if let Some(path) = &args.labels {
         inputs.push(("labels", path.as_path()));

@@ -91,7 +91,7 @@ fn run(args: Args) -> Result<ExitCode> {
     for table in &tables {
         sims.extend(table.string_column(&args.id).with_context(|| format!("--id {}", args.id))?);
         for (name, block) in columns.iter().zip(blocks.iter_mut()) {
-            let (width, values) = table.vector_column(name)?;
+            let (width, values) = table.finite_vector_column(name)?;
             if block.rows > 0 && block.cols != width {
                 bail!("{}: column `{name}` has {width} values per row, {} in the first input", table.path.display(), block.cols);
             }

@@ -1,6 +1,5 @@
 //! `score`: a clustering against ground-truth phases, on its own.
 
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -19,7 +18,8 @@ use celltopo::table::Table;
 /// (JSON: per J_BO slice with --catalog, per phase the clusters it went to, per cluster the
 /// phases it holds).
 /// Input: --clusters with `sim, cluster` (as `cluster` writes), --labels with `sim, phase`
-/// (Parquet or CSV; a null phase, or a sim not listed, is unlabelled: counted, not scored), optional
+/// (Parquet or CSV; a null or empty phase, or a sim not listed, is unlabelled: counted, not scored;
+/// a sim listed twice with different phases is refused), optional
 /// --catalog with `sim, j_bo`.
 /// Output: one row; the combination columns (population … reduction) are "-" and `group` null,
 /// and `cluster_on` says whether every clustered row was labelled ("scored") or not ("all").
@@ -53,7 +53,7 @@ fn run(args: Args) -> Result<ExitCode> {
     let clusters = Table::read_any(&args.clusters)?;
     let labels = Table::read_any(&args.labels)?;
     let catalog = args.catalog.as_deref().map(Table::read_any).transpose()?;
-    let phase_of: BTreeMap<String, Option<String>> = labels.string_column("sim")?.into_iter().zip(labels.nullable_string_column("phase")?).collect();
+    let phase_of = celltopo::stage::labels::phase_of_sims(&labels)?;
     let every_row_labelled = clusters.string_column("sim")?.iter().all(|sim| matches!(phase_of.get(sim), Some(Some(_))));
     let dash = || "-".to_string();
     let params = ScoreParams {

@@ -17,7 +17,7 @@ use celltopo::table::Table;
 /// k-fold (leave-one-out when --folds is at least the number of labelled rows), strict and
 /// lenient (confusions between --adjacent phases forgiven).
 /// Input: --input with an id column (`sim`, or --id) and a vector column (`embedding`, or
-/// --column), as `cluster` takes; --labels with `sim, phase` (Parquet or CSV; null = unlabelled).
+/// --column), as `cluster` takes; --labels with `sim, phase` (Parquet or CSV; a null or empty phase = unlabelled).
 /// Output: `c, n_scored, folds, strict_accuracy, lenient_accuracy, not_applicable` (and the
 /// combination columns population … reduction, "-", and a null `group`). Labels that cannot train a classifier
 /// (one phase, or a phase so rare that some fold trains without it) are not an error: the

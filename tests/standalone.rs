@@ -267,6 +267,14 @@ fn diagrams_written_by_polars_and_pyarrow_in_every_codec_read_with_only_dim_birt
     scratch.write("nodeath.csv", "dim,birth\n0,0\n");
     let output = run(images, &["--input", "nodeath.csv", "--out", "nodeath.parquet"], &scratch);
     assert!(stderr(&output).contains("nodeath.csv: column `death` is missing (columns present: dim, birth)"), "{}", stderr(&output));
+    // A bad pair is named with its file and diagram, not only its index within the diagram.
+    scratch.write("nan.csv", "dim,birth,death\n0,0,1\n0,NaN,0.5\n");
+    let output = run(images, &["--input", "nan.csv", "--out", "nan.parquet"], &scratch);
+    assert!(stderr(&output).contains("nan.csv: sim \"nan\", step 0, subset \"all\", H0: invalid persistence pair"), "{}", stderr(&output));
+    // An empty cell is a null, named by its row (it used to turn the column into text).
+    scratch.write("blank.csv", "dim,birth,death\n0,0,1\n0,,0.5\n");
+    let output = run(images, &["--input", "blank.csv", "--out", "blank.parquet"], &scratch);
+    assert!(stderr(&output).contains("blank.csv: column `birth`, row 1: null"), "{}", stderr(&output));
 }
 
 #[test]
@@ -437,18 +445,70 @@ fn a_cell_type_index_without_a_name_is_refused_not_invented_or_dropped() {
 #[test]
 fn the_svm_on_labels_of_one_phase_says_it_is_not_applicable_and_writes_its_table() {
     let scratch = Scratch::new();
-    let sims: Vec<String> = (0..6).map(|i| format!("s{i}")).collect();
-    let schema = Schema::new(vec![
-        Field::new("sim", DataType::Utf8, false),
-        Field::new("embedding", DataType::FixedSizeList(Arc::new(Field::new("item", DataType::Float32, false)), 1), false),
-    ]);
-    let vectors = celltopo::table::vector_array(1, (0..6).map(|i| i as f32).collect()).unwrap();
-    let batch = RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(sims.clone())), Arc::new(vectors)]).unwrap();
-    celltopo::table::write_parquet(&scratch.path().join("embedding.parquet"), &batch, &Default::default()).unwrap();
+    let sims = six_sims();
+    write_one_dimensional_embedding(&scratch, "embedding.parquet", &sims, (0..6).map(|i| i as f32).collect());
     scratch.write("labels.csv", &format!("sim,phase\n{}\n", sims.iter().map(|s| format!("{s},sorted")).collect::<Vec<_>>().join("\n")));
     let output = run(env!("CARGO_BIN_EXE_svm"), &["--input", "embedding.parquet", "--labels", "labels.csv", "--folds", "3", "--out", "svm.parquet"], &scratch);
     assert!(output.status.success(), "{}", stderr(&output));
     assert!(stderr(&output).contains("not applicable to these labels: all 6 labelled simulations are phase sorted"), "{}", stderr(&output));
     let svm = Table::read(&scratch.path().join("svm.parquet")).unwrap();
     assert_eq!(svm.nullable_f64_column("lenient_accuracy").unwrap(), [None, None, None]);
+}
+
+#[test]
+fn user_tables_with_blanks_repeats_misspellings_and_bad_numbers_are_read_as_documented_or_refused_by_name() {
+    let scratch = Scratch::new();
+    let sims = six_sims();
+    write_one_dimensional_embedding(&scratch, "embedding.parquet", &sims, vec![0.0, 0.1, 5.0, 5.1, 5.2, 5.3]);
+    write_one_dimensional_embedding(&scratch, "nan.parquet", &sims, vec![0.0, 0.1, 5.0, f32::NAN, 5.2, 5.3]);
+    scratch.write("clusters.csv", "sim,cluster\ns0,1\ns1,1\ns2,2\ns3,2\ns4,2\ns5,2\n");
+    // s4's phase is an empty cell, as pandas writes NaN: unlabelled, not a phase "".
+    scratch.write("labels.csv", "sim,phase\ns0,a\ns1,a\ns2,b\ns3,b\ns4,\ns5,b\n");
+    let (score, svm, cluster) = (env!("CARGO_BIN_EXE_score"), env!("CARGO_BIN_EXE_svm"), env!("CARGO_BIN_EXE_cluster"));
+    ok(score, &["--clusters", "clusters.csv", "--labels", "labels.csv", "--out", "s.parquet"], &scratch);
+    let table = Table::read(&scratch.path().join("s.parquet")).unwrap();
+    // Hand count: clusters {s0, s1} and {s2 … s5} hold phases a and b exactly.
+    assert_eq!((table.u64_column("n_scored").unwrap(), table.u64_column("n_phases").unwrap()), (vec![5], vec![2]));
+    assert_eq!(table.f64_column("accuracy").unwrap(), [1.0]);
+
+    let refused = |binary: &str, args: &[&str], needle: &str| {
+        let output = run(binary, args, &scratch);
+        assert!(!output.status.success(), "{binary} {args:?} succeeded");
+        assert!(stderr(&output).contains(needle), "{binary} {args:?}: {}", stderr(&output));
+        assert!(!scratch.path().join("bad.parquet").exists(), "no partial output");
+    };
+    scratch.write("twice.csv", "sim,phase\ns0,a\ns1,a\ns2,b\ns0,b\n");
+    refused(
+        score,
+        &["--clusters", "clusters.csv", "--labels", "twice.csv", "--out", "bad.parquet"],
+        "twice.csv: column `sim`, row 3: simulation \"s0\" is listed twice: phase \"a\" at row 0, phase \"b\" here",
+    );
+    refused(
+        svm,
+        &["--input", "embedding.parquet", "--labels", "labels.csv", "--folds", "2", "--adjacent", "a-bb", "--out", "bad.parquet"],
+        "adjacent phase \"bb\" is neither a phase of",
+    );
+    scratch.write("huge.csv", "sim,cluster\ns0,1\ns1,4294967297\n");
+    refused(
+        score,
+        &["--clusters", "huge.csv", "--labels", "labels.csv", "--out", "bad.parquet"],
+        "huge.csv: column `cluster`, row 1: 4294967297: allowed 0 ..= 4294967295",
+    );
+    refused(cluster, &["--input", "embedding.parquet", "--k", "7", "--out", "bad.parquet"], "--k 7: allowed 1 ..= the number of rows clustered, 6 of");
+    refused(cluster, &["--input", "nan.parquet", "--k", "2", "--out", "bad.parquet"], "nan.parquet: column `embedding`, row 3: value 0 of the vector is NaN");
+}
+
+fn six_sims() -> Vec<String> {
+    (0..6).map(|i| format!("s{i}")).collect()
+}
+
+/// An embedding table with one value per simulation, as `embed` writes it.
+fn write_one_dimensional_embedding(scratch: &Scratch, name: &str, sims: &[String], values: Vec<f32>) {
+    let schema = Schema::new(vec![
+        Field::new("sim", DataType::Utf8, false),
+        Field::new("embedding", DataType::FixedSizeList(Arc::new(Field::new("item", DataType::Float32, false)), 1), false),
+    ]);
+    let vectors = celltopo::table::vector_array(1, values).unwrap();
+    let batch = RecordBatch::try_new(Arc::new(schema), vec![Arc::new(StringArray::from(sims.to_vec())), Arc::new(vectors)]).unwrap();
+    celltopo::table::write_parquet(&scratch.path().join(name), &batch, &Default::default()).unwrap();
 }

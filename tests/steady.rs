@@ -99,3 +99,14 @@ fn frame_summary_of_a_hand_made_frame() {
     assert!((s.h0_total_persistence - 35.0).abs() < 1e-9, "{}", s.h0_total_persistence);
     assert!((s.h1_total_persistence - (2f64.sqrt() - 1.0)).abs() < 1e-9, "{}", s.h1_total_persistence);
 }
+
+#[test]
+fn a_frame_outside_its_box_is_refused_not_summarised() {
+    // Positions of a half-width-20 run summarised as if the box were 10 wide: contacts through
+    // the wrong periodic image would be invented, so the cell outside is named instead.
+    let points = [[0.0, 0.0], [1.0, 0.0], [15.0, 3.0]];
+    let message = summarise(&points, 10.0, 20.0, &SteadyParams::default()).unwrap_err().to_string();
+    assert!(message.contains("cell 2 at (15, 3) lies outside the box [-10, 10)²"), "{message}");
+    let message = summarise(&points[..2], 1.0, 20.0, &SteadyParams::default()).unwrap_err().to_string();
+    assert!(message.contains("half_width: 1 is out of range, allowed: finite and > contact_distance"), "{message}");
+}

@@ -1,7 +1,6 @@
 //! The `cluster` stage: Ward on the embedding of the simulations `cluster_on` selects, cut at
 //! the number of phases.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -51,9 +50,8 @@ pub struct ClusterParams {
 /// simulations) and the linkage (scipy format).
 pub fn cluster(embedding: &Table, labels: Option<&Table>, params: &ClusterParams) -> Result<(RecordBatch, String), StageError> {
     let sims = embedding.string_column("sim")?;
-    let (width, values) = embedding.vector_column("embedding")?;
-    let phase_of: Option<BTreeMap<String, Option<String>>> =
-        labels.map(|l| Ok::<_, StageError>(l.string_column("sim")?.into_iter().zip(l.nullable_string_column("phase")?).collect())).transpose()?;
+    let (width, values) = embedding.finite_vector_column("embedding")?;
+    let phase_of = labels.map(crate::stage::labels::phase_of_sims).transpose()?;
     let selected: Vec<usize> = match (params.on, &phase_of) {
         (ClusterOn::All, _) => (0..sims.len()).collect(),
         (ClusterOn::Scored, Some(phase_of)) => (0..sims.len()).filter(|&r| matches!(phase_of.get(&sims[r]), Some(Some(_)))).collect(),

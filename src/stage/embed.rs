@@ -65,7 +65,7 @@ fn feature_blocks(inputs: &[&Path], blocks: &[Block]) -> Result<(Vec<String>, Ve
                     message: format!("expected one row of subset {:?}, found {}", block.subset, rows.len()),
                 });
             };
-            let (width, values) = table.vector_column(&block.column)?;
+            let (width, values) = table.finite_vector_column(&block.column)?;
             if matrix.rows > 0 && matrix.cols != width {
                 return Err(StageError::Input {
                     path: path.to_path_buf(),

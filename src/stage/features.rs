@@ -206,9 +206,21 @@ fn diagram_features(diagrams: &Table, dims: &[u8], subsets: Option<&[String]>, v
             work.push(by_subset.get(&name).unwrap_or(&empty));
         }
     }
+    // A bad pair's message names the file and the diagram it is in (its index counts within
+    // that diagram).
     let vectors = work
         .par_iter()
-        .map(|by_dim| dims.iter().map(|&d| vectorise(d, by_dim.get(&d).map_or(&[][..], Vec::as_slice))).collect::<Result<Vec<_>, _>>())
+        .zip(&rows)
+        .map(|(by_dim, row)| {
+            dims.iter()
+                .map(|&d| {
+                    vectorise(d, by_dim.get(&d).map_or(&[][..], Vec::as_slice)).map_err(|e| StageError::Input {
+                        path: diagrams.path.clone(),
+                        message: format!("sim {:?}, step {}, subset {:?}, H{d}: {e}", row.sim, row.step, row.subset),
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
         .collect::<Result<Vec<_>, _>>()?;
     Ok((rows, vectors))
 }

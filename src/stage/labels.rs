@@ -1,6 +1,7 @@
 //! The `labels` stage: the ground-truth phase of every simulation of the sweep, from the paper's
 //! map, the full grid, a label file or the annotator. The driver runs it in-process.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -10,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::StageError;
 use crate::labels::{self, Conflicts, Population, SimPoint};
-use crate::table::Table;
+use crate::table::{Table, TableError};
 
 pub const VERSION: u32 = 2;
 
@@ -39,6 +40,36 @@ pub struct LabelsParams {
     pub source: LabelSource,
     pub population: Population,
     pub conflicts: Conflicts,
+}
+
+/// The phase of each simulation of a `sim, phase` table (a labels artifact, or a user's file
+/// given to `cluster`, `score`, `svm` or `report`): a null or blank phase is unlabelled (in CSV
+/// an empty cell is a null, what pandas writes for NaN). A simulation listed twice with
+/// different phases is refused, naming both rows: one of the two would otherwise be dropped.
+pub fn phase_of_sims(labels: &Table) -> Result<BTreeMap<String, Option<String>>, StageError> {
+    let sims = labels.string_column("sim")?;
+    let phases = labels.nullable_string_column("phase")?;
+    let mut phase_of: BTreeMap<String, (usize, Option<String>)> = BTreeMap::new();
+    for (row, (sim, phase)) in sims.into_iter().zip(phases).enumerate() {
+        let phase = phase.filter(|p| !p.trim().is_empty());
+        match phase_of.get(&sim) {
+            Some((first, earlier)) if *earlier != phase => {
+                let name = |p: &Option<String>| p.as_deref().map_or_else(|| "unlabelled".to_string(), |p| format!("phase {p:?}"));
+                return Err(TableError::BadValue {
+                    path: labels.path.clone(),
+                    column: "sim".into(),
+                    row,
+                    message: format!("simulation {sim:?} is listed twice: {} at row {first}, {} here", name(earlier), name(&phase)),
+                }
+                .into());
+            }
+            Some(_) => {}
+            None => {
+                phase_of.insert(sim, (row, phase));
+            }
+        }
+    }
+    Ok(phase_of.into_iter().map(|(sim, (_, phase))| (sim, phase)).collect())
 }
 
 /// Writes `sim, phase` (phase null where unlabelled) for every simulation of the catalog.

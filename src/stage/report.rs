@@ -80,16 +80,7 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
     let catalog = Table::read(inputs.one("catalog").ok_or_else(|| StageError::MissingInput { role: "catalog".into() })?)?;
     let sims = catalog.string_column("sim")?;
     let labels: BTreeMap<String, String> = match inputs.one("labels") {
-        Some(path) => {
-            let table = Table::read(path)?;
-            let phase = table
-                .column("phase")?
-                .as_any()
-                .downcast_ref::<StringArray>()
-                .map(|a| a.iter().map(|p| p.map(String::from)).collect::<Vec<_>>())
-                .unwrap_or_default();
-            table.string_column("sim")?.into_iter().zip(phase).filter_map(|(s, p)| p.map(|p| (s, p))).collect()
-        }
+        Some(path) => crate::stage::labels::phase_of_sims(&Table::read(path)?)?.into_iter().filter_map(|(sim, phase)| Some((sim, phase?))).collect(),
         None => BTreeMap::new(),
     };
     let mut files = Files { entries: Vec::new() };
@@ -117,8 +108,10 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
     if catalog.has_column("j_bb") {
         let (j_bb, j_oo, j_bo) = (catalog.f64_column("j_bb")?, catalog.f64_column("j_oo")?, catalog.f64_column("j_bo")?);
         let replicate = catalog.u64_column("replicate")?;
+        // A simulation off the J grid (NaN values, as in a catalog of K × K adhesion matrices)
+        // has no cell on a sheet.
         let distinct = |values: &[f64]| {
-            let mut v = values.to_vec();
+            let mut v: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
             v.sort_by(f64::total_cmp);
             v.dedup();
             v
@@ -132,8 +125,7 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
                     continue;
                 }
                 let Some((x, y, t)) = finals.get(&sims[i]) else { continue };
-                let r = rows.iter().position(|v| *v == j_bb[i]).expect("value listed");
-                let c = cols.iter().position(|v| *v == j_oo[i]).expect("value listed");
+                let (Some(r), Some(c)) = (rows.iter().position(|v| *v == j_bb[i]), cols.iter().position(|v| *v == j_oo[i])) else { continue };
                 cells[r * cols.len() + c] = Some(SheetCell {
                     snapshot: Snapshot { x, y, cell_type: t, half_width: half_width[i], title: String::new() },
                     label: labels.get(&sims[i]).cloned(),
@@ -704,7 +696,9 @@ fn representatives_section(
     let (diagrams, images, curves, orderparams) = (read_all("diagrams")?, read_all("images")?, read_all("curves")?, read_all("orderparams")?);
     let mut blocks = vec![Block::Paragraph("Representative simulations: final positions, persistence diagrams, the H0 image as a curve and the H1 image as a heat map, persistence curves, and radial/angular distribution functions (Figs S11–S13).".into())];
     for (n, sim) in params.representatives.iter().enumerate() {
-        let Some(row) = sims.iter().position(|s| s == sim) else { continue };
+        let Some(row) = sims.iter().position(|s| s == sim) else {
+            return Err(StageError::Input { path: catalog.path.clone(), message: format!("representative {sim:?} is not a simulation of this catalog") });
+        };
         let phase = labels.get(sim).map(|p| format!(", phase {p}")).unwrap_or_default();
         let name = format!("{}{phase}", sweep_labels[row]);
         let mut figures = Vec::new();
@@ -712,28 +706,28 @@ fn representatives_section(
             let snapshot = Snapshot { x, y, cell_type: t, half_width: half_width[row], title: name.clone() };
             figures.push(figure(files.add(format!("figures/sim{n}_positions.png"), report::snapshot_png(&snapshot, 320))?, "final positions"));
         }
-        if let Some(table) = diagrams.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
+        if let Some((table, rows)) = final_frame_rows(&diagrams, sim)? {
             let subset = table.string_column("subset")?;
             let (dim, birth, death) = (table.u64_column("dim")?, table.f64_column("birth")?, table.f64_column("death")?);
-            let pairs: Vec<(u8, f64, f64)> = (0..table.num_rows()).filter(|&r| subset[r] == "all").map(|r| (dim[r] as u8, birth[r], death[r])).collect();
+            let pairs: Vec<(u8, f64, f64)> = rows.into_iter().filter(|&r| subset[r] == "all").map(|r| (dim[r] as u8, birth[r], death[r])).collect();
             figures.push(figure(
                 files.add(format!("figures/sim{n}_diagram.png"), report::diagram_png(&pairs, params.max_eps, &format!("{name}: persistence diagram")))?,
                 "persistence diagram (all cells)",
             ));
         }
-        if let Some(table) = images.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
+        if let Some((table, rows)) = final_frame_rows(&images, sim)? {
             let subset = table.string_column("subset")?;
             let shapes: BTreeMap<String, Vec<usize>> =
                 table.metadata.get(super::features::META_SHAPES).and_then(|s| serde_json::from_str(s).ok()).unwrap_or_default();
             if let (Ok((w0, h0)), Some(shape)) = (table.vector_column("h0"), shapes.get("h0")) {
                 let x: Vec<f64> = (0..shape[0]).map(|i| (i as f64 + 0.5) * params.max_eps / shape[0] as f64).collect();
-                let series: Vec<(String, Vec<f32>)> = subset.iter().enumerate().map(|(r, s)| (s.clone(), h0[r * w0..(r + 1) * w0].to_vec())).collect();
+                let series: Vec<(String, Vec<f32>)> = rows.iter().map(|&r| (subset[r].clone(), h0[r * w0..(r + 1) * w0].to_vec())).collect();
                 figures.push(figure(
                     files.add(format!("figures/sim{n}_image_h0.png"), report::curves_png(&x, &series, &format!("{name}: H0 image"), "persistence"))?,
                     "H0 persistence image per subset",
                 ));
             }
-            if let (Ok((w1, h1)), Some(shape), Some(all)) = (table.vector_column("h1"), shapes.get("h1"), subset.iter().position(|s| s == "all")) {
+            if let (Ok((w1, h1)), Some(shape), Some(all)) = (table.vector_column("h1"), shapes.get("h1"), rows.iter().copied().find(|&r| subset[r] == "all")) {
                 // Stored [birth][persistence]; the heat map draws rows bottom-up, so persistence
                 // on the vertical axis needs the transpose.
                 let (nb, np) = (shape[0], shape[1]);
@@ -748,9 +742,11 @@ fn representatives_section(
                 ));
             }
         }
-        if let Some(table) = curves.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
+        if let Some((table, rows)) = final_frame_rows(&curves, sim)? {
             let subset = table.string_column("subset")?;
-            if let (Ok((w0, h0)), Ok((w1, h1)), Some(all)) = (table.vector_column("h0"), table.vector_column("h1"), subset.iter().position(|s| s == "all")) {
+            if let (Ok((w0, h0)), Ok((w1, h1)), Some(all)) =
+                (table.vector_column("h0"), table.vector_column("h1"), rows.iter().copied().find(|&r| subset[r] == "all"))
+            {
                 let x: Vec<f64> = (0..w0).map(|i| i as f64 * params.max_eps / w0 as f64).collect();
                 let series = vec![("H0".to_string(), h0[all * w0..(all + 1) * w0].to_vec()), ("H1".to_string(), h1[all * w1..(all + 1) * w1].to_vec())];
                 figures.push(figure(
@@ -759,22 +755,23 @@ fn representatives_section(
                 ));
             }
         }
-        if let Some(table) = orderparams.iter().find(|t| t.string_column("sim").is_ok_and(|s| s.first() == Some(sim))) {
+        if let Some((table, rows)) = final_frame_rows(&orderparams, sim)? {
             let subset = table.string_column("subset")?;
             if let (Ok((wr, rdf)), Ok((wa, adf))) = (table.vector_column("rdf"), table.vector_column("adf")) {
                 let n_r = wr / 2;
-                let r: Vec<f64> = (0..n_r).map(|i| i as f64 * 20.0 / (n_r - 1).max(1) as f64).collect();
+                let r_max = radial_range(table);
+                let r: Vec<f64> = (0..n_r).map(|i| i as f64 * r_max / (n_r - 1).max(1) as f64).collect();
                 let mut series = Vec::new();
-                for (k, s) in subset.iter().enumerate() {
-                    series.push((format!("{s} homotypic"), rdf[k * wr..k * wr + n_r].to_vec()));
-                    series.push((format!("{s} heterotypic"), rdf[k * wr + n_r..(k + 1) * wr].to_vec()));
+                for &k in &rows {
+                    series.push((format!("{} homotypic", subset[k]), rdf[k * wr..k * wr + n_r].to_vec()));
+                    series.push((format!("{} heterotypic", subset[k]), rdf[k * wr + n_r..(k + 1) * wr].to_vec()));
                 }
                 figures.push(figure(
                     files.add(format!("figures/sim{n}_rdf.png"), report::curves_png(&r, &series, &format!("{name}: radial distribution"), "r"))?,
                     "radial distribution functions",
                 ));
                 let theta: Vec<f64> = (0..wa).map(|i| i as f64 * std::f64::consts::TAU / wa as f64).collect();
-                let series: Vec<(String, Vec<f32>)> = subset.iter().enumerate().map(|(k, s)| (s.clone(), adf[k * wa..(k + 1) * wa].to_vec())).collect();
+                let series: Vec<(String, Vec<f32>)> = rows.iter().map(|&k| (subset[k].clone(), adf[k * wa..(k + 1) * wa].to_vec())).collect();
                 figures.push(figure(
                     files.add(format!("figures/sim{n}_adf.png"), report::curves_png(&theta, &series, &format!("{name}: angular distribution"), "θ"))?,
                     "angular distribution functions",
@@ -804,6 +801,30 @@ fn representatives_section(
         blocks.push(Block::Figures(figures));
     }
     Ok(Section { heading: "Representative simulations".into(), blocks })
+}
+
+/// The first of `tables` that holds `sim`, and the rows of its last frame there: a user's
+/// standalone file may hold several simulations and every stored frame (`diagrams --frame all`),
+/// and a representative's figures show its final configuration only.
+fn final_frame_rows<'t>(tables: &'t [Table], sim: &str) -> Result<Option<(&'t Table, Vec<usize>)>, StageError> {
+    for table in tables {
+        let sims = table.string_column("sim")?;
+        let steps = if table.has_column("step") { table.u64_column("step")? } else { vec![0; sims.len()] };
+        let Some(last) = (0..sims.len()).filter(|&r| sims[r] == sim).map(|r| steps[r]).max() else { continue };
+        return Ok(Some((table, (0..sims.len()).filter(|&r| sims[r] == sim && steps[r] == last).collect())));
+    }
+    Ok(None)
+}
+
+/// The r axis of an orderparams table: its footer's `order.r_max` (the stage writes it), else
+/// the paper's 20.
+fn radial_range(table: &Table) -> f64 {
+    table
+        .metadata
+        .get(table::META_PARAMS)
+        .and_then(|params| serde_json::from_str::<serde_json::Value>(params).ok())
+        .and_then(|params| params["order"]["r_max"].as_f64())
+        .unwrap_or(20.0)
 }
 
 /// Snapshots per time-lapse strip.
@@ -941,7 +962,30 @@ fn folder_holds_exactly(folder: &Path, files: &[(&str, &[u8])]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::{linear_picks, log_picks, phase_gaussians};
+    use std::sync::Arc;
+
+    use arrow_array::{StringArray, UInt64Array};
+
+    use super::{final_frame_rows, linear_picks, log_picks, phase_gaussians, radial_range};
+    use crate::table::test_table;
+
+    #[test]
+    fn a_representative_gets_its_own_final_frame_from_a_table_of_many() {
+        // Two simulations, each with frames at steps 0 and 10, two subsets per frame.
+        let sims = ["a", "a", "a", "a", "b", "b", "b", "b"];
+        let steps = [0u64, 0, 10, 10, 0, 0, 10, 10];
+        let table = test_table(vec![
+            ("sim", Arc::new(StringArray::from(sims.to_vec())) as _),
+            ("step", Arc::new(UInt64Array::from(steps.to_vec())) as _),
+            ("subset", Arc::new(StringArray::from(["all", "blue"].repeat(4))) as _),
+        ]);
+        let tables = [table];
+        let (_, rows) = final_frame_rows(&tables, "b").unwrap().unwrap();
+        assert_eq!(rows, [6, 7]);
+        assert!(final_frame_rows(&tables, "c").unwrap().is_none());
+        // No footer: the paper's r range.
+        assert_eq!(radial_range(&tables[0]), 20.0);
+    }
 
     #[test]
     fn linear_picks_include_both_ends() {

@@ -12,7 +12,7 @@ use super::cluster::ClusterOn;
 use super::{StageError, StageKind, TaskSpec};
 use crate::labels::phase_order;
 use crate::score::score_clustering;
-use crate::table::{self, Table};
+use crate::table::{self, Table, TableError};
 
 pub const VERSION: u32 = 5;
 
@@ -176,12 +176,24 @@ pub struct ClusterContent {
 /// and the [`Breakdown`].
 pub fn score(clusters: &Table, labels: &Table, catalog: Option<&Table>, params: &ScoreParams) -> Result<RecordBatch, StageError> {
     let sims = clusters.string_column("sim")?;
-    let assigned = clusters.u64_column("cluster")?;
+    let assigned: Vec<u32> = clusters
+        .u64_column("cluster")?
+        .into_iter()
+        .enumerate()
+        .map(|(row, id)| {
+            u32::try_from(id).map_err(|_| TableError::BadValue {
+                path: clusters.path.clone(),
+                column: "cluster".into(),
+                row,
+                message: format!("{id}: allowed 0 ..= {}", u32::MAX),
+            })
+        })
+        .collect::<Result<_, _>>()?;
     // Only the clustered simulations' labels: a grouped analysis (`analysis.group_by`) scores
     // one part of the sweep, whose phases are the ones counted and matched.
     let clustered: std::collections::BTreeSet<&String> = sims.iter().collect();
     let phase_of: BTreeMap<String, Option<String>> =
-        labels.string_column("sim")?.into_iter().zip(labels.nullable_string_column("phase")?).filter(|(sim, _)| clustered.contains(sim)).collect();
+        crate::stage::labels::phase_of_sims(labels)?.into_iter().filter(|(sim, _)| clustered.contains(sim)).collect();
     let slice_of: BTreeMap<String, String> = match catalog {
         Some(catalog) if catalog.has_column("j_bo") => catalog
             .string_column("sim")?
@@ -199,10 +211,10 @@ pub fn score(clusters: &Table, labels: &Table, catalog: Option<&Table>, params: 
     for (sim, cluster) in sims.iter().zip(&assigned) {
         if let Some(Some(phase)) = phase_of.get(sim) {
             truth.push(names.iter().position(|n| n == phase).expect("phase listed") as u32);
-            predicted.push(*cluster as u32);
+            predicted.push(*cluster);
             scored_sims.push(sim.clone());
         } else {
-            *unlabelled_in.entry(*cluster as u32).or_default() += 1;
+            *unlabelled_in.entry(*cluster).or_default() += 1;
         }
     }
     let k = {

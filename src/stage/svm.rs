@@ -1,7 +1,6 @@
 //! The `svm` stage: the paper's supervised check (Note S1, Tables S7–S8), cross-validated
 //! RBF SVM accuracy on the labelled simulations.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -30,8 +29,8 @@ pub struct SvmTaskParams {
 /// Cross-validated SVM accuracy on the labelled simulations, one row per C.
 pub fn svm(embedding: &Table, labels: &Table, params: &SvmTaskParams) -> Result<RecordBatch, StageError> {
     let sims = embedding.string_column("sim")?;
-    let (width, values) = embedding.vector_column("embedding")?;
-    let phase_of: BTreeMap<String, Option<String>> = labels.string_column("sim")?.into_iter().zip(labels.nullable_string_column("phase")?).collect();
+    let (width, values) = embedding.finite_vector_column("embedding")?;
+    let phase_of = crate::stage::labels::phase_of_sims(labels)?;
     let mut names: Vec<String> = phase_of.values().flatten().cloned().collect();
     names.sort_by_key(|p| phase_order(p));
     names.dedup();
@@ -43,6 +42,15 @@ pub fn svm(embedding: &Table, labels: &Table, params: &SvmTaskParams) -> Result<
         }
     }
     let index = |name: &str| names.iter().position(|n| n == name).map(|i| i as u32);
+    // A pair with a phase these simulations lack forgives nothing and is left out; a name that
+    // is neither a label here nor one of the paper's phases is a misspelling, refused so that
+    // lenient accuracy does not quietly equal strict.
+    if let Some(name) = params.adjacent.iter().flat_map(|(a, b)| [a, b]).find(|n| index(n).is_none() && crate::phases::Phase::parse(n).is_none()) {
+        return Err(StageError::Unsatisfiable {
+            stage: "svm",
+            message: format!("adjacent phase {name:?} is neither a phase of {} ({}) nor one of the paper's (i … xv)", labels.path.display(), names.join(", ")),
+        });
+    }
     let adjacent: Vec<(u32, u32)> = params.adjacent.iter().filter_map(|(a, b)| Some((index(a)?, index(b)?))).collect();
     let c = &params.combination;
     // A sweep with fewer labelled simulations than folds gets leave-one-out instead (recorded

@@ -59,6 +59,8 @@ pub enum SteadyError {
     UnorderedSteps { index: usize },
     #[error("series {name}: {found} values for {expected} frames")]
     LengthMismatch { name: String, expected: usize, found: usize },
+    #[error("cell {index} at ({x}, {y}) lies outside the box [-{half_width}, {half_width})²: is --half-width the simulation's?")]
+    OutsideBox { index: usize, x: f64, y: f64, half_width: f64 },
     #[error("frame: {0}")]
     Topology(#[from] TopologyError),
 }
@@ -113,6 +115,15 @@ impl FrameSummary {
 /// diagrams use the minimum-image distance up to `threshold`, so a cluster drifting across the
 /// box edge does not change them (with the paper's Euclidean distance it would split in two).
 pub fn summarise(points: &[[f64; 2]], half_width: f64, threshold: f64, params: &SteadyParams) -> Result<FrameSummary, SteadyError> {
+    // The contact graph finds each pair through one periodic image, which needs every cell in
+    // the box and contacts shorter than its half-width.
+    if !(half_width.is_finite() && half_width > params.contact_distance) {
+        return Err(SteadyError::InvalidParameter { name: "half_width", value: half_width, allowed: "finite and > contact_distance" });
+    }
+    let inside = |v: f64| (-half_width..half_width).contains(&v);
+    if let Some((index, &[x, y])) = points.iter().enumerate().find(|(_, [x, y])| !(inside(*x) && inside(*y))) {
+        return Err(SteadyError::OutsideBox { index, x, y, half_width });
+    }
     let n = points.len();
     let graph = ContactGraph::build(points, &PeriodicBox::new(half_width), params.contact_distance);
     let components = Components::find(&graph, n, |_, _| true);
