@@ -2,13 +2,16 @@
 # (low adhesion excluded, as the paper), 3 replicates = 648 simulations, contact-inhibited
 # proliferation with an 80,000-step cycle (L129; L219's "e.g. 50,000" is the other reading:
 # set simulate.proliferation.cycle_steps to use it). In the authors' box, as the default pipeline
-# and paper-reference-box.yaml (the README says why): their model file has the proliferation in
-# it (`Parameter Sweeps/Differential Adhesion/coculture_model.m`: boxsize = 10 L34,
-# cell_cycle_duration = 80000 L46, contact_inhibition_threshold = 4 L48) and that folder's
-# param_sweep.py starts from num_particles = 200 (their proliferation-rate study starts from
-# 100: proliferation-rate.yaml). Measured 2026-12-18 (one run, J = 0.13 for every pair, the
-# machine shared by four processes): 164 s of CPU at L = 10 (200 → 230 cells: the dense box
-# inhibits division), 144 s at L = 20 (→ 664 cells); 648 runs ≈ 13 h on 2 cores either way.
+# and paper-reference-box.yaml (the README says why). N = 200 at the start: the paper says these
+# runs were "otherwise performed consistently with the previous scenario, starting with a 60:40
+# ratio" (L219), and the previous scenario is N = 200 (L176). The authors' repository has no
+# script for this sweep: their Differential Adhesion model carries the division code switched
+# off (`coculture_model.m`: toggle_cell_cycle = "off" L56; cell_cycle_duration = 80000 L46,
+# contact_inhibition_threshold = 4 L48), and their only proliferating script, the 8-point
+# proliferation-rate study, starts from num_particles = 100 (proliferation-rate.yaml).
+# Measured 2026-12-18 (one run, J = 0.13 for every pair, the machine shared by four processes):
+# 164 s of CPU at L = 10 (200 → 230 cells: the dense box inhibits division), 144 s at L = 20
+# (→ 664 cells); 648 runs ≈ 13 h on 2 cores either way.
 name: paper-proliferation
 seed: 20240602
 sweep:

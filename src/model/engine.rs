@@ -10,7 +10,7 @@ use super::force::{ForceLaw, ForceTable};
 use super::init::{assign_types, place_cells};
 use super::kernel::{self, KernelKind};
 use super::neighbours::{CellGrid, VerletList};
-use super::params::{ModelParams, Proliferation};
+use super::params::{DivisionOrder, ModelParams, Proliferation};
 use super::periodic::PeriodicBox;
 
 /// Verlet skin: the list holds pairs closer than `r_max + SKIN` and is rebuilt once any cell has
@@ -304,9 +304,10 @@ impl Engine {
         self.earliest_repolarisation = earliest;
     }
 
-    /// Cells at the end of their cycle divide if they have fewer than `max_neighbours` neighbours
-    /// (counted synchronously on this step's positions, before any daughter of this step exists);
-    /// the others restart their cycle.
+    /// Cells at the end of their cycle divide if they have fewer than `max_neighbours` neighbours;
+    /// the others restart their cycle. The counts are taken in `p.division_order`: all before any
+    /// daughter of this step exists, or cell by cell, each after the daughters placed before it.
+    /// Both draw the daughters' offsets in the same order, mother by mother.
     fn divide_due_cells(&mut self) -> Result<(), ModelError> {
         let Some(p) = self.params.proliferation.clone() else {
             return Ok(());
@@ -315,24 +316,37 @@ impl Engine {
         self.due_cells.clear();
         self.due_cells.extend((0..self.x.len()).filter(|&i| self.next_division[i] <= step));
         self.dividing.clear();
+        let sequential = p.division_order == DivisionOrder::Sequential;
         for idx in 0..self.due_cells.len() {
             let i = self.due_cells[idx];
             self.next_division[i] = step + p.cycle_steps;
             if self.count_neighbours(i, p.neighbour_radius, p.max_neighbours) < p.max_neighbours {
                 self.dividing.push(i);
+                if sequential {
+                    self.check_population(&p, 1)?;
+                    self.add_daughter(i, &p);
+                }
             }
         }
-        if self.x.len() + self.dividing.len() > p.max_cells {
-            return Err(ModelError::TooManyCells { max_cells: p.max_cells, step, n_cells: self.x.len(), dividing: self.dividing.len() });
-        }
-        for idx in 0..self.dividing.len() {
-            let mother = self.dividing[idx];
-            self.add_daughter(mother, &p);
+        if !sequential {
+            self.check_population(&p, self.dividing.len())?;
+            for idx in 0..self.dividing.len() {
+                let mother = self.dividing[idx];
+                self.add_daughter(mother, &p);
+            }
         }
         if !self.dividing.is_empty() {
             self.list_stale = true;
         }
         self.earliest_division = self.next_division.iter().copied().min().unwrap_or(u64::MAX);
+        Ok(())
+    }
+
+    /// Refuses `dividing` more daughters when they would take the population past `p.max_cells`.
+    fn check_population(&self, p: &Proliferation, dividing: usize) -> Result<(), ModelError> {
+        if self.x.len() + dividing > p.max_cells {
+            return Err(ModelError::TooManyCells { max_cells: p.max_cells, step: self.step, n_cells: self.x.len(), dividing });
+        }
         Ok(())
     }
 
@@ -504,6 +518,24 @@ mod tests {
             engine.advance(1).unwrap();
             assert_eq!(engine.n_cells() == points.len() + 1, divides, "{neighbours} neighbours");
             assert_eq!(engine.next_division[0], 1_001, "the cycle restarts either way");
+        }
+    }
+
+    #[test]
+    fn sequential_division_lets_a_daughter_inhibit_a_sister_due_on_the_same_step() {
+        // Sisters A (0, 0) and B (1, 0), due together, each with 3 neighbours: each other and
+        // two cells out of the other's reach (|(-1, ±0.6) - B| = |(2, ±0.6) - A| = 2.09 > 1.5).
+        // A's daughter lands within 0.2 of A, so within 1.2 of B: B's fourth neighbour.
+        let points = [(0.0, 0.0), (1.0, 0.0), (-1.0, 0.6), (-1.0, -0.6), (2.0, 0.6), (2.0, -0.6)];
+        for (order, daughters) in [(DivisionOrder::Synchronous, 2), (DivisionOrder::Sequential, 1)] {
+            let rules = Proliferation { cycle_steps: 1_000, division_order: order, ..Proliferation::default() };
+            let mut engine = engine_at(&points, 0.0, 0.0, Some(rules));
+            engine.next_division[0] = 1;
+            engine.next_division[1] = 1;
+            engine.earliest_division = 1;
+            engine.advance(1).unwrap();
+            assert_eq!(engine.n_cells(), points.len() + daughters, "{order:?}");
+            assert_eq!((engine.next_division[0], engine.next_division[1]), (1_001, 1_001), "{order:?}: both cycles restart");
         }
     }
 

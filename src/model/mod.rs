@@ -31,7 +31,7 @@ pub mod periodic;
 pub use engine::Engine;
 pub use error::ModelError;
 pub use init::{PLACEMENT_ATTEMPTS_PER_CELL, type_counts};
-pub use params::{MAX_CELLS_LIMIT, MAX_STORED_POSITIONS, MAX_TYPES, ModelParams, Proliferation};
+pub use params::{DivisionOrder, MAX_CELLS_LIMIT, MAX_STORED_POSITIONS, MAX_TYPES, ModelParams, Proliferation};
 
 /// How often (in steps) [`simulate`] reports progress.
 pub const PROGRESS_EVERY: u64 = 10_000;

@@ -77,11 +77,45 @@ pub struct Proliferation {
     /// Safety cap on the population: a division that would exceed it stops the simulation with
     /// [`ModelError::TooManyCells`] (with contact inhibition a box of L = 20 saturates near 2,000 cells).
     pub max_cells: usize,
+    /// Whether the cells due on one step are tested against each other's daughters; see
+    /// [`DivisionOrder`]. Left out of the parameters (and so of the key) when synchronous.
+    #[serde(skip_serializing_if = "DivisionOrder::is_synchronous")]
+    pub division_order: DivisionOrder,
+}
+
+/// How the cells whose cycle ends on the same step are tested for contact inhibition. The paper
+/// does not say. It matters more than it seems: a daughter inherits its mother's schedule, so the
+/// cells due together are a lineage of neighbours.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DivisionOrder {
+    /// Every due cell counts its neighbours on the step's positions before any daughter of the
+    /// step exists, then all that may divide do.
+    #[default]
+    Synchronous,
+    /// Due cells are taken in index order and each counts the daughters placed before it, as the
+    /// authors' MATLAB model does (`Parameter Sweeps/Proliferation Rate/coculture_model.m`: after
+    /// each division the neighbour counts are redone before the next cell is tested).
+    Sequential,
+}
+
+impl DivisionOrder {
+    fn is_synchronous(&self) -> bool {
+        *self == DivisionOrder::Synchronous
+    }
 }
 
 impl Default for Proliferation {
     fn default() -> Self {
-        Proliferation { cycle_steps: 80_000, initial_phase_max: 0.8, max_neighbours: 4, neighbour_radius: 1.5, daughter_offset: 0.2, max_cells: 20_000 }
+        Proliferation {
+            cycle_steps: 80_000,
+            initial_phase_max: 0.8,
+            max_neighbours: 4,
+            neighbour_radius: 1.5,
+            daughter_offset: 0.2,
+            max_cells: 20_000,
+            division_order: DivisionOrder::Synchronous,
+        }
     }
 }
 
