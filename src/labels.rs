@@ -162,8 +162,10 @@ pub fn read_label_file(path: &Path) -> Result<LabelSet, LabelError> {
     } else if table.has_column("j_bb") && table.has_column("j_oo") && table.has_column("j_bo") {
         let (j_bb, j_oo, j_bo) = (table.f64_column("j_bb")?, table.f64_column("j_oo")?, table.f64_column("j_bo")?);
         let proliferation: Option<Vec<bool>> = if table.has_column("proliferation") {
-            let values =
-                table.string_column("proliferation").or_else(|_| table.f64_column("proliferation").map(|v| v.iter().map(|x| x.to_string()).collect()))?;
+            let values = match table.string_column("proliferation") {
+                Err(TableError::WrongType { .. }) => table.f64_column("proliferation")?.iter().map(|x| x.to_string()).collect(),
+                other => other?,
+            };
             Some(
                 values
                     .iter()
@@ -415,6 +417,9 @@ mod tests {
         assert_eq!(read_label_file(&write("same.csv", "sim,phase\ns1,iv\ns1,iv\n")).unwrap().rows.len(), 2);
         let populations = write("populations.csv", "j_bb,j_oo,j_bo,proliferation,phase\n0.05,0,0,true,iv\n0.05,0,0,false,v\n");
         assert_eq!(read_label_file(&populations).unwrap().rows.len(), 2);
+        let no_population = write("no-population.csv", "j_bb,j_oo,j_bo,proliferation,phase\n0.05,0,0,true,iv\n0.05,0,0,,v\n");
+        let message = read_label_file(&no_population).unwrap_err().to_string();
+        assert!(message.contains("column `proliferation`, row 1: null"), "{message}");
         // An empty cell is an empty phase, refused as before.
         let blank = write("blank.csv", "sim,phase\ns1,iv\ns2,\n");
         assert!(read_label_file(&blank).unwrap_err().to_string().contains("empty phase"));

@@ -173,7 +173,8 @@ impl Table {
             let nullable = !values.iter().all(present);
             let numbers: Option<Vec<Option<f64>>> = values.iter().map(|v| if present(v) { v.parse::<f64>().ok().map(Some) } else { Some(None) }).collect();
             match numbers {
-                Some(numbers) if values.iter().any(present) => {
+                // A column with no rows stays numeric (a header-only diagram or positions file).
+                Some(numbers) if values.is_empty() || values.iter().any(present) => {
                     fields.push(Field::new(name, DataType::Float64, nullable));
                     columns.push(Arc::new(Float64Array::from(numbers)));
                 }
@@ -634,5 +635,17 @@ mod tests {
         assert!(!table.is_text_column("x").unwrap());
         let names = table.nullable_string_column("celltype").unwrap();
         assert_eq!(names, [Some("tumour".to_string()), None, Some("T cell".to_string()), Some("tumour".to_string())]);
+    }
+
+    #[test]
+    fn csv_empty_cells_are_nulls_and_a_header_only_file_keeps_numeric_columns() {
+        let path = Path::new("t.csv");
+        let table = Table::parse_csv(path, b"sim,phase,x\ns0,iv,1\ns1,,\ns2, v ,2.5\n").unwrap();
+        assert_eq!(table.nullable_string_column("phase").unwrap(), [Some("iv".to_string()), None, Some("v".to_string())]);
+        assert_eq!(table.nullable_f64_column("x").unwrap(), [Some(1.0), None, Some(2.5)]);
+        let message = table.f64_column("x").unwrap_err().to_string();
+        assert_eq!(message, "t.csv: column `x`, row 1: null");
+        let empty = Table::parse_csv(path, b"dim,birth,death\n").unwrap();
+        assert_eq!((empty.num_rows(), empty.f64_column("birth").unwrap()), (0, vec![]));
     }
 }

@@ -9,8 +9,9 @@ use celltopo::embed::{Method, embed};
 
 /// How much ARI a reduction may lose against Ward on the raw features. The clusters overlap a
 /// little by construction, so the raw ARI is below 1 and a reduction may also land a little
-/// above it; 0.05 is about 18 of the 360 points assigned differently.
-const MARGIN: f64 = 0.05;
+/// above it; with 12 clusters of 30, moving one point costs about 0.006 ARI, so 0.03 is about
+/// 5 of the 360 points assigned differently.
+const MARGIN: f64 = 0.03;
 
 fn ward_ari(method: &Method) -> f64 {
     let (x, labels) = synthetic(360, 12, 600, 11);

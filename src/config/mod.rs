@@ -753,6 +753,18 @@ mod tests {
     }
 
     #[test]
+    fn the_division_order_is_read_from_the_proliferation_settings() {
+        let order = |line: &str| {
+            let text = format!("seed: 1\nsweep:\n  j_bb: [0.1]\nsimulate:\n  proliferation:\n    cycle_steps: 80000\n{line}");
+            parse(&text).map(|p| p.points[0].model.proliferation.as_ref().unwrap().division_order)
+        };
+        assert_eq!(order("").unwrap(), crate::model::DivisionOrder::Synchronous);
+        assert_eq!(order("    division_order: sequential\n").unwrap(), crate::model::DivisionOrder::Sequential);
+        let message = order("    division_order: sequentail\n").unwrap_err().to_string();
+        assert!(message.contains("p.yaml:7") && message.contains("unknown variant `sequentail`, expected one of synchronous, sequential"), "{message}");
+    }
+
+    #[test]
     fn cycle_lengths_are_proliferating_runs_and_multiply_only_the_on_flag() {
         let sweep = |axes: &str| parse(&format!("seed: 1\nsweep:\n  j_bb: [0.0, 0.25]\n{axes}")).unwrap();
         // Alone: every run proliferates, one per cycle length (and adhesion value).

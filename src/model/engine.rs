@@ -525,7 +525,8 @@ mod tests {
     fn sequential_division_lets_a_daughter_inhibit_a_sister_due_on_the_same_step() {
         // Sisters A (0, 0) and B (1, 0), due together, each with 3 neighbours: each other and
         // two cells out of the other's reach (|(-1, ±0.6) - B| = |(2, ±0.6) - A| = 2.09 > 1.5).
-        // A's daughter lands within 0.2 of A, so within 1.2 of B: B's fourth neighbour.
+        // A's daughter lands within 0.2 of A on each axis (0.29 at most), so within 1.29 of B:
+        // B's fourth neighbour.
         let points = [(0.0, 0.0), (1.0, 0.0), (-1.0, 0.6), (-1.0, -0.6), (2.0, 0.6), (2.0, -0.6)];
         for (order, daughters) in [(DivisionOrder::Synchronous, 2), (DivisionOrder::Sequential, 1)] {
             let rules = Proliferation { cycle_steps: 1_000, division_order: order, ..Proliferation::default() };

@@ -84,8 +84,9 @@ pub struct Proliferation {
 }
 
 /// How the cells whose cycle ends on the same step are tested for contact inhibition. The paper
-/// does not say. It matters more than it seems: a daughter inherits its mother's schedule, so the
-/// cells due together are a lineage of neighbours.
+/// does not say. It can matter more than it seems: a daughter inherits its mother's schedule, so
+/// the cells due together are a lineage of neighbours, and an earlier daughter can take a later
+/// due cell to the inhibiting count.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DivisionOrder {
@@ -330,4 +331,22 @@ fn positive(field: &str, v: f64) -> Result<(), ModelError> {
 
 fn non_negative(field: &str, v: f64) -> Result<(), ModelError> {
     if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(ModelError::invalid(field, v, "finite and >= 0")) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{DivisionOrder, Proliferation};
+
+    /// The synchronous order is left out of the serialised parameters, so the keys of runs
+    /// stored before `division_order` existed stay valid; the sequential order is spelled out.
+    #[test]
+    fn division_order_is_in_the_parameters_only_when_sequential() {
+        let synchronous = serde_json::to_value(Proliferation::default()).unwrap();
+        let keys: Vec<&str> = synchronous.as_object().unwrap().keys().map(String::as_str).collect();
+        assert_eq!(keys, ["cycle_steps", "daughter_offset", "initial_phase_max", "max_cells", "max_neighbours", "neighbour_radius"]);
+        let sequential = serde_json::to_value(Proliferation { division_order: DivisionOrder::Sequential, ..Proliferation::default() }).unwrap();
+        assert_eq!(sequential["division_order"], "sequential");
+        let read: Proliferation = serde_json::from_value(synchronous).unwrap();
+        assert_eq!(read, Proliferation::default(), "a stored run's parameters read back as synchronous");
+    }
 }

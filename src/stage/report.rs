@@ -18,7 +18,8 @@ use crate::stage::diagrams::{Cloud, FrameSelection, frames};
 use crate::table::{self, Table};
 
 /// Bump when the report of the same inputs changes. (8: the annotator's replicate consistency;
-/// 9: characters outside the embedded font drawn as boxes.)
+/// 9: characters outside the embedded font drawn as boxes, each representative's figures from its
+/// own final frame, the RDF on its table's r range.)
 pub const VERSION: u32 = 9;
 
 /// Parameters of the report task.

@@ -59,7 +59,7 @@ pub enum SteadyError {
     UnorderedSteps { index: usize },
     #[error("series {name}: {found} values for {expected} frames")]
     LengthMismatch { name: String, expected: usize, found: usize },
-    #[error("cell {index} at ({x}, {y}) lies outside the box [-{half_width}, {half_width})²: is --half-width the simulation's?")]
+    #[error("cell {index} at ({x}, {y}) lies outside the box [-{half_width}, {half_width})²: is the half-width the simulation's?")]
     OutsideBox { index: usize, x: f64, y: f64, half_width: f64 },
     #[error("frame: {0}")]
     Topology(#[from] TopologyError),

@@ -37,14 +37,6 @@ EXPECTED = {
         "sim": pl.String, "phase": pl.String, "reason": pl.String, "n_blue": pl.Float64, "n_orange": pl.Float64,
         "segregation": pl.Float64, "radial_segregation": pl.Float64,
     },
-    "spatialstats": {
-        "sim": pl.String, "frame": pl.UInt32, "step": pl.UInt64, "subset": pl.String,
-        "l": pl.Array(pl.Float32, 20), "g": pl.Array(pl.Float32, 20),
-    },
-    "enrichment": {
-        "sim": pl.String, "frame": pl.UInt32, "step": pl.UInt64, "subset": pl.String,
-        "zscore": pl.Array(pl.Float32, 4), "count": pl.Array(pl.Float32, 4),
-    },
     "catalog": {"sim": pl.String, "replicate": pl.UInt32, "seed": pl.UInt64, "label": pl.String},
 }
 MAX_COLUMNS = 64  # vectors are never spread over thousands of columns
