@@ -29,6 +29,7 @@ simulate:
   proliferation:
     cycle_steps: 80000
     max_neighbours: 4     # divides iff fewer than 4 neighbours within 1.5 (Methods L129)
+    division_order: sequential   # due cells one by one, each seeing the daughters before it: the authors' code (docs/results.md, "Division order")
 labels:
   population: proliferating
 images:

@@ -758,10 +758,10 @@ mod tests {
             let text = format!("seed: 1\nsweep:\n  j_bb: [0.1]\nsimulate:\n  proliferation:\n    cycle_steps: 80000\n{line}");
             parse(&text).map(|p| p.points[0].model.proliferation.as_ref().unwrap().division_order)
         };
-        assert_eq!(order("").unwrap(), crate::model::DivisionOrder::Synchronous);
-        assert_eq!(order("    division_order: sequential\n").unwrap(), crate::model::DivisionOrder::Sequential);
+        assert_eq!(order("").unwrap(), crate::model::DivisionOrder::Sequential);
+        assert_eq!(order("    division_order: synchronous\n").unwrap(), crate::model::DivisionOrder::Synchronous);
         let message = order("    division_order: sequentail\n").unwrap_err().to_string();
-        assert!(message.contains("p.yaml:7") && message.contains("unknown variant `sequentail`, expected one of synchronous, sequential"), "{message}");
+        assert!(message.contains("p.yaml:7") && message.contains("unknown variant `sequentail`, expected one of sequential, synchronous"), "{message}");
     }
 
     #[test]

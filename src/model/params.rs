@@ -78,32 +78,27 @@ pub struct Proliferation {
     /// [`ModelError::TooManyCells`] (with contact inhibition a box of L = 20 saturates near 2,000 cells).
     pub max_cells: usize,
     /// Whether the cells due on one step are tested against each other's daughters; see
-    /// [`DivisionOrder`]. Left out of the parameters (and so of the key) when synchronous.
-    #[serde(skip_serializing_if = "DivisionOrder::is_synchronous")]
+    /// [`DivisionOrder`] (default: sequential, the authors' order).
     pub division_order: DivisionOrder,
 }
 
 /// How the cells whose cycle ends on the same step are tested for contact inhibition. The paper
 /// does not say. It can matter more than it seems: a daughter inherits its mother's schedule, so
 /// the cells due together are a lineage of neighbours, and an earlier daughter can take a later
-/// due cell to the inhibiting count.
+/// due cell to the inhibiting count (docs/results.md, "Division order": at one of three points
+/// measured, sequential division halves the growth).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DivisionOrder {
-    /// Every due cell counts its neighbours on the step's positions before any daughter of the
-    /// step exists, then all that may divide do.
-    #[default]
-    Synchronous,
     /// Due cells are taken in index order and each counts the daughters placed before it, as the
     /// authors' MATLAB model does (`Parameter Sweeps/Proliferation Rate/coculture_model.m`: after
-    /// each division the neighbour counts are redone before the next cell is tested).
+    /// each division the neighbour counts are redone before the next cell is tested). The default:
+    /// where the paper is silent the model follows the code behind its tables.
+    #[default]
     Sequential,
-}
-
-impl DivisionOrder {
-    fn is_synchronous(&self) -> bool {
-        *self == DivisionOrder::Synchronous
-    }
+    /// Every due cell counts its neighbours on the step's positions before any daughter of the
+    /// step exists, then all that may divide do (this model's rule before 2026-12-22).
+    Synchronous,
 }
 
 impl Default for Proliferation {
@@ -115,7 +110,7 @@ impl Default for Proliferation {
             neighbour_radius: 1.5,
             daughter_offset: 0.2,
             max_cells: 20_000,
-            division_order: DivisionOrder::Synchronous,
+            division_order: DivisionOrder::Sequential,
         }
     }
 }
@@ -337,16 +332,15 @@ fn non_negative(field: &str, v: f64) -> Result<(), ModelError> {
 mod tests {
     use super::{DivisionOrder, Proliferation};
 
-    /// The synchronous order is left out of the serialised parameters, so the keys of runs
-    /// stored before `division_order` existed stay valid; the sequential order is spelled out.
+    /// Every proliferating run's parameters, and so its key, name its division order: a run
+    /// stored before the order existed (synchronous, no such field) matches no key now, rather
+    /// than passing for a run of the new default.
     #[test]
-    fn division_order_is_in_the_parameters_only_when_sequential() {
-        let synchronous = serde_json::to_value(Proliferation::default()).unwrap();
-        let keys: Vec<&str> = synchronous.as_object().unwrap().keys().map(String::as_str).collect();
-        assert_eq!(keys, ["cycle_steps", "daughter_offset", "initial_phase_max", "max_cells", "max_neighbours", "neighbour_radius"]);
-        let sequential = serde_json::to_value(Proliferation { division_order: DivisionOrder::Sequential, ..Proliferation::default() }).unwrap();
-        assert_eq!(sequential["division_order"], "sequential");
-        let read: Proliferation = serde_json::from_value(synchronous).unwrap();
-        assert_eq!(read, Proliferation::default(), "a stored run's parameters read back as synchronous");
+    fn the_division_order_is_always_in_the_parameters() {
+        let default = serde_json::to_value(Proliferation::default()).unwrap();
+        assert_eq!(default["division_order"], "sequential");
+        let synchronous = serde_json::to_value(Proliferation { division_order: DivisionOrder::Synchronous, ..Proliferation::default() }).unwrap();
+        assert_eq!(synchronous["division_order"], "synchronous");
+        assert_ne!(default, synchronous);
     }
 }
