@@ -52,9 +52,77 @@ fn every_preset_has_the_papers_number_of_simulations() {
     ] {
         assert_eq!(simulations(&graph(preset)), expected, "{preset}");
     }
-    let shipped: BTreeSet<_> =
-        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    let shipped = yaml_files("pipelines");
     assert_eq!(shipped.len(), 15, "a preset was added without a check here: {shipped:?}");
+}
+
+/// The `.yaml` files directly in `dir` (relative to the crate).
+fn yaml_files(dir: &str) -> BTreeSet<String> {
+    std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join(dir))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|name| name.ends_with(".yaml"))
+        .collect()
+}
+
+#[test]
+fn the_slice_presets_are_slices_of_the_full_sweeps() {
+    // Each promises (in its comment) to be part of a full preset, so that running it
+    // first and the whole preset later recomputes nothing.
+    let reference_box = graph("paper-reference-box.yaml");
+    let reference_keys = per_simulation_keys(&reference_box);
+    let expected = [
+        ("ref-L10-jbo005.yaml", 0.05, 1u32),
+        ("ref-L10-jbo013.yaml", 0.13, 1),
+        ("ref-L10-jbo000-r2.yaml", 0.0, 2),
+        ("ref-L10-jbo005-r2.yaml", 0.05, 2),
+        ("ref-L10-jbo013-r2.yaml", 0.13, 2),
+    ];
+    for (preset, j_bo, replicates) in expected {
+        let slice = graph(&format!("slices/{preset}"));
+        assert_eq!(simulations(&slice), 8 * 8 * replicates as usize, "{preset}");
+        let keys = per_simulation_keys(&slice);
+        assert!(keys.is_subset(&reference_keys), "{preset} has simulations paper-reference-box.yaml does not");
+        // Exactly the reference sweep's points of that slice and those replicates.
+        let wanted: BTreeSet<String> = reference_box
+            .tasks
+            .iter()
+            .filter(|t| {
+                t.point.is_some_and(|p| {
+                    let point = &reference_box.pipeline.points[p];
+                    point.model.adhesion[0][1] == j_bo && point.replicate < replicates
+                })
+            })
+            .map(|t| t.key.to_string())
+            .collect();
+        assert_eq!(keys, wanted, "{preset}");
+    }
+    // The paper's stated box: two of box-L20.yaml's four slices.
+    let paper_box = graph("box-L20.yaml");
+    let two_slices = graph("slices/L20-jbo005-jbo013.yaml");
+    let wanted: BTreeSet<String> = paper_box
+        .tasks
+        .iter()
+        .filter(|t| t.point.is_some_and(|p| [0.05, 0.13].contains(&paper_box.pipeline.points[p].model.adhesion[0][1])))
+        .map(|t| t.key.to_string())
+        .collect();
+    assert_eq!((simulations(&two_slices), per_simulation_keys(&two_slices)), (8 * 8 * 2, wanted));
+    // The proliferating sweep's J_BO = 0.25 slice, replicate 0, in the preset's image variant
+    // (every per-simulation task shared) and with raw images (the simulations shared).
+    let proliferating = graph("paper-proliferation.yaml");
+    let simulate_keys = |g: &Graph, keep: &dyn Fn(&celltopo::pipeline::Task) -> bool| -> BTreeSet<String> {
+        g.tasks.iter().filter(|t| t.stage == StageKind::Simulate && keep(t)).map(|t| t.key.to_string()).collect()
+    };
+    let wanted = simulate_keys(&proliferating, &|t| {
+        t.point.is_some_and(|p| proliferating.pipeline.points[p].model.adhesion[0][1] == 0.25 && proliferating.pipeline.points[p].replicate == 0)
+    });
+    assert_eq!(wanted.len(), 6 * 6);
+    for preset in ["proliferation-jbo025.yaml", "proliferation-jbo025-raw.yaml"] {
+        assert_eq!(simulate_keys(&graph(&format!("slices/{preset}")), &|_| true), wanted, "{preset}");
+    }
+    assert!(per_simulation_keys(&graph("slices/proliferation-jbo025.yaml")).is_subset(&per_simulation_keys(&proliferating)));
+    let shipped = yaml_files("pipelines/slices");
+    assert_eq!(shipped.len(), expected.len() + 3, "a slice preset was added without a check here: {shipped:?}");
 }
 
 #[test]
