@@ -121,8 +121,25 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
         assert_eq!(simulate_keys(&graph(&format!("slices/{preset}")), &|_| true), wanted, "{preset}");
     }
     assert!(per_simulation_keys(&graph("slices/proliferation-jbo025.yaml")).is_subset(&per_simulation_keys(&proliferating)));
+    // The domain-size study's L = 20 box at J_BO = 0.05, grown to two replicates.
+    let domain = graph("domain-size.yaml");
+    let wanted: BTreeSet<String> = domain
+        .tasks
+        .iter()
+        .filter(|t| t.stage == StageKind::Simulate)
+        .filter(|t| t.point.is_some_and(|p| domain.pipeline.points[p].model.half_width == 20.0 && domain.pipeline.points[p].model.adhesion[0][1] == 0.05))
+        .map(|t| t.key.to_string())
+        .collect();
+    let grown = graph("slices/domain-L20-jbo005-r2.yaml");
+    let grown_first: BTreeSet<String> = grown
+        .tasks
+        .iter()
+        .filter(|t| t.stage == StageKind::Simulate && t.point.is_some_and(|p| grown.pipeline.points[p].replicate == 0))
+        .map(|t| t.key.to_string())
+        .collect();
+    assert_eq!((simulations(&grown), grown_first), (8 * 8 * 2, wanted));
     let shipped = yaml_files("pipelines/slices");
-    assert_eq!(shipped.len(), expected.len() + 3, "a slice preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), expected.len() + 4, "a slice preset was added without a check here: {shipped:?}");
 }
 
 #[test]
