@@ -1,7 +1,7 @@
 //! The steady-state test: the trend against a hand calculation, the verdict on series whose
 //! answer is known by construction, and the frame summary of a hand-made frame.
 
-use celltopo::steady::{FrameSummary, SteadyError, SteadyParams, steady_from, summarise, trend, verdict};
+use celltopo::steady::{FrameSummary, SERIES, SteadyError, SteadyParams, steady_from, summarise, trend, verdict};
 
 /// The paper's frames: step 0 to 5,000,000 every 50,000 (101 frames).
 fn steps() -> Vec<u64> {
@@ -66,14 +66,33 @@ fn a_small_significant_creep_is_within_tolerance() {
 
 #[test]
 fn the_simulation_is_steady_from_its_latest_series() {
-    let flat = FrameSummary { clusters: 3.0, largest_cluster: 50.0, mean_contacts: 4.0, h0_total_persistence: 200.0, h1_total_persistence: 10.0 };
+    let flat = FrameSummary { cells: 200.0, clusters: 3.0, largest_cluster: 50.0, mean_contacts: 4.0, h0_total_persistence: 200.0, h1_total_persistence: 10.0 };
     let frames: Vec<FrameSummary> =
         (0..101).map(|i| FrameSummary { largest_cluster: (i.min(40) as f64) * 2.5 + 10.0 + wiggle(i, 0.5), clusters: 3.0 + wiggle(i, 0.2), ..flat }).collect();
     let v = verdict(&steps(), &frames, &SteadyParams::default()).unwrap();
-    assert_eq!(v.series[0], Some(0));
-    assert_eq!(v.series[2], Some(0));
-    assert_eq!(v.steady_from, v.series[1]);
+    let series = |name: &str| v.series[SERIES.iter().position(|s| *s == name).unwrap()];
+    assert_eq!((series("cells"), series("clusters"), series("mean_contacts")), (Some(0), Some(0), Some(0)));
+    assert_eq!(v.steady_from, series("largest_cluster"));
     assert!(v.steady_from.unwrap() >= 2_000_000);
+}
+
+#[test]
+fn a_population_still_growing_is_not_steady_whatever_its_pattern() {
+    // A proliferating run: every pattern summary flat, the cell count growing by 8 cells per
+    // 50,000 steps to the end (200 → 1,000). Over the last 21 frames that is 160 cells on a
+    // mean of ~920, 17 % > the 5 % tolerance, with no scatter: drifting, so not at steady state.
+    let flat = FrameSummary { cells: 200.0, clusters: 3.0, largest_cluster: 50.0, mean_contacts: 4.0, h0_total_persistence: 200.0, h1_total_persistence: 10.0 };
+    let growing: Vec<FrameSummary> = (0..101).map(|i| FrameSummary { cells: 200.0 + 8.0 * i as f64, ..flat }).collect();
+    let v = verdict(&steps(), &growing, &SteadyParams::default()).unwrap();
+    assert_eq!(v.series[0], None, "cells: {:?}", v.series);
+    assert!(v.series[1..].iter().all(|s| *s == Some(0)), "{:?}", v.series);
+    assert_eq!(v.steady_from, None);
+    // The same population levelling off at step 3,000,000 (frame 60) is steady from the end of
+    // the last window that still saw it grow.
+    let levelling: Vec<FrameSummary> = (0..101).map(|i| FrameSummary { cells: 200.0 + 8.0 * i.min(60) as f64, ..flat }).collect();
+    let v = verdict(&steps(), &levelling, &SteadyParams::default()).unwrap();
+    let from = v.steady_from.expect("steady once the count is flat");
+    assert!((3_000_000..=4_000_000).contains(&from), "{from}");
 }
 
 #[test]
@@ -92,7 +111,7 @@ fn frame_summary_of_a_hand_made_frame() {
     let points: Vec<[f64; 2]> = points.iter().map(|p| [p[0] - 16.0, p[1]]).collect();
     let s = summarise(&points, 30.0, 20.0, &SteadyParams::default()).unwrap();
     // Contacts (< 1.5): the square's 4 sides and 2 diagonals, the line's 2 steps.
-    assert_eq!((s.clusters, s.largest_cluster), (2.0, 4.0));
+    assert_eq!((s.cells, s.clusters, s.largest_cluster), (9.0, 2.0, 4.0));
     assert!((s.mean_contacts - 2.0 * 8.0 / 9.0).abs() < 1e-12);
     // H0: five unit edges inside the groups and three gaps of 10 between them (the infinite
     // bar left out); H1: the square's loop, born at 1, filled at the diagonal sqrt 2.

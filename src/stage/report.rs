@@ -19,8 +19,9 @@ use crate::table::{self, Table};
 
 /// Bump when the report of the same inputs changes. (8: the annotator's replicate consistency;
 /// 9: characters outside the embedded font drawn as boxes, each representative's figures from its
-/// own final frame, the RDF on its table's r range.)
-pub const VERSION: u32 = 9;
+/// own final frame, the RDF on its table's r range; 10: the steady-state table's cell-count
+/// column.)
+pub const VERSION: u32 = 10;
 
 /// Parameters of the report task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -429,7 +430,7 @@ fn steady_section(paths: &[&Path], catalog: &Table, files: &mut Files) -> Result
         heading: "Steady state".into(),
         blocks: vec![
             Block::Paragraph(
-                "The `steady` stage summarises every stored frame (clusters at the contact distance, the largest cluster, mean contacts, total H0 and H1 persistence) and calls a series drifting over a window of 20 % of the run when its least-squares slope is over 3 standard errors from zero and changes it by over 5 % (`steady:` in pipeline.yaml).".into(),
+                "The `steady` stage summarises every stored frame (the cell count, clusters at the contact distance, the largest cluster, mean contacts, total H0 and H1 persistence) and calls a series drifting over a window of 20 % of the run when its least-squares slope is over 3 standard errors from zero and changes it by over 5 % (`steady:` in pipeline.yaml).".into(),
             ),
             Block::Table(table),
             Block::Figures(figures),

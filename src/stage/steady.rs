@@ -1,7 +1,8 @@
 //! The `steady` stage: every stored frame of a simulation summarised ([`crate::steady`]), and the
 //! step from which the summaries stop drifting. Output: one row per simulation: `sim`, `steps`
 //! (FixedSizeList<UInt64>, one item per stored frame), one FixedSizeList<Float64> column per
-//! series (`clusters`, `largest_cluster`, `mean_contacts`, `h0_total_persistence`, `h1_total_persistence`), `steady_from_<series>`
+//! series (`cells`, `clusters`, `largest_cluster`, `mean_contacts`, `h0_total_persistence`,
+//! `h1_total_persistence`), `steady_from_<series>`
 //! (UInt64, null = still drifting at the end) for each, `steady_from` (the latest of them) and
 //! `steady` (Boolean: every series steady by the last frame).
 
@@ -19,8 +20,9 @@ use crate::steady::{FrameSummary, SERIES, SteadyParams, summarise, verdict};
 use crate::table::{self, Table};
 
 /// Bump when the output for the same positions and parameters changes. 3: H0/H1 totals without
-/// the rounding-artefact bars `topology` now drops.
-pub const VERSION: u32 = 3;
+/// the rounding-artefact bars `topology` now drops. 4: the cell count is a series too (a
+/// proliferating run whose population still grows is not at steady state).
+pub const VERSION: u32 = 4;
 
 /// Parameters of a `steady` task.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -123,7 +125,7 @@ pub struct SliceSteadiness {
     /// Of those, the median step from which every series is steady.
     pub median_steady_from: Option<u64>,
     /// Simulations still drifting at the end, per series ([`SERIES`] order).
-    pub drifting: [usize; 5],
+    pub drifting: [usize; SERIES.len()],
     /// The median over the slice's simulations of the largest cluster (cells), per stored step:
     /// how the slice coarsens.
     pub median_largest_cluster: Vec<f64>,
@@ -150,7 +152,7 @@ pub fn summary(paths: &[&std::path::Path], catalog: &Table) -> Result<SteadySumm
     struct Acc {
         simulations: usize,
         steady_from: Vec<f64>,
-        drifting: [usize; 5],
+        drifting: [usize; SERIES.len()],
         largest: Vec<Vec<f64>>,
     }
     let mut per_slice: BTreeMap<String, Acc> = BTreeMap::new();
@@ -176,7 +178,12 @@ pub fn summary(paths: &[&std::path::Path], catalog: &Table) -> Result<SteadySumm
             if step_lists[r].len() > steps.len() {
                 steps = step_lists[r].iter().map(|&s| s as u64).collect();
             }
-            let acc = per_slice.entry(slice.clone()).or_insert_with(|| Acc { simulations: 0, steady_from: Vec::new(), drifting: [0; 5], largest: Vec::new() });
+            let acc = per_slice.entry(slice.clone()).or_insert_with(|| Acc {
+                simulations: 0,
+                steady_from: Vec::new(),
+                drifting: [0; SERIES.len()],
+                largest: Vec::new(),
+            });
             acc.simulations += 1;
             if from.is_valid(r) {
                 acc.steady_from.push(from.value(r) as f64);

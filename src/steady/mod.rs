@@ -3,8 +3,8 @@
 //!
 //! The paper says its run length "exceeds the time taken to reach stable steady-state
 //! configurations" but gives no test. This module makes one. Every stored frame is summarised
-//! by [`FrameSummary`] (cluster count, largest cluster, mean contacts, total persistence of the
-//! H0 and H1 diagrams of all cells); each series then gets [`steady_from`]: the end of the last
+//! by [`FrameSummary`] (cell count, cluster count, largest cluster, mean contacts, total
+//! persistence of the H0 and H1 diagrams of all cells); each series then gets [`steady_from`]: the end of the last
 //! window over which it drifts, or `None` when it still drifts over the final window. A
 //! simulation is at steady state when every series is.
 //!
@@ -87,9 +87,13 @@ impl SteadyParams {
     }
 }
 
-/// What one frame looks like, in five numbers.
+/// What one frame looks like, in six numbers.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FrameSummary {
+    /// Cells in the frame. Constant without proliferation; with it, a population that still
+    /// grows by more than the tolerance over the last window is not at steady state whatever
+    /// its pattern does (contact inhibition slows division but a cluster's rim keeps dividing).
+    pub cells: f64,
     /// Connected components of the contact graph with at least `min_cluster_size` cells.
     pub clusters: f64,
     /// Cells in the largest component.
@@ -103,11 +107,11 @@ pub struct FrameSummary {
 }
 
 /// The series' names, in [`FrameSummary`]'s order.
-pub const SERIES: [&str; 5] = ["clusters", "largest_cluster", "mean_contacts", "h0_total_persistence", "h1_total_persistence"];
+pub const SERIES: [&str; 6] = ["cells", "clusters", "largest_cluster", "mean_contacts", "h0_total_persistence", "h1_total_persistence"];
 
 impl FrameSummary {
-    pub fn values(&self) -> [f64; 5] {
-        [self.clusters, self.largest_cluster, self.mean_contacts, self.h0_total_persistence, self.h1_total_persistence]
+    pub fn values(&self) -> [f64; 6] {
+        [self.cells, self.clusters, self.largest_cluster, self.mean_contacts, self.h0_total_persistence, self.h1_total_persistence]
     }
 }
 
@@ -145,6 +149,7 @@ pub fn summarise(points: &[[f64; 2]], half_width: f64, threshold: f64, params: &
         }
     }
     Ok(FrameSummary {
+        cells: n as f64,
         clusters: clusters as f64,
         largest_cluster: largest as f64,
         mean_contacts: if n == 0 { 0.0 } else { contacts as f64 / n as f64 },
