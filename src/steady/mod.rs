@@ -4,9 +4,9 @@
 //! The paper says its run length "exceeds the time taken to reach stable steady-state
 //! configurations" but gives no test. This module makes one. Every stored frame is summarised
 //! by [`FrameSummary`] (cell count, cluster count, largest cluster, mean contacts, total
-//! persistence of the H0 and H1 diagrams of all cells); each series then gets [`steady_from`]: the end of the last
-//! window over which it drifts, or `None` when it still drifts over the final window. A
-//! simulation is at steady state when every series is.
+//! persistence of the H0 and H1 diagrams of all cells); each series then gets [`steady_from`]:
+//! the end of the last window over which it drifts, or `None` when it still drifts over the
+//! final window. A simulation is at steady state when every series is.
 //!
 //! Pure computation: no I/O; deterministic.
 
@@ -92,7 +92,8 @@ impl SteadyParams {
 pub struct FrameSummary {
     /// Cells in the frame. Constant without proliferation; with it, a population that still
     /// grows by more than the tolerance over the last window is not at steady state whatever
-    /// its pattern does (contact inhibition slows division but a cluster's rim keeps dividing).
+    /// its pattern does (contact inhibition stops only the cells with enough neighbours, so a
+    /// cluster's rim can keep dividing).
     pub cells: f64,
     /// Connected components of the contact graph with at least `min_cluster_size` cells.
     pub clusters: f64,
