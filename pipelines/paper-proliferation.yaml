@@ -9,9 +9,10 @@
 # off (`coculture_model.m`: toggle_cell_cycle = "off" L56; cell_cycle_duration = 80000 L46,
 # contact_inhibition_threshold = 4 L48), and their only proliferating script, the 8-point
 # proliferation-rate study, starts from num_particles = 100 (proliferation-rate.yaml).
-# Measured 2026-12-22: 45 runs at J_BO = 0.25 took 346 s of wall each on average, two or three
-# at a time on 2 cores (200 → 225-592 cells), so the 648 runs ≈ 31 h on 2 cores; one run at
-# J = 0.13 for every pair took 164 s of CPU at L = 10 (→ 230 cells), 144 s at L = 20 (→ 664).
+# Measured 2026-12-22 at J_BO = 0.25 (docs/results.md): the 36 runs with sequential division
+# took 275 s of wall each on average, two at a time on 2 cores (200 → 219-505 cells), so the
+# 648 runs ≈ 25 h on 2 cores (synchronous division, larger populations: 346 s, ≈ 31 h); one run
+# at J = 0.13 for every pair took 164 s of CPU at L = 10 (→ 230 cells), 144 s at L = 20 (→ 664).
 name: paper-proliferation
 seed: 20240602
 sweep:
