@@ -81,10 +81,7 @@ fn run(args: Args) -> Result<ExitCode> {
     embedding.rename_column(&args.column, "embedding").with_context(|| format!("--column {}", args.column))?;
     let labels = args.labels.as_deref().map(Table::read_any).transpose()?;
     let params = ClusterParams { k: args.k, on };
-    let (batch, linkage) = cluster(&embedding, labels.as_ref(), &params)?;
-    if let Some(k) = args.k.filter(|&k| k > batch.num_rows()) {
-        bail!("--k {k}: allowed 1 ..= the number of rows clustered, {} of {}", batch.num_rows(), args.input.display());
-    }
+    let (batch, linkage) = cluster(&embedding, labels.as_ref(), &params).with_context(|| format!("clustering {}", args.input.display()))?;
     let mut inputs = vec![("embedding", args.input.as_path())];
     if let Some(path) = &args.labels {
         inputs.push(("labels", path.as_path()));

@@ -494,7 +494,11 @@ fn user_tables_with_blanks_repeats_misspellings_and_bad_numbers_are_read_as_docu
         &["--clusters", "huge.csv", "--labels", "labels.csv", "--out", "bad.parquet"],
         "huge.csv: column `cluster`, row 1: 4294967297: allowed 0 ..= 4294967295",
     );
-    refused(cluster, &["--input", "embedding.parquet", "--k", "7", "--out", "bad.parquet"], "--k 7: allowed 1 ..= the number of rows clustered, 6 of");
+    refused(
+        cluster,
+        &["--input", "embedding.parquet", "--k", "7", "--out", "bad.parquet"],
+        "clustering embedding.parquet: stage `cluster`: k = 7: allowed 1 ..= 6, the simulations clustered (on: all)",
+    );
     refused(cluster, &["--input", "nan.parquet", "--k", "2", "--out", "bad.parquet"], "nan.parquet: column `embedding`, row 3: value 0 of the vector is NaN");
 }
 

@@ -416,7 +416,21 @@ impl Pipeline {
             analysis: raw.analysis,
         };
         pipeline.check_reductions(&map)?;
+        pipeline.check_clusters(&map)?;
         Ok(pipeline)
+    }
+
+    /// Refuses `analysis.clusters` above the simulations of the smallest analysis group: Ward
+    /// cannot cut there, and the cluster tasks would refuse it only after the simulations.
+    /// (Under `cluster_on: scored` the labelled ones may be fewer still; the task names that.)
+    fn check_clusters(&self, map: &SourceMap) -> Result<(), ConfigError> {
+        let Some(k) = self.analysis.clusters else { return Ok(()) };
+        let smallest = self.analysis_groups().iter().map(|(_, members)| members.len()).min().unwrap_or(0);
+        if k > smallest {
+            let group = if self.analysis.group_by.is_some() { "the smallest analysis group's" } else { "the sweep's" };
+            return Err(map.invalid("analysis.clusters", k, format!("2 ..= {smallest}, {group} simulations, or null for the number of phases")));
+        }
+        Ok(())
     }
 
     /// Refuses a reduction that `embed` would refuse for the number of simulations it gets (the
@@ -1071,6 +1085,18 @@ mod tests {
         let error = parse(&format!("{two}  reductions: [{{method: pca}}]\n")).unwrap_err().to_string();
         assert!(error.contains("`analysis.dims` = 20: allowed 1..=2 (min of rows and cols), for pca on 2 simulations"), "{error}");
         assert!(parse(&format!("{two}  dims: 2\n  reductions: [{{method: pca}}]\n")).is_ok());
+    }
+
+    #[test]
+    fn more_clusters_than_a_group_has_simulations_is_refused_at_load() {
+        // Two J_BB values at two populations: four simulations, two per population.
+        let sweep = "seed: 1\nsweep:\n  j_bb: [0.0, 0.25]\n  n_cells: [100, 200]\nanalysis:\n  svm: null\n  scatter: null\n  reductions: [{method: none}]\n";
+        let error = parse(&format!("{sweep}  clusters: 5\n")).unwrap_err().to_string();
+        assert!(error.contains("`analysis.clusters` = 5: allowed 2 ..= 4, the sweep's simulations, or null"), "{error}");
+        assert!(parse(&format!("{sweep}  clusters: 4\n")).is_ok());
+        let error = parse(&format!("{sweep}  clusters: 3\n  group_by: n_cells\n")).unwrap_err().to_string();
+        assert!(error.contains("`analysis.clusters` = 3: allowed 2 ..= 2, the smallest analysis group's simulations"), "{error}");
+        assert!(parse(&format!("{sweep}  clusters: 2\n  group_by: n_cells\n")).is_ok());
     }
 
     #[test]

@@ -77,12 +77,18 @@ pub fn cluster(embedding: &Table, labels: Option<&Table>, params: &ClusterParams
         }
         (None, None) => return Err(StageError::Unsatisfiable { stage: "cluster", message: "no k and no labels to count phases from".into() }),
     };
+    // Ward cannot cut n points into more than n clusters; a smaller cut than asked for would
+    // pass unnoticed into the scores. (Counting the phases never asks for more than n.)
+    if k > points.len() {
+        let (n, on) = (points.len(), params.on.as_str());
+        return Err(StageError::Unsatisfiable { stage: "cluster", message: format!("k = {k}: allowed 1 ..= {n}, the simulations clustered (on: {on})") });
+    }
     // One simulation is one cluster (Ward needs two points to merge); score and svm take it.
     let (linkage, clusters) = if points.len() == 1 {
         (Linkage { merges: Vec::new() }, vec![1])
     } else {
         let linkage = ward_linkage(&points)?;
-        let clusters = cut_maxclust(&linkage, k.min(points.len()).max(1))?;
+        let clusters = cut_maxclust(&linkage, k.max(1))?;
         (linkage, clusters)
     };
     let kept: Vec<String> = selected.iter().map(|&r| sims[r].clone()).collect();

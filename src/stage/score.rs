@@ -396,6 +396,21 @@ mod tests {
     }
 
     #[test]
+    fn more_clusters_than_simulations_clustered_is_refused_not_cut_smaller() {
+        // Four of the six are labelled: k = 5 is possible on all six but not on the scored four,
+        // where a silent cut at 4 would be scored as if it were the k asked for.
+        let (embedding, labels) = line();
+        let error = cluster(&embedding, Some(&labels), &ClusterParams { k: Some(5), on: ClusterOn::Scored }).unwrap_err().to_string();
+        assert_eq!(error, "stage `cluster`: k = 5: allowed 1 ..= 4, the simulations clustered (on: scored)");
+        let (batch, _) = cluster(&embedding, Some(&labels), &ClusterParams { k: Some(5), on: ClusterOn::All }).expect("clusters");
+        let t = Table { path: "c".into(), batch, metadata: Default::default() };
+        let mut distinct = t.u64_column("cluster").unwrap();
+        distinct.sort();
+        distinct.dedup();
+        assert_eq!(distinct.len(), 5);
+    }
+
+    #[test]
     fn a_group_is_cut_and_scored_at_its_own_phases() {
         // The embedding holds one group (a, b: phase i; c, d: phase ii); the labels name a third
         // phase for simulations of another group (g, h: iii), which must neither raise k nor
