@@ -19,7 +19,8 @@ pub enum ModelError {
     #[error(
         "could not place {n_cells} cells in the box [-{half_width}, {half_width})^2 with edge margin \
          {edge_margin} at a minimum separation of {min_separation}: cell {placed} still had no free spot \
-         after {attempts} random tries (lower n_cells or min_separation, or enlarge half_width)"
+         after {attempts} random tries, in each of {placements} placements (lower n_cells or \
+         min_separation, or enlarge half_width)"
     )]
     Placement {
         /// Requested number of cells.
@@ -30,10 +31,13 @@ pub enum ModelError {
         edge_margin: f64,
         /// Requested minimum centre-to-centre distance.
         min_separation: f64,
-        /// Index of the cell that could not be placed (= number placed so far).
+        /// Index of the cell that could not be placed (= number placed so far), in the placement
+        /// that got furthest.
         placed: usize,
-        /// Tries spent on that cell.
+        /// Tries spent on a cell before a placement counts as jammed.
         attempts: u64,
+        /// Placements drawn, each of which jammed.
+        placements: u32,
     },
 
     /// Proliferation would take the population above `proliferation.max_cells`.

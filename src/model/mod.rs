@@ -30,7 +30,7 @@ pub mod periodic;
 
 pub use engine::Engine;
 pub use error::ModelError;
-pub use init::{PLACEMENT_ATTEMPTS_PER_CELL, type_counts};
+pub use init::{PLACEMENT_ATTEMPTS_PER_CELL, PLACEMENTS, type_counts};
 pub use params::{DivisionOrder, MAX_CELLS_LIMIT, MAX_STORED_POSITIONS, MAX_TYPES, ModelParams, Proliferation};
 
 /// How often (in steps) [`simulate`] reports progress.
