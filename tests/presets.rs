@@ -138,8 +138,28 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
         .map(|t| t.key.to_string())
         .collect();
     assert_eq!((simulations(&grown), grown_first), (8 * 8 * 2, wanted));
+    // The three-type study at N = 200, J_BO = 0, and its two-type baseline: the same points with
+    // the green cells left out.
+    let three = graph("three-types.yaml");
+    let wanted: BTreeSet<String> = three
+        .tasks
+        .iter()
+        .filter(|t| t.point.is_some_and(|p| three.pipeline.points[p].model.n_cells == 200 && three.pipeline.points[p].model.adhesion[0][1] == 0.0))
+        .map(|t| t.key.to_string())
+        .collect();
+    let three_slice = graph("slices/three-types-n200-jbo000.yaml");
+    assert_eq!((simulations(&three_slice), per_simulation_keys(&three_slice)), (8 * 8, wanted));
+    let baseline = graph("slices/two-types-n200-jbo000.yaml");
+    assert_eq!(baseline.pipeline.points.len(), three_slice.pipeline.points.len());
+    for (two, three) in baseline.pipeline.points.iter().zip(&three_slice.pipeline.points) {
+        assert_eq!((&two.coordinates, two.replicate), (&three.coordinates, three.replicate));
+        let blue_orange: Vec<Vec<f64>> = three.model.adhesion[..2].iter().map(|row| row[..2].to_vec()).collect();
+        assert_eq!((&two.model.adhesion, &two.model.fractions), (&blue_orange, &vec![0.6, 0.4]));
+        let less_green = celltopo::model::ModelParams { adhesion: blue_orange, fractions: vec![0.6, 0.4], ..three.model.clone() };
+        assert_eq!(two.model, less_green, "only green differs");
+    }
     let shipped = yaml_files("pipelines/slices");
-    assert_eq!(shipped.len(), expected.len() + 4, "a slice preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), expected.len() + 6, "a slice preset was added without a check here: {shipped:?}");
 }
 
 #[test]
