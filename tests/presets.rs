@@ -5,8 +5,8 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use celltopo::config::Pipeline;
-use celltopo::pipeline::Graph;
+use celltopo::config::{Pipeline, SweepPoint};
+use celltopo::pipeline::{Graph, Task};
 use celltopo::stage::StageKind;
 
 fn graph(preset: &str) -> Graph {
@@ -17,7 +17,22 @@ fn graph(preset: &str) -> Graph {
 
 /// The keys of every per-simulation task (simulate and what derives from one simulation).
 fn per_simulation_keys(graph: &Graph) -> BTreeSet<String> {
-    graph.tasks.iter().filter(|t| t.point.is_some()).map(|t| t.key.to_string()).collect()
+    point_keys(graph, |_| true)
+}
+
+/// The keys of the per-simulation tasks that `keep` accepts, given each with its sweep point.
+fn task_keys(graph: &Graph, keep: impl Fn(&Task, &SweepPoint) -> bool) -> BTreeSet<String> {
+    graph.tasks.iter().filter(|t| t.point.is_some_and(|p| keep(t, &graph.pipeline.points[p]))).map(|t| t.key.to_string()).collect()
+}
+
+/// The keys of the per-simulation tasks whose sweep point `keep` accepts.
+fn point_keys(graph: &Graph, keep: impl Fn(&SweepPoint) -> bool) -> BTreeSet<String> {
+    task_keys(graph, |_, point| keep(point))
+}
+
+/// The keys of the `simulate` tasks whose sweep point `keep` accepts.
+fn simulation_keys(graph: &Graph, keep: impl Fn(&SweepPoint) -> bool) -> BTreeSet<String> {
+    task_keys(graph, |task, point| task.stage == StageKind::Simulate && keep(point))
 }
 
 fn simulations(graph: &Graph) -> usize {
@@ -84,69 +99,33 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
         let keys = per_simulation_keys(&slice);
         assert!(keys.is_subset(&reference_keys), "{preset} has simulations paper-reference-box.yaml does not");
         // Exactly the reference sweep's points of that slice and those replicates.
-        let wanted: BTreeSet<String> = reference_box
-            .tasks
-            .iter()
-            .filter(|t| {
-                t.point.is_some_and(|p| {
-                    let point = &reference_box.pipeline.points[p];
-                    point.model.adhesion[0][1] == j_bo && point.replicate < replicates
-                })
-            })
-            .map(|t| t.key.to_string())
-            .collect();
+        let wanted = point_keys(&reference_box, |point| point.model.adhesion[0][1] == j_bo && point.replicate < replicates);
         assert_eq!(keys, wanted, "{preset}");
     }
     // The paper's stated box: two of box-L20.yaml's four slices.
     let paper_box = graph("box-L20.yaml");
     let two_slices = graph("slices/L20-jbo005-jbo013.yaml");
-    let wanted: BTreeSet<String> = paper_box
-        .tasks
-        .iter()
-        .filter(|t| t.point.is_some_and(|p| [0.05, 0.13].contains(&paper_box.pipeline.points[p].model.adhesion[0][1])))
-        .map(|t| t.key.to_string())
-        .collect();
+    let wanted = point_keys(&paper_box, |point| [0.05, 0.13].contains(&point.model.adhesion[0][1]));
     assert_eq!((simulations(&two_slices), per_simulation_keys(&two_slices)), (8 * 8 * 2, wanted));
     // The proliferating sweep's J_BO = 0.25 slice, replicate 0, in the preset's image variant
     // (every per-simulation task shared) and with raw images (the simulations shared).
     let proliferating = graph("paper-proliferation.yaml");
-    let simulate_keys = |g: &Graph, keep: &dyn Fn(&celltopo::pipeline::Task) -> bool| -> BTreeSet<String> {
-        g.tasks.iter().filter(|t| t.stage == StageKind::Simulate && keep(t)).map(|t| t.key.to_string()).collect()
-    };
-    let wanted = simulate_keys(&proliferating, &|t| {
-        t.point.is_some_and(|p| proliferating.pipeline.points[p].model.adhesion[0][1] == 0.25 && proliferating.pipeline.points[p].replicate == 0)
-    });
+    let wanted = simulation_keys(&proliferating, |point| point.model.adhesion[0][1] == 0.25 && point.replicate == 0);
     assert_eq!(wanted.len(), 6 * 6);
     for preset in ["proliferation-jbo025.yaml", "proliferation-jbo025-raw.yaml"] {
-        assert_eq!(simulate_keys(&graph(&format!("slices/{preset}")), &|_| true), wanted, "{preset}");
+        assert_eq!(simulation_keys(&graph(&format!("slices/{preset}")), |_| true), wanted, "{preset}");
     }
     assert!(per_simulation_keys(&graph("slices/proliferation-jbo025.yaml")).is_subset(&per_simulation_keys(&proliferating)));
     // The domain-size study's L = 20 box at J_BO = 0.05, grown to two replicates.
     let domain = graph("domain-size.yaml");
-    let wanted: BTreeSet<String> = domain
-        .tasks
-        .iter()
-        .filter(|t| t.stage == StageKind::Simulate)
-        .filter(|t| t.point.is_some_and(|p| domain.pipeline.points[p].model.half_width == 20.0 && domain.pipeline.points[p].model.adhesion[0][1] == 0.05))
-        .map(|t| t.key.to_string())
-        .collect();
+    let wanted = simulation_keys(&domain, |point| point.model.half_width == 20.0 && point.model.adhesion[0][1] == 0.05);
     let grown = graph("slices/domain-L20-jbo005-r2.yaml");
-    let grown_first: BTreeSet<String> = grown
-        .tasks
-        .iter()
-        .filter(|t| t.stage == StageKind::Simulate && t.point.is_some_and(|p| grown.pipeline.points[p].replicate == 0))
-        .map(|t| t.key.to_string())
-        .collect();
+    let grown_first = simulation_keys(&grown, |point| point.replicate == 0);
     assert_eq!((simulations(&grown), grown_first), (8 * 8 * 2, wanted));
     // The three-type study at N = 200, J_BO = 0, and its two-type baseline: the same points with
     // the green cells left out.
     let three = graph("three-types.yaml");
-    let wanted: BTreeSet<String> = three
-        .tasks
-        .iter()
-        .filter(|t| t.point.is_some_and(|p| three.pipeline.points[p].model.n_cells == 200 && three.pipeline.points[p].model.adhesion[0][1] == 0.0))
-        .map(|t| t.key.to_string())
-        .collect();
+    let wanted = point_keys(&three, |point| point.model.n_cells == 200 && point.model.adhesion[0][1] == 0.0);
     let three_slice = graph("slices/three-types-n200-jbo000.yaml");
     assert_eq!((simulations(&three_slice), per_simulation_keys(&three_slice)), (8 * 8, wanted));
     let baseline = graph("slices/two-types-n200-jbo000.yaml");
@@ -185,13 +164,11 @@ fn smaller_constant_presets_are_slices_of_the_full_sweep() {
     assert!(default.is_subset(&reference_box));
     // The domain-size study's L = 10 box is box-L10.yaml's 256 simulations.
     let domain = graph("domain-size.yaml");
-    let at_l10: BTreeSet<String> =
-        domain.tasks.iter().filter(|t| t.point.is_some_and(|p| domain.pipeline.points[p].model.half_width == 10.0)).map(|t| t.key.to_string()).collect();
+    let at_l10 = point_keys(&domain, |point| point.model.half_width == 10.0);
     assert_eq!(at_l10, per_simulation_keys(&graph("box-L10.yaml")));
     // With proliferation, the L = 10 box is replicate 0 of four slices of the proliferating sweep.
     let growing = graph("domain-size-proliferation.yaml");
-    let growing_at_l10: BTreeSet<String> =
-        growing.tasks.iter().filter(|t| t.point.is_some_and(|p| growing.pipeline.points[p].model.half_width == 10.0)).map(|t| t.key.to_string()).collect();
+    let growing_at_l10 = point_keys(&growing, |point| point.model.half_width == 10.0);
     assert_eq!(growing_at_l10.len(), 6 * 6 * 4 * 8, "144 simulations, 8 per-simulation tasks each");
     assert!(growing_at_l10.is_subset(&per_simulation_keys(&graph("paper-proliferation.yaml"))));
 }

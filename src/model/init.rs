@@ -75,9 +75,39 @@ fn place_cells_within(
     attempts_per_cell: u64,
     placements: u32,
 ) -> Result<(Vec<f64>, Vec<f64>), ModelError> {
+    let low = -periodic.half_width() + edge_margin;
+    let high = periodic.half_width() - edge_margin;
+    let sep_sq = min_separation * min_separation;
+    // One sequential placement; `Err(placed)` when cell `placed` found no free spot.
+    let place_once = |rng: &mut ChaCha8Rng| -> Result<(Vec<f64>, Vec<f64>), usize> {
+        let mut grid = CellGrid::new(periodic, min_separation, n_cells);
+        let (mut x, mut y) = (Vec::with_capacity(n_cells), Vec::with_capacity(n_cells));
+        for placed in 0..n_cells {
+            let mut attempts = 0;
+            loop {
+                if attempts == attempts_per_cell {
+                    return Err(placed);
+                }
+                attempts += 1;
+                let cx = rng.random_range(low..high);
+                let cy = rng.random_range(low..high);
+                let mut free = true;
+                if sep_sq > 0.0 {
+                    grid.for_each_near(cx, cy, |j| free &= periodic.distance_squared(cx, cy, x[j], y[j]) >= sep_sq);
+                }
+                if free {
+                    grid.insert(placed, cx, cy);
+                    x.push(cx);
+                    y.push(cy);
+                    break;
+                }
+            }
+        }
+        Ok((x, y))
+    };
     let mut furthest = 0;
     for _ in 0..placements {
-        match place_once(rng, periodic, n_cells, min_separation, edge_margin, attempts_per_cell) {
+        match place_once(rng) {
             Ok(positions) => return Ok(positions),
             Err(placed) => furthest = furthest.max(placed),
         }
@@ -91,44 +121,6 @@ fn place_cells_within(
         attempts: attempts_per_cell,
         placements,
     })
-}
-
-/// One sequential placement; `Err(placed)` when cell `placed` found no free spot.
-fn place_once(
-    rng: &mut ChaCha8Rng,
-    periodic: &PeriodicBox,
-    n_cells: usize,
-    min_separation: f64,
-    edge_margin: f64,
-    attempts_per_cell: u64,
-) -> Result<(Vec<f64>, Vec<f64>), usize> {
-    let low = -periodic.half_width() + edge_margin;
-    let high = periodic.half_width() - edge_margin;
-    let mut grid = CellGrid::new(periodic, min_separation, n_cells);
-    let (mut x, mut y) = (Vec::with_capacity(n_cells), Vec::with_capacity(n_cells));
-    let sep_sq = min_separation * min_separation;
-    for placed in 0..n_cells {
-        let mut attempts = 0;
-        loop {
-            if attempts == attempts_per_cell {
-                return Err(placed);
-            }
-            attempts += 1;
-            let cx = rng.random_range(low..high);
-            let cy = rng.random_range(low..high);
-            let mut free = true;
-            if sep_sq > 0.0 {
-                grid.for_each_near(cx, cy, |j| free &= periodic.distance_squared(cx, cy, x[j], y[j]) >= sep_sq);
-            }
-            if free {
-                grid.insert(placed, cx, cy);
-                x.push(cx);
-                y.push(cy);
-                break;
-            }
-        }
-    }
-    Ok((x, y))
 }
 
 #[cfg(test)]

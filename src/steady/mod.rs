@@ -111,7 +111,7 @@ pub struct FrameSummary {
 pub const SERIES: [&str; 6] = ["cells", "clusters", "largest_cluster", "mean_contacts", "h0_total_persistence", "h1_total_persistence"];
 
 impl FrameSummary {
-    pub fn values(&self) -> [f64; 6] {
+    pub fn values(&self) -> [f64; SERIES.len()] {
         [self.cells, self.clusters, self.largest_cluster, self.mean_contacts, self.h0_total_persistence, self.h1_total_persistence]
     }
 }
