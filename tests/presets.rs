@@ -122,23 +122,30 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
     let grown = graph("slices/domain-L20-jbo005-r2.yaml");
     let grown_first = simulation_keys(&grown, |point| point.replicate == 0);
     assert_eq!((simulations(&grown), grown_first), (8 * 8 * 2, wanted));
-    // The three-type study at N = 200, J_BO = 0, and its two-type baseline: the same points with
-    // the green cells left out.
+    // The three-type study at N = 200, on J_BO = 0 alone and on J_BO = 0 and 0.05 together, and
+    // each cut's two-type baseline: the same points with the green cells left out.
     let three = graph("three-types.yaml");
-    let wanted = point_keys(&three, |point| point.model.n_cells == 200 && point.model.adhesion[0][1] == 0.0);
-    let three_slice = graph("slices/three-types-n200-jbo000.yaml");
-    assert_eq!((simulations(&three_slice), per_simulation_keys(&three_slice)), (8 * 8, wanted));
-    let baseline = graph("slices/two-types-n200-jbo000.yaml");
-    assert_eq!(baseline.pipeline.points.len(), three_slice.pipeline.points.len());
-    for (two, three) in baseline.pipeline.points.iter().zip(&three_slice.pipeline.points) {
-        assert_eq!((&two.coordinates, two.replicate), (&three.coordinates, three.replicate));
-        let blue_orange: Vec<Vec<f64>> = three.model.adhesion[..2].iter().map(|row| row[..2].to_vec()).collect();
-        assert_eq!((&two.model.adhesion, &two.model.fractions), (&blue_orange, &vec![0.6, 0.4]));
-        let less_green = celltopo::model::ModelParams { adhesion: blue_orange, fractions: vec![0.6, 0.4], ..three.model.clone() };
-        assert_eq!(two.model, less_green, "only green differs");
+    for (cut, j_bo) in [("n200-jbo000", &[0.0][..]), ("n200-jbo000-005", &[0.0, 0.05])] {
+        let wanted = point_keys(&three, |point| point.model.n_cells == 200 && j_bo.contains(&point.model.adhesion[0][1]));
+        let three_slice = graph(&format!("slices/three-types-{cut}.yaml"));
+        assert_eq!((simulations(&three_slice), per_simulation_keys(&three_slice)), (8 * 8 * j_bo.len(), wanted), "{cut}");
+        let baseline = graph(&format!("slices/two-types-{cut}.yaml"));
+        assert_eq!(baseline.pipeline.points.len(), three_slice.pipeline.points.len(), "{cut}");
+        for (two, three) in baseline.pipeline.points.iter().zip(&three_slice.pipeline.points) {
+            assert_eq!((&two.coordinates, two.replicate), (&three.coordinates, three.replicate));
+            let blue_orange: Vec<Vec<f64>> = three.model.adhesion[..2].iter().map(|row| row[..2].to_vec()).collect();
+            assert_eq!((&two.model.adhesion, &two.model.fractions), (&blue_orange, &vec![0.6, 0.4]));
+            let less_green = celltopo::model::ModelParams { adhesion: blue_orange, fractions: vec![0.6, 0.4], ..three.model.clone() };
+            assert_eq!(two.model, less_green, "{cut}: only green differs");
+        }
     }
+    // The one-slice baseline's simulations are the two-slice baseline's J_BO = 0 half, so
+    // running both recomputes nothing.
+    let one_slice = simulation_keys(&graph("slices/two-types-n200-jbo000.yaml"), |_| true);
+    let two_slices = simulation_keys(&graph("slices/two-types-n200-jbo000-005.yaml"), |point| point.model.adhesion[0][1] == 0.0);
+    assert_eq!(one_slice, two_slices);
     let shipped = yaml_files("pipelines/slices");
-    assert_eq!(shipped.len(), expected.len() + 6, "a slice preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), expected.len() + 8, "a slice preset was added without a check here: {shipped:?}");
 }
 
 #[test]
