@@ -122,11 +122,11 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
     let grown = graph("slices/domain-L20-jbo005-r2.yaml");
     let grown_first = simulation_keys(&grown, |point| point.replicate == 0);
     assert_eq!((simulations(&grown), grown_first), (8 * 8 * 2, wanted));
-    // The three-type study at N = 200, on J_BO = 0 alone and on J_BO = 0 and 0.05 together, and
-    // each cut's two-type baseline: the same points with the green cells left out.
+    // The three-type study's N = 100 half, and its N = 200 half on J_BO = 0 alone and on J_BO = 0
+    // and 0.05 together; each cut with its two-type baseline: the same points less green.
     let three = graph("three-types.yaml");
-    for (cut, j_bo) in [("n200-jbo000", &[0.0][..]), ("n200-jbo000-005", &[0.0, 0.05])] {
-        let wanted = point_keys(&three, |point| point.model.n_cells == 200 && j_bo.contains(&point.model.adhesion[0][1]));
+    for (cut, n_cells, j_bo) in [("n100", 100, &[0.0, 0.05, 0.13, 0.25][..]), ("n200-jbo000", 200, &[0.0]), ("n200-jbo000-005", 200, &[0.0, 0.05])] {
+        let wanted = point_keys(&three, |point| point.model.n_cells == n_cells && j_bo.contains(&point.model.adhesion[0][1]));
         let three_slice = graph(&format!("slices/three-types-{cut}.yaml"));
         assert_eq!((simulations(&three_slice), per_simulation_keys(&three_slice)), (8 * 8 * j_bo.len(), wanted), "{cut}");
         let baseline = graph(&format!("slices/two-types-{cut}.yaml"));
@@ -145,7 +145,7 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
     let two_slices = simulation_keys(&graph("slices/two-types-n200-jbo000-005.yaml"), |point| point.model.adhesion[0][1] == 0.0);
     assert_eq!(one_slice, two_slices);
     let shipped = yaml_files("pipelines/slices");
-    assert_eq!(shipped.len(), expected.len() + 8, "a slice preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), expected.len() + 10, "a slice preset was added without a check here: {shipped:?}");
 }
 
 #[test]
