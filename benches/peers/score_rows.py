@@ -53,7 +53,7 @@ def main():
     for r in rows:
         per_slice = {s["j_bo"]: s["accuracy"] for s in json.loads(r["breakdown"])["slices"]}
         cells = [r["group"] or "all", r["family"], r["cell_types"], r["feature"], r["reduction"], str(r["k"]), str(r["n_scored"]),
-                 f"{r['accuracy']:.2f}", f"{r['accuracy_many_to_one']:.2f}", f"{r['ari']:.2f}", f"{r['nmi']:.2f}"]
+                 *(decimals(r[m]) for m in ["accuracy", "accuracy_many_to_one", "ari", "nmi"])]
         cells += [f"{per_slice[s]:.2f}" if s in per_slice else "–" for s in slices]
         print("| " + " | ".join(cells) + " |")
     if args.phases:
@@ -62,6 +62,11 @@ def main():
             for phase in json.loads(r["breakdown"])["phases"]:
                 went = ", ".join(f"cluster {c}: {n}" for c, n in phase["clusters"])
                 print(f"- {phase['phase']}: n {phase['n']}, recall {phase['recall']:.2f} ({went})")
+
+
+def decimals(value):
+    """A score to two decimals; "–" for a null (a group with no labelled simulation)."""
+    return "–" if value is None else f"{value:.2f}"
 
 
 def pipeline_tasks(store, pipeline):

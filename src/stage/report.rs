@@ -203,6 +203,12 @@ pub fn report(inputs: &ReportInputs, params: &ReportParams) -> Result<RecordBatc
 const CELL_ORDER: [&str; 3] = ["both", "blue", "orange"];
 const FEATURE_ORDER: [&str; 6] = ["h0", "h1", "h0+h1", "rdf", "adf", "rdf+adf"];
 
+/// A score column with its nulls (a group with nothing to score) read as NaN, which the tables
+/// show as "–" and the figures leave out.
+fn metric(results: &Table, name: &str) -> Result<Vec<f64>, StageError> {
+    Ok(results.nullable_f64_column(name)?.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+}
+
 fn order(list: &[&str], value: &str) -> usize {
     list.iter().position(|v| *v == value).unwrap_or(list.len())
 }
@@ -211,13 +217,8 @@ fn order(list: &[&str], value: &str) -> usize {
 fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageError> {
     let get = |name: &str| results.string_column(name);
     let (family, cells, feature, reduction) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
-    let (accuracy, precision, recall, f1, ari) = (
-        results.f64_column("accuracy")?,
-        results.f64_column("precision")?,
-        results.f64_column("recall")?,
-        results.f64_column("f1")?,
-        results.f64_column("ari")?,
-    );
+    let (accuracy, precision, recall, f1, ari) =
+        (metric(results, "accuracy")?, metric(results, "precision")?, metric(results, "recall")?, metric(results, "f1")?, metric(results, "ari")?);
     let paper: Vec<Option<f64>> =
         results.column("paper_accuracy")?.as_any().downcast_ref::<arrow_array::Float64Array>().map(|a| a.iter().collect()).unwrap_or_default();
     let groups = results.nullable_string_column("group")?;
@@ -265,7 +266,7 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
 fn accuracy_charts(rows: &[usize], paper: &[Option<f64>], results: &Table, files: &mut Files) -> Result<Vec<Figure>, StageError> {
     let get = |name: &str| results.string_column(name);
     let (family, cells, feature, reduction) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
-    let accuracy = results.f64_column("accuracy")?;
+    let accuracy = metric(results, "accuracy")?;
     let mut charts = Vec::new();
     let mut groups: BTreeMap<(String, String), Vec<usize>> = BTreeMap::new();
     for &r in rows {
@@ -293,7 +294,7 @@ fn accuracy_per_group_charts(rows: &[usize], group_order: &[String], results: &T
     let get = |name: &str| results.string_column(name);
     let (family, cells, feature, reduction) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?);
     let groups = results.nullable_string_column("group")?;
-    let accuracy = results.f64_column("accuracy")?;
+    let accuracy = metric(results, "accuracy")?;
     let mut families: Vec<&String> = rows.iter().map(|&r| &family[r]).collect();
     families.dedup();
     let mut charts = Vec::new();
@@ -576,7 +577,7 @@ fn confusion_section(results: &Table, files: &mut Files) -> Result<Option<Sectio
     }
     let get = |name: &str| results.string_column(name);
     let (family, cells, feature, reduction, confusion) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("confusion")?);
-    let accuracy = results.f64_column("accuracy")?;
+    let accuracy = metric(results, "accuracy")?;
     let mut figures = Vec::new();
     for (fam, r) in best_rows(&family, &accuracy) {
         let parsed: serde_json::Value =
@@ -631,7 +632,7 @@ fn misclassified_section(
     }
     let get = |name: &str| results.string_column(name);
     let (family, cells, feature, reduction, breakdowns) = (get("family")?, get("cell_types")?, get("feature")?, get("reduction")?, get("breakdown")?);
-    let accuracy = results.f64_column("accuracy")?;
+    let accuracy = metric(results, "accuracy")?;
     // Short enough for a 120-pixel panel; the caption says that the other two are correctly
     // classified simulations.
     let columns = ["misclassified".to_string(), "its phase".to_string(), "phase given".to_string()];

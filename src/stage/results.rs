@@ -283,9 +283,9 @@ pub fn group_order(results: &Table) -> Result<Vec<String>, StageError> {
 /// (`analysis.group_by`): rows the combinations, columns the groups in sweep order.
 fn group_table(results: &Table) -> Result<String, StageError> {
     let combinations = Combination::read_all(results)?;
-    let accuracy = results.f64_column("accuracy")?;
+    let accuracy = results.nullable_f64_column("accuracy")?;
     let groups = group_order(results)?;
-    let mut rows: BTreeMap<RowKey, BTreeMap<String, f64>> = BTreeMap::new();
+    let mut rows: BTreeMap<RowKey, BTreeMap<String, Option<f64>>> = BTreeMap::new();
     for (c, value) in combinations.into_iter().zip(accuracy) {
         let group = c.group.unwrap_or_default();
         rows.entry((c.population, c.family, c.cell_types, c.feature, reduction_display(&c.reduction))).or_default().insert(group, value);
@@ -296,7 +296,7 @@ fn group_table(results: &Table) -> Result<String, StageError> {
         "---|".repeat(groups.len())
     );
     for ((p, f, c, x, r), values) in &rows {
-        let cells: Vec<String> = groups.iter().map(|g| values.get(g).map_or_else(|| "–".into(), |v| format!("{v:.2}"))).collect();
+        let cells: Vec<String> = groups.iter().map(|g| values.get(g).copied().flatten().map_or_else(|| "–".into(), |v| format!("{v:.2}"))).collect();
         out.push_str(&format!("| {p} | {f} | {c} | {x} | {r} | {} |\n", cells.join(" | ")));
     }
     Ok(out)
@@ -319,12 +319,14 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
         ("accuracy", "One-to-one accuracy (clusters matched to phases by the Hungarian algorithm; a phase split over two clusters loses one of them)"),
         ("accuracy_many_to_one", "Many-to-one accuracy (each cluster stands for its majority phase: the clustering's purity; splits cost nothing, merges do)"),
     ] {
-        let accuracy = results.f64_column(column)?;
+        let accuracy = results.nullable_f64_column(column)?;
         let mut grid: BTreeMap<RowKey, BTreeMap<String, String>> = BTreeMap::new();
         for r in 0..results.num_rows() {
+            // A null: the row's group had no labelled simulation to score.
+            let ours = accuracy[r].map_or_else(|| "–".to_string(), |v| format!("{v:.2}"));
             let cell = match paper.get(r).copied().flatten() {
-                Some(p) => format!("{:.2} ({p:.2})", accuracy[r]),
-                None => format!("{:.2}", accuracy[r]),
+                Some(p) => format!("{ours} ({p:.2})"),
+                None => ours,
             };
             let key = (population[r].clone(), group_of(r), family[r].clone(), cells[r].clone(), feature[r].clone());
             grid.entry(key).or_default().insert(reduction[r].clone(), cell);

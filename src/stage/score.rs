@@ -14,7 +14,7 @@ use crate::labels::phase_order;
 use crate::score::score_clustering;
 use crate::table::{self, Table, TableError};
 
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// What one row of the experiment grid is.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
@@ -230,8 +230,11 @@ pub fn score(clusters: &Table, labels: &Table, catalog: Option<&Table>, params: 
         fields.push(Field::new(name, DataType::UInt64, false));
         columns.push(Arc::new(UInt64Array::from(vec![value as u64])));
     }
-    let (values, confusion, breakdown): (Vec<f64>, serde_json::Value, Breakdown) = if truth.is_empty() {
-        (vec![f64::NAN; SCORE_COLUMNS.len()], serde_json::json!({"phases": [], "counts": []}), Breakdown::default())
+    // Nothing to score (a clustered group without one labelled simulation, under `cluster_on:
+    // all`): the metrics are null, "not measured", as the SVM's where it does not apply, so a
+    // reader's mean over rows skips them instead of turning NaN.
+    let (values, confusion, breakdown): (Vec<Option<f64>>, serde_json::Value, Breakdown) = if truth.is_empty() {
+        (vec![None; SCORE_COLUMNS.len()], serde_json::json!({"phases": [], "counts": []}), Breakdown::default())
     } else {
         let s = score_clustering(&truth, &predicted)?;
         // Rows: true phase; columns: the phase each matched cluster stands for ("unmatched"
@@ -241,7 +244,7 @@ pub fn score(clusters: &Table, labels: &Table, catalog: Option<&Table>, params: 
         let breakdown = breakdown(&names, &truth, &predicted, &s, &scored_sims, &slice_of, &unlabelled_in);
         let m = &s.metrics;
         (
-            vec![
+            [
                 m.accuracy,
                 s.majority_vote.accuracy,
                 m.precision_macro,
@@ -254,13 +257,15 @@ pub fn score(clusters: &Table, labels: &Table, catalog: Option<&Table>, params: 
                 s.ari,
                 s.nmi,
                 s.majority_vote.precision_macro,
-            ],
+            ]
+            .map(Some)
+            .to_vec(),
             confusion,
             breakdown,
         )
     };
     for (name, value) in SCORE_COLUMNS.iter().zip(values) {
-        fields.push(Field::new(*name, DataType::Float64, false));
+        fields.push(Field::new(*name, DataType::Float64, true));
         columns.push(Arc::new(Float64Array::from(vec![value])));
     }
     fields.push(Field::new("confusion", DataType::Utf8, false));
@@ -438,6 +443,42 @@ mod tests {
         assert_eq!(serde_json::to_string(&c).unwrap(), r#"{"population":"p","family":"f","cell_types":"c","feature":"x","reduction":"r"}"#);
         let grouped = Combination { group: Some("n_cells=100".into()), ..c };
         assert!(serde_json::to_string(&grouped).unwrap().ends_with(r#","group":"n_cells=100"}"#));
+    }
+
+    #[test]
+    fn a_clustering_without_labelled_simulations_scores_null_not_nan() {
+        // Under `cluster_on: all` a group may hold no labelled simulation: its row says so with
+        // nulls, which Polars' mean skips, where NaN would poison every mean over the rows.
+        let (embedding, labels) = line();
+        let unlabelled = table(vec![("sim", strings(&["a", "b"])), ("phase", Arc::new(StringArray::from(vec![None::<&str>, None])))]);
+        let (batch, _) = cluster(&embedding, Some(&unlabelled), &ClusterParams { k: Some(2), on: ClusterOn::All }).expect("clusters");
+        let clusters = Table { path: "c".into(), batch, metadata: Default::default() };
+        let params = ScoreParams { combination: Combination::images_h0(None), cluster_on: ClusterOn::All };
+        let s = Table { path: "s".into(), batch: score(&clusters, &unlabelled, None, &params).expect("scores"), metadata: Default::default() };
+        assert_eq!((s.u64_column("n_sims").unwrap()[0], s.u64_column("n_scored").unwrap()[0]), (6, 0));
+        for name in SCORE_COLUMNS {
+            assert_eq!(s.nullable_f64_column(name).unwrap(), [None], "{name}");
+        }
+        assert_eq!(s.string_column("confusion").unwrap(), [r#"{"counts":[],"phases":[]}"#]);
+
+        // Gathered beside a group that scored, the results keep the null and print "–" for it.
+        let (batch, _) = cluster(&embedding, Some(&labels), &ClusterParams { k: None, on: ClusterOn::All }).expect("clusters");
+        let labelled = Table { path: "c".into(), batch, metadata: Default::default() };
+        let dir = tempfile::tempdir().unwrap();
+        let mut paths = Vec::new();
+        for (group, clusters, labels) in [("half_width=6", &clusters, &unlabelled), ("half_width=10", &labelled, &labels)] {
+            let params = ScoreParams { combination: Combination::images_h0(Some(group)), cluster_on: ClusterOn::All };
+            let path = dir.path().join(format!("{group}.parquet"));
+            table::write_parquet(&path, &score(clusters, labels, None, &params).expect("scores"), &Default::default()).unwrap();
+            paths.push(path);
+        }
+        let paths: Vec<&Path> = paths.iter().map(|p| p.as_path()).collect();
+        let gathered = crate::stage::results::results(&paths, &[], &crate::stage::results::ResultsParams { two_types: true }).expect("results");
+        let gathered = Table { path: "r".into(), batch: gathered, metadata: Default::default() };
+        assert_eq!(gathered.nullable_f64_column("accuracy").unwrap(), [None, Some(0.5)]);
+        let markdown = crate::stage::results::format_results(&gathered).unwrap();
+        assert!(markdown.contains("| constant | half_width=6 | images | both | h0 | – (0.99) |"), "{markdown}");
+        assert!(markdown.contains("| constant | images | both | h0 | N/A | – | 0.50 |"), "{markdown}");
     }
 
     #[test]
