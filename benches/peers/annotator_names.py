@@ -15,10 +15,11 @@ Used in docs/results.md ("Three cell types") to see how a third type changes the
 pattern. Opens the store read-only.
 """
 import argparse
-import json
-import os
 
 import polars as pl
+
+# The store readers of the script beside this one (run from this folder, it is on sys.path).
+from score_rows import artifact, pipeline_tasks
 
 
 def main():
@@ -50,7 +51,7 @@ def main():
 
 def claimed_runs(store, pipeline):
     """One row per claimed simulation: sim, j_bo, claim, the annotator's phase and its measures."""
-    tasks = json.load(open(os.path.join(store, "pipelines", pipeline, "state.json")))["tasks"]
+    tasks = pipeline_tasks(store, pipeline)
     catalog = artifact(store, tasks["catalog"]).select("sim", "j_bo")
     labels = artifact(store, tasks["labels"]).rename({"phase": "claim"})
     phases = pl.concat(
@@ -65,11 +66,6 @@ def markdown(frame):
     lines = ["| " + " | ".join(frame.columns) + " |", "|" + "---|" * len(frame.columns)]
     lines += ["| " + " | ".join(cells(row)) + " |" for row in frame.iter_rows()]
     return "\n".join(lines)
-
-
-def artifact(store, key):
-    """The Parquet artifact stored under `key`."""
-    return pl.read_parquet(os.path.join(store, "objects", key[:2], key + ".parquet"))
 
 
 if __name__ == "__main__":

@@ -279,6 +279,12 @@ pub fn group_order(results: &Table) -> Result<Vec<String>, StageError> {
     Ok(order)
 }
 
+/// A score to two decimals; "–" where there is none (a group without a labelled simulation
+/// scores null, or a table cell has no row).
+fn two_decimals(value: Option<f64>) -> String {
+    value.map_or_else(|| "–".into(), |v| format!("{v:.2}"))
+}
+
 /// One-to-one accuracy of every combination per group of a grouped analysis
 /// (`analysis.group_by`): rows the combinations, columns the groups in sweep order.
 fn group_table(results: &Table) -> Result<String, StageError> {
@@ -296,7 +302,7 @@ fn group_table(results: &Table) -> Result<String, StageError> {
         "---|".repeat(groups.len())
     );
     for ((p, f, c, x, r), values) in &rows {
-        let cells: Vec<String> = groups.iter().map(|g| values.get(g).copied().flatten().map_or_else(|| "–".into(), |v| format!("{v:.2}"))).collect();
+        let cells: Vec<String> = groups.iter().map(|g| two_decimals(values.get(g).copied().flatten())).collect();
         out.push_str(&format!("| {p} | {f} | {c} | {x} | {r} | {} |\n", cells.join(" | ")));
     }
     Ok(out)
@@ -322,8 +328,7 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
         let accuracy = results.nullable_f64_column(column)?;
         let mut grid: BTreeMap<RowKey, BTreeMap<String, String>> = BTreeMap::new();
         for r in 0..results.num_rows() {
-            // A null: the row's group had no labelled simulation to score.
-            let ours = accuracy[r].map_or_else(|| "–".to_string(), |v| format!("{v:.2}"));
+            let ours = two_decimals(accuracy[r]);
             let cell = match paper.get(r).copied().flatten() {
                 Some(p) => format!("{ours} ({p:.2})"),
                 None => ours,
