@@ -61,6 +61,8 @@ fn every_preset_has_the_papers_number_of_simulations() {
         ("domain-size-proliferation.yaml", 6 * 6 * 4 * 3),
         // The same slices with a third type, at N = 100 and 200.
         ("three-types.yaml", 8 * 8 * 4 * 2),
+        // Its baseline: the same points less green.
+        ("two-types.yaml", 8 * 8 * 4 * 2),
         // One slice run twice as long, analysed at 5,000,000 steps and at the end.
         ("run-length-slice005-at5M.yaml", 8 * 8),
         ("run-length-slice005-final.yaml", 8 * 8),
@@ -68,7 +70,7 @@ fn every_preset_has_the_papers_number_of_simulations() {
         assert_eq!(simulations(&graph(preset)), expected, "{preset}");
     }
     let shipped = yaml_files("pipelines");
-    assert_eq!(shipped.len(), 15, "a preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), 16, "a preset was added without a check here: {shipped:?}");
 }
 
 /// The `.yaml` files directly in `dir` (relative to the crate).
@@ -122,28 +124,34 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
     let grown = graph("slices/domain-L20-jbo005-r2.yaml");
     let grown_first = simulation_keys(&grown, |point| point.replicate == 0);
     assert_eq!((simulations(&grown), grown_first), (8 * 8 * 2, wanted));
-    // The three-type study's N = 100 half, and its N = 200 half on J_BO = 0 alone and on J_BO = 0
-    // and 0.05 together; each cut with its two-type baseline: the same points less green.
+    // The three-type study whole, its N = 100 half, and its N = 200 half on J_BO = 0 alone and on
+    // J_BO = 0 and 0.05 together: each cut exactly its part of three-types.yaml, and its baseline
+    // exactly the same part of two-types.yaml (so running a cut and then the whole study
+    // recomputes nothing) and the same points less green.
     let three = graph("three-types.yaml");
-    for (cut, n_cells, j_bo) in [("n100", 100, &[0.0, 0.05, 0.13, 0.25][..]), ("n200-jbo000", 200, &[0.0]), ("n200-jbo000-005", 200, &[0.0, 0.05])] {
-        let wanted = point_keys(&three, |point| point.model.n_cells == n_cells && j_bo.contains(&point.model.adhesion[0][1]));
-        let three_slice = graph(&format!("slices/three-types-{cut}.yaml"));
-        assert_eq!((simulations(&three_slice), per_simulation_keys(&three_slice)), (8 * 8 * j_bo.len(), wanted), "{cut}");
-        let baseline = graph(&format!("slices/two-types-{cut}.yaml"));
-        assert_eq!(baseline.pipeline.points.len(), three_slice.pipeline.points.len(), "{cut}");
+    let two = graph("two-types.yaml");
+    let every_j_bo = &[0.0, 0.05, 0.13, 0.25][..];
+    for (three_preset, baseline_preset, n_cells, j_bo) in [
+        ("three-types.yaml", "two-types.yaml", &[100, 200][..], every_j_bo),
+        ("slices/three-types-n100.yaml", "slices/two-types-n100.yaml", &[100], every_j_bo),
+        ("slices/three-types-n200-jbo000.yaml", "slices/two-types-n200-jbo000.yaml", &[200], &[0.0]),
+        ("slices/three-types-n200-jbo000-005.yaml", "slices/two-types-n200-jbo000-005.yaml", &[200], &[0.0, 0.05]),
+    ] {
+        let in_cut = |point: &SweepPoint| n_cells.contains(&point.model.n_cells) && j_bo.contains(&point.model.adhesion[0][1]);
+        let three_slice = graph(three_preset);
+        let count = 8 * 8 * j_bo.len() * n_cells.len();
+        assert_eq!((simulations(&three_slice), per_simulation_keys(&three_slice)), (count, point_keys(&three, in_cut)), "{three_preset}");
+        let baseline = graph(baseline_preset);
+        assert_eq!((simulations(&baseline), per_simulation_keys(&baseline)), (count, point_keys(&two, in_cut)), "{baseline_preset}");
+        assert_eq!(baseline.pipeline.points.len(), three_slice.pipeline.points.len(), "{baseline_preset}");
         for (two, three) in baseline.pipeline.points.iter().zip(&three_slice.pipeline.points) {
             assert_eq!((&two.coordinates, two.replicate), (&three.coordinates, three.replicate));
             let blue_orange: Vec<Vec<f64>> = three.model.adhesion[..2].iter().map(|row| row[..2].to_vec()).collect();
             assert_eq!((&two.model.adhesion, &two.model.fractions), (&blue_orange, &vec![0.6, 0.4]));
             let less_green = celltopo::model::ModelParams { adhesion: blue_orange, fractions: vec![0.6, 0.4], ..three.model.clone() };
-            assert_eq!(two.model, less_green, "{cut}: only green differs");
+            assert_eq!(two.model, less_green, "{baseline_preset}: only green differs");
         }
     }
-    // The one-slice baseline's simulations are the two-slice baseline's J_BO = 0 half, so
-    // running both recomputes nothing.
-    let one_slice = simulation_keys(&graph("slices/two-types-n200-jbo000.yaml"), |_| true);
-    let two_slices = simulation_keys(&graph("slices/two-types-n200-jbo000-005.yaml"), |point| point.model.adhesion[0][1] == 0.0);
-    assert_eq!(one_slice, two_slices);
     let shipped = yaml_files("pipelines/slices");
     assert_eq!(shipped.len(), expected.len() + 10, "a slice preset was added without a check here: {shipped:?}");
 }
