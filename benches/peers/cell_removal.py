@@ -20,9 +20,10 @@ tasks record. `--remove`:
 - `patches`: `--count` cells in `--patches` contiguous patches (each the cells nearest a randomly
   drawn cell), as clusters of a third type would leave gaps.
 
-Prints one row per seed and feature (h0+h1, h0, h1): one-to-one and many-to-one accuracy, ARI,
-one-to-one accuracy per J_BO slice and pooled below and above `--split`; then each feature's
-mean over the seeds.
+With more than two types, prints first how the other types' cells lie per J_BO slice (their
+components, the largest, and how many touch both of the pair's types). Then one row per seed
+and feature (h0+h1, h0, h1): one-to-one and many-to-one accuracy, ARI, one-to-one accuracy per
+J_BO slice and pooled below and above `--split`; then each feature's mean over the seeds.
 """
 import argparse
 import json
@@ -59,14 +60,13 @@ def main():
     tasks = pipeline_tasks(args.store, args.pipeline)
     # In the catalog's order, which is the order the pipeline clusters in (Ward breaks ties by it).
     catalog = artifact(args.store, tasks["catalog"])
-    finals, others = [], []
+    every_type = []
     for path in catalog["positions_path"]:
         positions = pl.read_parquet(os.path.join(args.store, path))
-        final = positions.filter(pl.col("frame") == positions["frame"].max())
-        finals.append(final.filter(pl.col("cell_type") < len(TYPES)))
-        others.append(final.filter(pl.col("cell_type") >= len(TYPES)).select("x", "y").to_numpy())
-    if any(len(xy) for xy in others):
-        describe_others(others)
+        every_type.append(positions.filter(pl.col("frame") == positions["frame"].max()))
+    if any((final["cell_type"] >= len(TYPES)).any() for final in every_type):
+        describe_others(every_type, catalog["j_bo"])
+    finals = [final.filter(pl.col("cell_type") < len(TYPES)) for final in every_type]
     slices = sorted(float(j) for j in catalog["j_bo"].unique())
     print(f"{args.pipeline}, --remove {args.remove}" + ("" if args.remove == "none" else f" --count {args.count}")
           + (f" --patches {args.patches}" if args.remove == "patches" else ""))
@@ -126,19 +126,29 @@ def cells(row, slices, split):
             *(f"{per_slice[j]['accuracy']:.2f}" if j in per_slice else "–" for j in slices), *pooled]
 
 
-def describe_others(others, link=1.5):
-    """How the cells of the types left out lie: the holes they leave in the pair's cloud, which
-    `--count` and `--patches` imitate. Components of the graph joining cells closer than `link`
-    (the model's interaction range r_max)."""
-    components, larger, largest = [], [], []
-    for xy in others:
-        _, labels = connected_components(squareform(pdist(xy)) <= link, directed=False)
+def describe_others(finals, j_bo, link=1.5):
+    """How the cells of the types left out lie, per J_BO slice: the holes they leave in the
+    pair's cloud, which `--count` and `--patches` imitate, and whether they sit at the pair's
+    interfaces. Cells closer than `link` (the model's interaction range r_max) touch;
+    components are those of the touching graph."""
+    rows = {}
+    for final, j in zip(finals, j_bo):
+        types = final["cell_type"].to_numpy()
+        touching = squareform(pdist(final.select("x", "y").to_numpy())) < link
+        np.fill_diagonal(touching, False)
+        others, pair = types >= len(TYPES), types < len(TYPES)
+        _, labels = connected_components(touching[np.ix_(others, others)], directed=False)
         sizes = np.bincount(labels)
-        components.append(len(sizes))
-        larger.append((sizes >= 2).sum())
-        largest.append(sizes.max())
-    print(f"cells of the other types per frame: {np.mean([len(xy) for xy in others]):.1f}, in {np.mean(components):.1f} components "
-          f"at link {link} ({np.mean(larger):.1f} of 2 cells or more), the largest {np.mean(largest):.1f} cells")
+        touches = [touching[:, types == t].any(axis=1) for t in range(len(TYPES))]
+        at_interface = np.where(types == 0, touches[1], touches[0])
+        rows.setdefault(float(j), []).append([others.sum(), len(sizes), (sizes >= 2).sum(), sizes.max(),
+                                              (touches[0] & touches[1])[others].mean(), at_interface[pair].mean()])
+    print("| J_BO | other cells | components | of 2 cells or more | largest | other cells touching both types | pair cells touching the other type |")
+    print("|---|---|---|---|---|---|---|")
+    for j, values in sorted(rows.items()):
+        mean = np.mean(values, axis=0)
+        print(f"| {j} | {mean[0]:.1f} | {mean[1]:.1f} | {mean[2]:.1f} | {mean[3]:.1f} | {mean[4]:.2f} | {mean[5]:.2f} |")
+    print()
 
 
 def take_out(frame, args, rng):
