@@ -5,7 +5,8 @@
 
 For each pipeline (read from the state.json its last `celltopo run` wrote), joins the catalog's
 J_BO, the labels' phase (the paper's claim) and each final frame's `phases` row, keeps the
-claimed simulations, and prints two Markdown tables:
+claimed simulations, and prints two Markdown tables (per population too where the sweep has
+several):
 - per J_BO and claim, the names the annotator gave and how many runs got each, with the mean
   heterotypic fraction (blue-orange contacts over all contacts between blue and orange cells;
   other types left out) of those runs;
@@ -29,30 +30,32 @@ def main():
     args = parser.parse_args()
     for pipeline in args.pipelines:
         claimed = claimed_runs(args.store, pipeline)
+        # A sweep of several populations (three-types.yaml) is read per population.
+        by = ["n_cells", "j_bo", "claim"] if claimed["n_cells"].n_unique() > 1 else ["j_bo", "claim"]
         print(f"\n## {pipeline}\n")
         names = (
-            claimed.group_by("j_bo", "claim", "phase")
+            claimed.group_by(*by, "phase")
             .agg(pl.len().alias("runs"), pl.col("heterotypic_fraction").mean().alias("heterotypic"))
-            .sort(["j_bo", "claim", "runs", "phase"], descending=[False, False, True, False])
+            .sort([*by, "runs", "phase"], descending=[False] * len(by) + [True, False])
         )
         print(markdown(names))
         print()
         per_claim = (
-            claimed.group_by("j_bo", "claim")
+            claimed.group_by(*by)
             .agg(
                 pl.len().alias("runs"),
                 (pl.col("phase") == pl.col("claim")).sum().alias("named as claimed"),
                 pl.col("heterotypic_fraction").mean().alias("heterotypic"),
             )
-            .sort("j_bo", "claim")
+            .sort(by)
         )
         print(markdown(per_claim))
 
 
 def claimed_runs(store, pipeline):
-    """One row per claimed simulation: sim, j_bo, claim, the annotator's phase and its measures."""
+    """One row per claimed simulation: sim, n_cells, j_bo, claim, the annotator's phase and its measures."""
     tasks = pipeline_tasks(store, pipeline)
-    catalog = artifact(store, tasks["catalog"]).select("sim", "j_bo")
+    catalog = artifact(store, tasks["catalog"]).select("sim", "n_cells", "j_bo")
     labels = artifact(store, tasks["labels"]).rename({"phase": "claim"})
     phases = pl.concat(
         [artifact(store, key).select("sim", "phase", "heterotypic_fraction") for name, key in tasks.items() if name.startswith("phases[")]
