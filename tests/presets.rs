@@ -144,12 +144,12 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
         let baseline = graph(baseline_preset);
         assert_eq!((simulations(&baseline), per_simulation_keys(&baseline)), (count, point_keys(&two, in_cut)), "{baseline_preset}");
         assert_eq!(baseline.pipeline.points.len(), three_slice.pipeline.points.len(), "{baseline_preset}");
-        for (two, three) in baseline.pipeline.points.iter().zip(&three_slice.pipeline.points) {
-            assert_eq!((&two.coordinates, two.replicate), (&three.coordinates, three.replicate));
-            let blue_orange: Vec<Vec<f64>> = three.model.adhesion[..2].iter().map(|row| row[..2].to_vec()).collect();
-            assert_eq!((&two.model.adhesion, &two.model.fractions), (&blue_orange, &vec![0.6, 0.4]));
-            let less_green = celltopo::model::ModelParams { adhesion: blue_orange, fractions: vec![0.6, 0.4], ..three.model.clone() };
-            assert_eq!(two.model, less_green, "{baseline_preset}: only green differs");
+        for (two_types, three_types) in baseline.pipeline.points.iter().zip(&three_slice.pipeline.points) {
+            assert_eq!((&two_types.coordinates, two_types.replicate), (&three_types.coordinates, three_types.replicate));
+            let blue_orange: Vec<Vec<f64>> = three_types.model.adhesion[..2].iter().map(|row| row[..2].to_vec()).collect();
+            assert_eq!((&two_types.model.adhesion, &two_types.model.fractions), (&blue_orange, &vec![0.6, 0.4]));
+            let less_green = celltopo::model::ModelParams { adhesion: blue_orange, fractions: vec![0.6, 0.4], ..three_types.model.clone() };
+            assert_eq!(two_types.model, less_green, "{baseline_preset}: only green differs");
         }
     }
     let shipped = yaml_files("pipelines/slices");

@@ -2,7 +2,7 @@
 """Does a classification lose because cells are missing? Re-scores a pipeline's final frames with cells taken out.
 
     .venv/bin/python benches/peers/cell_removal.py STORE PIPELINE [--remove none|random|patches]
-        [--count 20] [--patches 4] [--seeds 5] [--split 0.1] [--bin target/release]
+        [--count 20] [--patches 4] [--seeds 5] [--split 0.1] [--n-cells N] [--bin target/release]
 
 The three-type study's blue+orange images classify worse than its two-type baseline's, also
 where the annotator finds the same patterns (docs/results.md, "Three cell types, N = 100: the
@@ -54,12 +54,18 @@ def main():
     parser.add_argument("--seeds", type=int, default=5, help="draws of the cells taken out (seeds 0, 1, …), then their mean")
     parser.add_argument("--split", type=float, default=0.1,
                         help="J_BO where the pooled columns divide (0.1: the three-type preset's green adheres to both types at 0.05)")
+    parser.add_argument("--n-cells", type=int,
+                        help="keep the runs of this population only, as `analysis.group_by: n_cells` analyses each (three-types.yaml)")
     parser.add_argument("--bin", default="target/release", help="folder of the stage binaries")
     args = parser.parse_args()
 
     tasks = pipeline_tasks(args.store, args.pipeline)
     # In the catalog's order, which is the order the pipeline clusters in (Ward breaks ties by it).
     catalog = artifact(args.store, tasks["catalog"])
+    if args.n_cells is not None:
+        catalog = catalog.filter(pl.col("n_cells") == args.n_cells)
+        if catalog.is_empty():
+            raise SystemExit(f"{args.pipeline} has no simulation with n_cells = {args.n_cells}")
     every_type = []
     for path in catalog["positions_path"]:
         positions = pl.read_parquet(os.path.join(args.store, path))
@@ -68,7 +74,7 @@ def main():
         describe_others(every_type, catalog["j_bo"])
     finals = [final.filter(pl.col("cell_type") < len(TYPES)) for final in every_type]
     slices = sorted(float(j) for j in catalog["j_bo"].unique())
-    print(f"{args.pipeline}, --remove {args.remove}" + ("" if args.remove == "none" else f" --count {args.count}")
+    print(f"{args.pipeline}" + ("" if args.n_cells is None else f", --n-cells {args.n_cells}") + f", --remove {args.remove}" + ("" if args.remove == "none" else f" --count {args.count}")
           + (f" --patches {args.patches}" if args.remove == "patches" else ""))
     print("| seed | feature | k | scored | one-to-one | many-to-one | ARI | " + " | ".join(f"J_BO {s}" for s in slices)
           + f" | J_BO < {args.split} | J_BO > {args.split} |")
@@ -99,7 +105,8 @@ def scores(frames, catalog, tasks, args):
         run("diagrams", "--input", f"{work}/positions.parquet", "--frame", "final", "--out", f"{work}/diagrams.parquet")
         run("images", "--input", f"{work}/diagrams.parquet", "--out", f"{work}/images.parquet")
         blocks(pl.read_parquet(f"{work}/images.parquet"), catalog["sim"]).write_parquet(f"{work}/features.parquet")
-        artifact(args.store, tasks["labels"]).write_parquet(f"{work}/labels.parquet")
+        labels = artifact(args.store, tasks["labels"])
+        labels.filter(pl.col("sim").is_in(catalog["sim"].implode())).write_parquet(f"{work}/labels.parquet")
         catalog.select("sim", "j_bo").write_parquet(f"{work}/catalog.parquet")
         for feature, dims in FEATURES.items():
             columns = ",".join(f"{subset}_{dim}" for subset in ["all", *TYPES] for dim in dims)
