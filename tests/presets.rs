@@ -124,32 +124,26 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
     let grown = graph("slices/domain-L20-jbo005-r2.yaml");
     let grown_first = simulation_keys(&grown, |point| point.replicate == 0);
     assert_eq!((simulations(&grown), grown_first), (8 * 8 * 2, wanted));
-    // The three-type study whole, its N = 100 half, and its N = 200 half on J_BO = 0 alone and on
-    // J_BO = 0 and 0.05 together: each cut exactly its part of three-types.yaml, and its baseline
-    // exactly the same part of two-types.yaml (so running a cut and then the whole study
-    // recomputes nothing) and the same points less green.
+    // The three-type study's baseline is the same points less green; its N = 100 half, and its
+    // N = 200 half on J_BO = 0 alone and on J_BO = 0 and 0.05 together, are each exactly their
+    // part of three-types.yaml, and each cut's baseline exactly the same part of two-types.yaml
+    // (so running a cut and then the whole study recomputes nothing, and the cuts pair as the
+    // whole does).
     let three = graph("three-types.yaml");
     let two = graph("two-types.yaml");
-    let every_j_bo = &[0.0, 0.05, 0.13, 0.25][..];
-    for (three_preset, baseline_preset, n_cells, j_bo) in [
-        ("three-types.yaml", "two-types.yaml", &[100, 200][..], every_j_bo),
-        ("slices/three-types-n100.yaml", "slices/two-types-n100.yaml", &[100], every_j_bo),
-        ("slices/three-types-n200-jbo000.yaml", "slices/two-types-n200-jbo000.yaml", &[200], &[0.0]),
-        ("slices/three-types-n200-jbo000-005.yaml", "slices/two-types-n200-jbo000-005.yaml", &[200], &[0.0, 0.05]),
-    ] {
-        let in_cut = |point: &SweepPoint| n_cells.contains(&point.model.n_cells) && j_bo.contains(&point.model.adhesion[0][1]);
-        let three_slice = graph(three_preset);
-        let count = 8 * 8 * j_bo.len() * n_cells.len();
-        assert_eq!((simulations(&three_slice), per_simulation_keys(&three_slice)), (count, point_keys(&three, in_cut)), "{three_preset}");
-        let baseline = graph(baseline_preset);
-        assert_eq!((simulations(&baseline), per_simulation_keys(&baseline)), (count, point_keys(&two, in_cut)), "{baseline_preset}");
-        assert_eq!(baseline.pipeline.points.len(), three_slice.pipeline.points.len(), "{baseline_preset}");
-        for (two_types, three_types) in baseline.pipeline.points.iter().zip(&three_slice.pipeline.points) {
-            assert_eq!((&two_types.coordinates, two_types.replicate), (&three_types.coordinates, three_types.replicate));
-            let blue_orange: Vec<Vec<f64>> = three_types.model.adhesion[..2].iter().map(|row| row[..2].to_vec()).collect();
-            assert_eq!((&two_types.model.adhesion, &two_types.model.fractions), (&blue_orange, &vec![0.6, 0.4]));
-            let less_green = celltopo::model::ModelParams { adhesion: blue_orange, fractions: vec![0.6, 0.4], ..three_types.model.clone() };
-            assert_eq!(two_types.model, less_green, "{baseline_preset}: only green differs");
+    assert_eq!(two.pipeline.points.len(), three.pipeline.points.len());
+    for (two_types, three_types) in two.pipeline.points.iter().zip(&three.pipeline.points) {
+        assert_eq!((&two_types.coordinates, two_types.replicate), (&three_types.coordinates, three_types.replicate));
+        let blue_orange: Vec<Vec<f64>> = three_types.model.adhesion[..2].iter().map(|row| row[..2].to_vec()).collect();
+        assert_eq!((&two_types.model.adhesion, &two_types.model.fractions), (&blue_orange, &vec![0.6, 0.4]));
+        let less_green = celltopo::model::ModelParams { adhesion: blue_orange, fractions: vec![0.6, 0.4], ..three_types.model.clone() };
+        assert_eq!(two_types.model, less_green, "only green differs");
+    }
+    for (cut, n_cells, j_bo) in [("n100", 100, &[0.0, 0.05, 0.13, 0.25][..]), ("n200-jbo000", 200, &[0.0]), ("n200-jbo000-005", 200, &[0.0, 0.05])] {
+        let in_cut = |point: &SweepPoint| point.model.n_cells == n_cells && j_bo.contains(&point.model.adhesion[0][1]);
+        for (preset, whole) in [(format!("three-types-{cut}.yaml"), &three), (format!("two-types-{cut}.yaml"), &two)] {
+            let slice = graph(&format!("slices/{preset}"));
+            assert_eq!((simulations(&slice), per_simulation_keys(&slice)), (8 * 8 * j_bo.len(), point_keys(whole, in_cut)), "{preset}");
         }
     }
     let shipped = yaml_files("pipelines/slices");
