@@ -118,6 +118,13 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
         assert_eq!(simulation_keys(&graph(&format!("slices/{preset}")), |_| true), wanted, "{preset}");
     }
     assert!(per_simulation_keys(&graph("slices/proliferation-jbo025.yaml")).is_subset(&per_simulation_keys(&proliferating)));
+    // Its J_BO = 0.13 slice, alone and with J_BO = 0.25, in the preset's image variant: every
+    // per-simulation task is the preset's.
+    for (preset, slices) in [("proliferation-jbo013.yaml", vec![0.13]), ("proliferation-jbo013-025.yaml", vec![0.13, 0.25])] {
+        let cut = graph(&format!("slices/{preset}"));
+        let wanted = point_keys(&proliferating, |point| slices.contains(&point.model.adhesion[0][1]) && point.replicate == 0);
+        assert_eq!((simulations(&cut), per_simulation_keys(&cut)), (6 * 6 * slices.len(), wanted), "{preset}");
+    }
     // The domain-size study's L = 20 box at J_BO = 0.05, grown to two replicates.
     let domain = graph("domain-size.yaml");
     let wanted = simulation_keys(&domain, |point| point.model.half_width == 20.0 && point.model.adhesion[0][1] == 0.05);
@@ -147,7 +154,9 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
         }
     }
     let shipped = yaml_files("pipelines/slices");
-    assert_eq!(shipped.len(), expected.len() + 10, "a slice preset was added without a check here: {shipped:?}");
+    // Besides `expected`: L20, the two proliferating J_BO = 0.25 variants, the two with
+    // J_BO = 0.13, the domain-size one and the three-type cuts with their baselines (6).
+    assert_eq!(shipped.len(), expected.len() + 12, "a slice preset was added without a check here: {shipped:?}");
 }
 
 #[test]
