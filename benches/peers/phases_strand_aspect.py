@@ -3,6 +3,7 @@
 runs, beside the same frames with their types shuffled.
 
     .venv/bin/python benches/peers/phases_strand_aspect.py STORE PIPELINE [--shuffles 4] [--seed 1]
+        [--pair SEGREGATION ASPECT]
 
 For each simulation the paper's text claims a phase for (the pipeline's labels), takes the final
 frame of blue and orange and measures, with scipy alone (cKDTree with the periodic box,
@@ -20,7 +21,9 @@ Every measure is also taken on the same positions with the types shuffled (`--sh
 seeded): random mixing, the null the labyrinth must stand out from. Every contact counts (the
 stage's packed filter and its restriction to mixed clusters are left out: in the dense box
 nearly every cell is in one mixed cluster). Prints one Markdown row per run and one per claimed
-phase (ranges), to three decimals. Used in docs/results.md ("Labyrinths"). Opens the store read-only.
+phase (ranges), to three decimals; with --pair, per claimed phase how many runs have a
+first-shell segregation and an orange strand aspect at least those (the pair fitted to the
+J_BO = 0.25 slice, 0.3 and 2, checked on another). Used in docs/results.md ("Labyrinths"). Opens the store read-only.
 """
 import argparse
 import os
@@ -44,6 +47,7 @@ def main():
     parser.add_argument("pipeline")
     parser.add_argument("--shuffles", type=int, default=4)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--pair", type=float, nargs=2, metavar=("SEGREGATION", "ASPECT"))
     args = parser.parse_args()
     tasks = pipeline_tasks(args.store, args.pipeline)
     catalog = artifact(args.store, tasks["catalog"])
@@ -68,6 +72,11 @@ def main():
     measures = [c for c in table.columns if c not in ("j_bo", "j_bb", "j_oo", "claim", "named")]
     ranges = table.group_by("claim").agg(pl.len().alias("runs"), *[pl.format("{}–{}", pl.col(c).min().round(2), pl.col(c).max().round(2)).alias(c) for c in measures]).sort("claim")
     print(markdown(ranges))
+    if args.pair:
+        segregation, aspect = args.pair
+        passes = (pl.col("segregation (shell)") >= segregation) & (pl.col("orange strand aspect") >= aspect)
+        print(f"\nsegregation (shell) >= {segregation} and orange strand aspect >= {aspect}:\n")
+        print(markdown(table.group_by("claim").agg(pl.len().alias("runs"), passes.sum().alias("pass")).sort("claim")))
 
 
 class Frame:
