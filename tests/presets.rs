@@ -118,9 +118,14 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
         assert_eq!(simulation_keys(&graph(&format!("slices/{preset}")), |_| true), wanted, "{preset}");
     }
     assert!(per_simulation_keys(&graph("slices/proliferation-jbo025.yaml")).is_subset(&per_simulation_keys(&proliferating)));
-    // Its J_BO = 0.09 and 0.13 slices, and 0.13 with 0.25, in the preset's image variant: every
-    // per-simulation task is the preset's.
-    let cuts = [("proliferation-jbo009.yaml", vec![0.09]), ("proliferation-jbo013.yaml", vec![0.13]), ("proliferation-jbo013-025.yaml", vec![0.13, 0.25])];
+    // Its J_BO = 0.05, 0.09 and 0.13 slices, and 0.13 with 0.25, in the preset's image variant:
+    // every per-simulation task is the preset's.
+    let cuts = [
+        ("proliferation-jbo005.yaml", vec![0.05]),
+        ("proliferation-jbo009.yaml", vec![0.09]),
+        ("proliferation-jbo013.yaml", vec![0.13]),
+        ("proliferation-jbo013-025.yaml", vec![0.13, 0.25]),
+    ];
     for (preset, slices) in cuts {
         let cut = graph(&format!("slices/{preset}"));
         let wanted = point_keys(&proliferating, |point| slices.contains(&point.model.adhesion[0][1]) && point.replicate == 0);
@@ -157,7 +162,7 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
     let shipped = yaml_files("pipelines/slices");
     // Besides `expected`: L20, the two proliferating J_BO = 0.25 variants, the three other
     // proliferating cuts, the domain-size one and the three-type cuts with their baselines (6).
-    assert_eq!(shipped.len(), expected.len() + 13, "a slice preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), expected.len() + 14, "a slice preset was added without a check here: {shipped:?}");
 }
 
 #[test]
