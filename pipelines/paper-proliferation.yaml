@@ -13,7 +13,8 @@
 # took 275 s of wall each on average, two at a time on 2 cores (200 → 219-505 cells), so the
 # 648 runs ≈ 25 h on 2 cores (synchronous division, larger populations: 346 s, ≈ 31 h); one run
 # at J = 0.13 for every pair took 164 s of CPU at L = 10 (→ 230 cells), 144 s at L = 20 (→ 664).
-# Rerun 2026-12-24 on an idle machine: 107 s of wall each at J_BO = 0.25, so ≈ 9.6 h for the 648.
+# Measured again 2026-12-24 on an idle machine, four slices: 64-107 s of wall each by slice (mean
+# 83 s), so ≈ 7.5 h for the 648.
 name: paper-proliferation
 seed: 20240602
 sweep:

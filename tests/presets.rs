@@ -160,7 +160,7 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
         }
     }
     let shipped = yaml_files("pipelines/slices");
-    // Besides `expected`: L20, the two proliferating J_BO = 0.25 variants, the three other
+    // Besides `expected`: L20, the two proliferating J_BO = 0.25 variants, the four other
     // proliferating cuts, the domain-size one and the three-type cuts with their baselines (6).
     assert_eq!(shipped.len(), expected.len() + 14, "a slice preset was added without a check here: {shipped:?}");
 }

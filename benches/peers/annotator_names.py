@@ -53,9 +53,9 @@ def main():
 
 
 def claimed_runs(store, pipeline):
-    """One row per claimed simulation: sim, n_cells, j_bo, claim, the annotator's phase and its measures."""
+    """One row per claimed simulation: its catalog row, claim, the annotator's phase and heterotypic fraction."""
     tasks = pipeline_tasks(store, pipeline)
-    catalog = artifact(store, tasks["catalog"]).select("sim", "n_cells", "j_bo")
+    catalog = artifact(store, tasks["catalog"])
     labels = artifact(store, tasks["labels"]).rename({"phase": "claim"})
     phases = pl.concat(
         [artifact(store, key).select("sim", "phase", "heterotypic_fraction") for name, key in tasks.items() if name.startswith("phases[")]

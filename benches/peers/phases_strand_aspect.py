@@ -23,7 +23,8 @@ stage's packed filter and its restriction to mixed clusters are left out: in the
 nearly every cell is in one mixed cluster). Prints one Markdown row per run and one per claimed
 phase (ranges), to three decimals; with --pair, per claimed phase how many runs have a
 first-shell segregation and an orange strand aspect at least those (the pair fitted to the
-J_BO = 0.25 slice, 0.3 and 2, checked on another). Used in docs/results.md ("Labyrinths"). Opens the store read-only.
+J_BO = 0.25 slice, 0.3 and 2, checked on another). Used in docs/results.md ("Labyrinths").
+Opens the store read-only.
 """
 import argparse
 import os
@@ -34,9 +35,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, shortest_path
 from scipy.spatial import cKDTree
 
-# The store readers and table printer of the scripts beside this one (on sys.path from this folder).
-from annotator_names import markdown
-from score_rows import artifact, pipeline_tasks
+# The claimed runs and table printer of the script beside this one (on sys.path from this folder).
+from annotator_names import claimed_runs, markdown
 
 CONTACT, SHELL, MIN_DOMAIN = 1.5, 6, 3
 
@@ -49,11 +49,7 @@ def main():
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--pair", type=float, nargs=2, metavar=("SEGREGATION", "ASPECT"))
     args = parser.parse_args()
-    tasks = pipeline_tasks(args.store, args.pipeline)
-    catalog = artifact(args.store, tasks["catalog"])
-    labels = artifact(args.store, tasks["labels"]).rename({"phase": "claim"})
-    phases = pl.concat([artifact(args.store, key).select("sim", "phase") for name, key in tasks.items() if name.startswith("phases[")])
-    runs = catalog.join(labels, on="sim").join(phases, on="sim").filter(pl.col("claim").is_not_null()).sort("j_bo", "j_bb", "j_oo")
+    runs = claimed_runs(args.store, args.pipeline).sort("j_bo", "j_bb", "j_oo")
     rng = np.random.default_rng(args.seed)
     rows = []
     for run in runs.iter_rows(named=True):
