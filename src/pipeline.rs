@@ -23,7 +23,7 @@ use crate::stage::features::{CurvesParams, EnrichmentParams, GraphParams, Images
 use crate::stage::labels::{LabelSource, LabelsParams};
 use crate::stage::phases::PhasesParams;
 use crate::stage::report::ReportParams;
-use crate::stage::results::ResultsParams;
+use crate::stage::results::{PaperScope, ResultsParams};
 use crate::stage::score::{Combination, ScoreParams};
 use crate::stage::simulate::{SimulateParams, derive_seed};
 use crate::stage::steady::SteadyTaskParams;
@@ -292,7 +292,12 @@ impl Graph {
             }
         }
         if !scores.is_empty() {
-            let params = ResultsParams { two_types: pipeline.cell_types.len() == 2 };
+            let scopes = pipeline
+                .analysis_groups()
+                .into_iter()
+                .map(|(group, members)| PaperScope::of_models(group, members.iter().map(|&p| &pipeline.points[p].model), population))
+                .collect();
+            let params = ResultsParams { scopes };
             self.results = Some(self.push("results".into(), StageKind::Results, to_value(&params), scores, None)?);
         }
         Ok(Some(labels))
@@ -694,8 +699,9 @@ mod tests {
         assert_eq!(subsets_of("embed[orderparams,orange+green,rdf,none]"), ["orange", "green"]);
         assert_eq!(subsets_of("embed[images,both,h0,none]"), ["all", "blue", "orange", "green", "blue+orange", "blue+green", "orange+green"]);
         assert_eq!(subsets_of("embed[orderparams,both,rdf,none]"), ["all", "blue", "orange", "green"]);
-        // The paper's tables hold two-type results: a three-type sweep is not set beside them.
-        assert_eq!(graph.tasks.iter().find(|t| t.id == "results").unwrap().params, serde_json::json!({"two_types": false}));
+        // The paper's tables hold two-type results: a three-type sweep is none of its sweep.
+        let scopes = serde_json::json!({"scopes": [{"group": null, "points": 0, "of": 512, "others": 2}]});
+        assert_eq!(graph.tasks.iter().find(|t| t.id == "results").unwrap().params, scopes);
     }
 
     #[test]

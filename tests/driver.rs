@@ -424,6 +424,9 @@ fn a_three_type_sweep_is_scored_from_pairs_of_types_against_the_blue_orange_phas
         // One accuracy, with no paper value in brackets: the paper's tables are two-type.
         assert!(!row.contains('('), "{row}");
     }
+    // And the caption says why.
+    let why = "no paper value: its Tables S1–S6 score its whole two-type sweep, and these rows are 0 of the 512 points of the paper's grid, and 8 simulations outside its sweep.";
+    assert!(results.contains(why), "{results}");
     // The catalog names each run's blue–orange coordinates and its whole matrix.
     let catalog = scratch.path().join("data/pipelines/pipeline/catalog.parquet");
     let read = "import sys, polars as pl\nc = pl.read_parquet(sys.argv[1]).sort('label')\nprint(c['label'][0], c['j_bb'][0], c['j_oo'][0], c['j_bo'][0], c['adhesion'][0].to_list())";

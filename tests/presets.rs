@@ -49,6 +49,7 @@ fn every_preset_has_the_papers_number_of_simulations() {
         ("paper-constant-1rep.yaml", 8 * 8 * 8),
         ("paper-constant-1rep-normalised.yaml", 8 * 8 * 8),
         ("paper-proliferation.yaml", 6 * 6 * 6 * 3),
+        ("paper-proliferation-1rep.yaml", 6 * 6 * 6),
         ("paper-reference-box.yaml", 8 * 8 * 8 * 3),
         ("box-L20.yaml", 8 * 8 * 4),
         ("box-L10.yaml", 8 * 8 * 4),
@@ -70,7 +71,7 @@ fn every_preset_has_the_papers_number_of_simulations() {
         assert_eq!(simulations(&graph(preset)), expected, "{preset}");
     }
     let shipped = yaml_files("pipelines");
-    assert_eq!(shipped.len(), 16, "a preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), 17, "a preset was added without a check here: {shipped:?}");
 }
 
 /// The `.yaml` files directly in `dir` (relative to the crate).
@@ -118,6 +119,9 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
         assert_eq!(simulation_keys(&graph(&format!("slices/{preset}")), |_| true), wanted, "{preset}");
     }
     assert!(per_simulation_keys(&graph("slices/proliferation-jbo025.yaml")).is_subset(&per_simulation_keys(&proliferating)));
+    // Its first replicate whole: every per-simulation task is the preset's replicate 0.
+    let first_replicate = point_keys(&proliferating, |point| point.replicate == 0);
+    assert_eq!(per_simulation_keys(&graph("paper-proliferation-1rep.yaml")), first_replicate);
     // Its J_BO = 0.05, 0.09 and 0.13 slices, and 0.13 with 0.25, in the preset's image variant:
     // every per-simulation task is the preset's.
     let cuts = [

@@ -233,7 +233,10 @@ fn scores_section(results: &Table, files: &mut Files) -> Result<Section, StageEr
         header.insert(4, "group".into());
     }
     let table = HtmlTable {
-        caption: "Ward clustering cut at the number of phases; precision and recall are macro averages and F1 is 2PR/(P+R), the paper's table style.".into(),
+        caption: format!(
+            "Ward clustering cut at the number of phases; precision and recall are macro averages and F1 is 2PR/(P+R), the paper's table style; {}.",
+            super::results::paper_beside(results, "Tables S1–S6", "in the paper column")?
+        ),
         header_groups: vec![],
         header,
         rows: rows

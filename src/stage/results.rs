@@ -11,9 +11,11 @@ use serde::{Deserialize, Serialize};
 
 use super::StageError;
 use super::score::{Breakdown, Combination};
+use crate::labels::Population;
+use crate::model::ModelParams;
 use crate::table::Table;
 
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 
 /// The paper's Tables S1–S6 (accuracy, precision, recall, F1 per combination).
 pub const PAPER_TABLES: &str = include_str!("../../reference/paper_tables_clustering.csv");
@@ -24,9 +26,76 @@ pub const PAPER_SVM_TABLES: &str = include_str!("../../reference/paper_tables_sv
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ResultsParams {
-    /// Whether the sweep has the paper's two cell types, so that its rows can stand beside the
-    /// paper's Tables S1–S8 (`both` means blue and orange only then).
-    pub two_types: bool,
+    /// How much of the paper's sweep each analysis group is, one entry per group (a single
+    /// `None` group when ungrouped).
+    pub scopes: Vec<PaperScope>,
+}
+
+/// The adhesion values of the paper's constant-population sweep on each of J_BB, J_OO and
+/// J_BO (Methods L131); the proliferating sweep leaves out the two lowest.
+const PAPER_ADHESION_VALUES: [f64; 8] = [0.0, 0.01, 0.05, 0.09, 0.13, 0.17, 0.21, 0.25];
+
+/// How much of the paper's sweep a group of simulations is. The paper's Tables S1–S8 score its
+/// whole sweep: two types at 60:40, N = 200 (at the start), every point of its adhesion grid.
+/// A part of that grid holds other phases in other proportions, so its scores and the paper's
+/// are not like for like; the results say so wherever they print the paper's numbers. The box
+/// is not part of the test: the paper's text and its authors' code name different boxes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperScope {
+    /// The analysis group (`analysis.group_by`); `None` for an ungrouped analysis.
+    pub group: Option<String>,
+    /// The paper's grid points (J_BB, J_OO, J_BO) the group simulates in the paper's setting.
+    pub points: usize,
+    /// The number of points of the paper's grid for the population: 512, or 216 with
+    /// proliferation.
+    pub of: usize,
+    /// The group's simulations outside the paper's sweep: another number or ratio of types,
+    /// another starting population, adhesion off the grid.
+    pub others: usize,
+}
+
+/// [`PaperScope::describe`] of the paper's whole sweep.
+const WHOLE_SWEEP: &str = "the paper's whole sweep";
+
+impl PaperScope {
+    /// The scope of the simulations with these model parameters, against the paper's sweep for
+    /// `population`.
+    pub fn of_models<'a>(group: Option<String>, models: impl IntoIterator<Item = &'a ModelParams>, population: Population) -> PaperScope {
+        let values: &[f64] = match population {
+            Population::Constant => &PAPER_ADHESION_VALUES,
+            Population::Proliferating => &PAPER_ADHESION_VALUES[2..],
+        };
+        // Grid values by index, so that equal points compare exactly.
+        let on_grid = |j: f64| values.iter().position(|&v| (v - j).abs() < 1e-9);
+        let mut points = std::collections::BTreeSet::new();
+        let mut others = 0;
+        for model in models {
+            let papers_setting = model.adhesion.len() == 2 && model.n_cells == 200 && model.fractions.len() == 2 && (model.fractions[0] - 0.6).abs() < 1e-9;
+            let point = papers_setting.then(|| (on_grid(model.adhesion[0][0]), on_grid(model.adhesion[1][1]), on_grid(model.adhesion[0][1])));
+            match point {
+                Some((Some(bb), Some(oo), Some(bo))) => {
+                    points.insert((bb, oo, bo));
+                }
+                _ => others += 1,
+            }
+        }
+        PaperScope { group, points: points.len(), of: values.len().pow(3), others }
+    }
+
+    /// Whether the group is the paper's whole sweep and nothing else.
+    pub fn is_whole(&self) -> bool {
+        self.points == self.of && self.others == 0
+    }
+
+    /// The scope in words, as the results table's `paper_scope` column and captions give it.
+    pub fn describe(&self) -> String {
+        let mut words = if self.is_whole() { WHOLE_SWEEP.to_string() } else { format!("{} of the {} points of the paper's grid", self.points, self.of) };
+        if self.others > 0 {
+            words.push_str(&format!(", and {} simulations outside its sweep", self.others));
+        }
+        words
+    }
 }
 
 /// The paper's names for our combination fields.
@@ -62,8 +131,16 @@ pub fn reduction_display(reduction: &str) -> String {
 /// beside ours where the paper reports that combination; with SVM rows, one strict and one
 /// lenient accuracy column per C (`svm_strict_c0.5`, …) and the paper's (lenient) value beside.
 pub fn results(scores: &[&Path], svms: &[&Path], params: &ResultsParams) -> Result<RecordBatch, StageError> {
-    // The paper's tables are two-type results: another sweep's rows get no paper value.
-    let paper_key = |c: &Combination| if params.two_types { paper_key(c) } else { None };
+    let scope_of = |c: &Combination| -> Result<&PaperScope, StageError> {
+        params
+            .scopes
+            .iter()
+            .find(|s| s.group == c.group)
+            .ok_or_else(|| StageError::Unsatisfiable { stage: "results", message: format!("no paper scope for the group {:?}", c.group) })
+    };
+    // A group with no simulation in the paper's setting (three types, another ratio) gets no
+    // paper value; a part of the paper's sweep gets the whole sweep's, and `paper_scope` says so.
+    let paper_key = |c: &Combination| if scope_of(c).is_ok_and(|s| s.points > 0) { paper_key(c) } else { None };
     let paper = Table::parse_csv(Path::new("paper_tables_clustering.csv"), PAPER_TABLES.as_bytes())?;
     let key = |t: &Table, r: usize| -> Result<(String, String, String, String, String), StageError> {
         Ok((
@@ -88,6 +165,9 @@ pub fn results(scores: &[&Path], svms: &[&Path], params: &ResultsParams) -> Resu
     let combinations = Combination::read_all(&ours)?;
     let mut fields: Vec<Field> = ours.batch.schema().fields().iter().map(|f| f.as_ref().clone()).collect();
     let mut columns = ours.batch.columns().to_vec();
+    let scopes: Vec<String> = combinations.iter().map(|c| scope_of(c).map(PaperScope::describe)).collect::<Result<_, _>>()?;
+    fields.push(Field::new("paper_scope", DataType::Utf8, false));
+    columns.push(Arc::new(StringArray::from(scopes)));
     for name in ["accuracy", "precision", "recall", "f1"] {
         let values = paper.f64_column(name)?;
         let beside: Vec<Option<f64>> = combinations.iter().map(|c| paper_key(c).and_then(|k| paper_rows.get(&k)).map(|&r| values[r])).collect();
@@ -142,6 +222,32 @@ pub fn results(scores: &[&Path], svms: &[&Path], params: &ResultsParams) -> Resu
         }
     }
     Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), columns)?)
+}
+
+/// What the paper's numbers beside ours are (its `tables`, shown `placed`: "in brackets") and
+/// how far they compare, from the rows' `paper_scope`: a part of the paper's sweep is not scored
+/// like for like with its whole.
+pub fn paper_beside(results: &Table, tables: &str, placed: &str) -> Result<String, StageError> {
+    let scopes = results.string_column("paper_scope")?;
+    let groups = results.nullable_string_column("group")?;
+    let mut parts: Vec<String> = Vec::new();
+    for (scope, group) in scopes.iter().zip(&groups) {
+        let part = match group {
+            Some(group) => format!("{group}: {scope}"),
+            None => scope.clone(),
+        };
+        if !parts.contains(&part) {
+            parts.push(part);
+        }
+    }
+    let any_paper_value = results.nullable_f64_column("paper_accuracy")?.iter().any(Option::is_some);
+    Ok(if scopes.iter().all(|s| s == WHOLE_SWEEP) {
+        format!("{placed} the paper's value for the same combination ({tables})")
+    } else if !any_paper_value {
+        format!("no paper value: its {tables} score its whole two-type sweep, and these rows are {}", parts.join("; "))
+    } else {
+        format!("{placed} the paper's value over its whole sweep ({tables}), not like for like: these rows are {}", parts.join("; "))
+    })
 }
 
 /// The sentence above the results table: what was clustered, where Ward was cut, what was
@@ -336,7 +442,7 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
             let key = (population[r].clone(), group_of(r), family[r].clone(), cells[r].clone(), feature[r].clone());
             grid.entry(key).or_default().insert(reduction[r].clone(), cell);
         }
-        out.push_str(&format!("\n{title}; in brackets the paper's accuracy for the same combination (Tables S1–S6).\n\n"));
+        out.push_str(&format!("\n{title}; {}.\n\n", paper_beside(results, "Tables S1–S6", "in brackets")?));
         let group_header = if grouped { ("group | ", "---|") } else { ("", "") };
         out.push_str(&format!(
             "| population | {}family | cell types | feature | {} |\n|---|{}---|---|---|{}\n",
@@ -407,10 +513,63 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
                 accuracies.join(" | ")
             ));
         }
-        out.push_str("\nSVM: stratified k-fold cross-validated accuracy on the labelled simulations, lenient scoring (confusions between `labels.adjacent` phases forgiven; none listed = strict); the paper's Tables S7–S8 in brackets.\n");
+        out.push_str(&format!(
+            "\nSVM: stratified k-fold cross-validated accuracy on the labelled simulations, lenient scoring (confusions between `labels.adjacent` phases forgiven; none listed = strict); {}.\n",
+            paper_beside(results, "Tables S7–S8", "in brackets")?
+        ));
         if !reasons.is_empty() {
             out.push_str(&format!("\nSVM not applicable (n/a):\n{}\n", reasons.join("\n")));
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two-type models at 60:40, N = 200, at every (J_BB, J_OO, J_BO) of `values`.
+    fn grid(values: &[f64]) -> Vec<ModelParams> {
+        let mut models = Vec::new();
+        for &bb in values {
+            for &oo in values {
+                for &bo in values {
+                    models.push(ModelParams { adhesion: vec![vec![bb, bo], vec![bo, oo]], ..ModelParams::default() });
+                }
+            }
+        }
+        models
+    }
+
+    #[test]
+    fn a_paper_scope_counts_the_papers_grid_points_and_the_simulations_off_its_sweep() {
+        // Methods L131: 8 values per axis at constant population (8³ = 512 points), the 6 upper
+        // ones with proliferation (216). Replicates repeat a point and count once.
+        let constant = [0.0, 0.01, 0.05, 0.09, 0.13, 0.17, 0.21, 0.25];
+        let whole = grid(&constant);
+        let twice: Vec<ModelParams> = whole.iter().chain(&whole).cloned().collect();
+        assert_eq!(PaperScope::of_models(None, &twice, Population::Constant), PaperScope { group: None, points: 512, of: 512, others: 0 });
+        assert!(PaperScope::of_models(None, &twice, Population::Constant).is_whole());
+        // With proliferation the constant grid's points with 0 or 0.01 on some axis are off
+        // the grid: 512 − 6³ = 296 simulations.
+        let proliferating = PaperScope::of_models(None, &whole, Population::Proliferating);
+        assert_eq!((proliferating.points, proliferating.of, proliferating.others), (216, 216, 296));
+        assert_eq!(proliferating.describe(), "216 of the 216 points of the paper's grid, and 296 simulations outside its sweep");
+        // One J_BO slice of 8 × 8 points.
+        let slice: Vec<ModelParams> = whole.iter().filter(|m| m.adhesion[0][1] == 0.0).cloned().collect();
+        let scope = PaperScope::of_models(Some("half_width=10".into()), &slice, Population::Constant);
+        assert_eq!(scope.describe(), "64 of the 512 points of the paper's grid");
+        assert_eq!(scope.group.as_deref(), Some("half_width=10"));
+        // Another ratio, another population, a third type, adhesion off the grid: none of the
+        // paper's sweep.
+        let point = &whole[0];
+        let others = [
+            ModelParams { fractions: vec![0.5, 0.5], ..point.clone() },
+            ModelParams { n_cells: 100, ..point.clone() },
+            ModelParams { fractions: vec![0.5, 0.3, 0.2], adhesion: vec![vec![0.0; 3]; 3], ..point.clone() },
+            ModelParams { adhesion: vec![vec![0.03, 0.0], vec![0.0, 0.0]], ..point.clone() },
+        ];
+        assert_eq!(PaperScope::of_models(None, &others, Population::Constant), PaperScope { group: None, points: 0, of: 512, others: 4 });
+        assert_eq!(PaperScope::of_models(None, &whole, Population::Constant).describe(), "the paper's whole sweep");
+    }
 }

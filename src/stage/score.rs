@@ -473,11 +473,18 @@ mod tests {
             paths.push(path);
         }
         let paths: Vec<&Path> = paths.iter().map(|p| p.as_path()).collect();
-        let gathered = crate::stage::results::results(&paths, &[], &crate::stage::results::ResultsParams { two_types: true }).expect("results");
+        let scopes = ["half_width=6", "half_width=10"]
+            .map(|group| crate::stage::results::PaperScope { group: Some(group.into()), points: 64, of: 512, others: 0 })
+            .to_vec();
+        let gathered = crate::stage::results::results(&paths, &[], &crate::stage::results::ResultsParams { scopes }).expect("results");
         let gathered = Table { path: "r".into(), batch: gathered, metadata: Default::default() };
         assert_eq!(gathered.nullable_f64_column("accuracy").unwrap(), [None, Some(0.5)]);
         let markdown = crate::stage::results::format_results(&gathered).unwrap();
         assert!(markdown.contains("| constant | half_width=6 | images | both | h0 | – (0.99) |"), "{markdown}");
+        // Two slices of the paper's grid are not its whole sweep, and the caption says so.
+        let caption = "in brackets the paper's value over its whole sweep (Tables S1–S6), not like for like: these rows are half_width=6: 64 of the 512 points of the paper's grid; half_width=10: 64 of the 512 points of the paper's grid.";
+        assert!(markdown.contains(caption), "{markdown}");
+        assert_eq!(gathered.string_column("paper_scope").unwrap(), ["64 of the 512 points of the paper's grid"; 2]);
         assert!(markdown.contains("| constant | images | both | h0 | N/A | – | 0.50 |"), "{markdown}");
     }
 

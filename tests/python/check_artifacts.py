@@ -29,7 +29,7 @@ EXPECTED = {
     "embed": {"sim": pl.String},
     "cluster": {"sim": pl.String, "cluster": pl.UInt32},
     "score": {"accuracy": pl.Float64, "ari": pl.Float64, "n_scored": pl.UInt64},
-    "results": {"accuracy": pl.Float64, "paper_accuracy": pl.Float64, "svm_lenient_c0.5": pl.Float64},
+    "results": {"accuracy": pl.Float64, "paper_accuracy": pl.Float64, "paper_scope": pl.String, "svm_lenient_c0.5": pl.Float64},
     "svm": {"c": pl.Float64, "strict_accuracy": pl.Float64, "lenient_accuracy": pl.Float64},
     "report": {"path": pl.String, "bytes": pl.Binary},
     "steady": {"sim": pl.String, "steady_from": pl.UInt64, "steady": pl.Boolean},
