@@ -51,7 +51,7 @@ fn main() {
         let start = Instant::now();
         for _ in 0..repeats {
             let m = measure(black_box(&points), black_box(&types), half_width, &params).expect("valid frame");
-            black_box(classify(&m, &params));
+            black_box(classify(&m, &params, None));
         }
         let per_frame = start.elapsed().as_secs_f64() / repeats as f64;
         println!("| {n} | {repeats} | {:.1} | {:.0} |", per_frame * 1e6, per_frame * 1e9 / n as f64);

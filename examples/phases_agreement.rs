@@ -130,7 +130,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         }
         let half_width: f64 = field(&row, "half_width")?.parse()?;
         let measures = measure(&points, &types, half_width, &params)?;
-        let label = classify(&measures, &params);
+        // Constant-population frames: their composition cannot move, so no starting share.
+        let label = classify(&measures, &params, None);
         let key = (grid_key(field(&row, "j_bb")?)?, grid_key(field(&row, "j_oo")?)?, grid_key(field(&row, "j_bo")?)?);
         // The replicate, when a --pipeline names this simulation's seed ("-" otherwise: an index
         // written before the seed column, or a simulation of no pipeline given).

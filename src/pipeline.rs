@@ -158,7 +158,13 @@ impl Graph {
             }
             // The annotator names the paper's two-type phases: with more types, blue and orange's.
             if pipeline.cell_types.len() >= 2 {
-                let params = PhasesParams { half_width: point.model.half_width, annotator: pipeline.phases.clone() };
+                // Blue's share of the blue and orange cells placed at the start (the annotator
+                // looks at those two types only).
+                let starting_blue_share = point.model.proliferation.is_some().then(|| {
+                    let counts = crate::model::type_counts(&point.model.fractions, point.model.n_cells);
+                    counts[0] as f64 / (counts[0] + counts[1]) as f64
+                });
+                let params = PhasesParams { half_width: point.model.half_width, annotator: pipeline.phases.clone(), starting_blue_share };
                 let phases =
                     graph.push(format!("phases[{label}]"), StageKind::Phases, to_value(&params), vec![("positions".into(), simulation)], Some(index))?;
                 per_simulation.push(("phases".to_string(), phases));
@@ -702,6 +708,25 @@ mod tests {
         // The paper's tables hold two-type results: a three-type sweep is none of its sweep.
         let scopes = serde_json::json!({"scopes": [{"group": null, "points": 0, "of": 512, "others": 2}]});
         assert_eq!(graph.tasks.iter().find(|t| t.id == "results").unwrap().params, scopes);
+    }
+
+    #[test]
+    fn only_a_proliferating_runs_annotator_is_told_the_starting_composition() {
+        // 60:40 of 50 cells is 30 blue; with a third type, blue's share of blue and orange.
+        for (fractions, share) in ["[0.6, 0.4]", "[0.5, 0.3, 0.2]"].iter().zip([0.6, 0.625]) {
+            let (types, adhesion) = if fractions.matches(',').count() == 2 {
+                ("cell_types: [blue, orange, green]\n", "  adhesion: [[0.1, 0.1, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, 0.0]]\n")
+            } else {
+                ("", "")
+            };
+            let text = format!(
+                "seed: 3\n{types}sweep:\n  j_bb: [0.1]\n  proliferation: [false, true]\nsimulate:\n  n_cells: 50\n  fractions: {fractions}\n{adhesion}labels:\n  source: none\n"
+            );
+            let graph = Graph::build(&Pipeline::parse(&text, "p.yaml", "p").unwrap()).unwrap();
+            let shares: Vec<Option<f64>> =
+                graph.tasks.iter().filter(|t| t.stage == StageKind::Phases).map(|t| t.params.get("starting_blue_share").and_then(Value::as_f64)).collect();
+            assert_eq!(shares, [None, Some(share)], "{fractions}");
+        }
     }
 
     #[test]

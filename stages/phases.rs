@@ -16,8 +16,9 @@ use celltopo::table::Table;
 /// cells of any other type are left out (the paper scores three-type runs by their blue–orange
 /// pattern).
 /// Input: positions with `x, y, cell_type` (optional `sim, frame, step`; the last frame of each
-/// sim is used). Output: `sim, phase, reason`, then every measure. Example:
+/// sim is used). Output: `sim, phase, reason`, then every measure. Examples:
 ///   phases --input sim.parquet --half-width 20 --out phases.parquet
+///   phases --input grown.parquet --half-width 10 --starting-blue-share 0.6 --out phases.parquet
 #[derive(Parser)]
 #[command(name = "phases", version, about, long_about, verbatim_doc_comment)]
 struct Args {
@@ -30,6 +31,11 @@ struct Args {
     /// those left out keep their defaults.
     #[arg(long, value_name = "FILE")]
     thresholds: Option<std::path::PathBuf>,
+    /// For a proliferating run: blue's share of the blue and orange cells at the start (0.6 for
+    /// the paper's 60:40). Partially sorted clusters whose share has moved from it are then
+    /// xiv or xv; without it (a constant population) they are v.
+    #[arg(long, value_name = "SHARE")]
+    starting_blue_share: Option<f64>,
 }
 
 fn main() -> ExitCode {
@@ -53,7 +59,10 @@ fn run(args: Args) -> Result<ExitCode> {
     if !(half_width.is_finite() && half_width > 0.0) {
         bail!("--half-width {half_width}: allowed a finite half-width > 0");
     }
-    let params = PhasesParams { half_width, annotator };
+    if let Some(share) = args.starting_blue_share.filter(|s| !(0.0..=1.0).contains(s)) {
+        bail!("--starting-blue-share {share}: allowed a share in [0, 1]");
+    }
+    let params = PhasesParams { half_width, annotator, starting_blue_share: args.starting_blue_share };
     let batch = phases(&Table::read_any(input)?, &params)?;
     write_standalone(StageKind::Phases, &params, &[("positions", input)], &batch, &[], &args.io.out)?;
     eprintln!("wrote {} ({} simulations)", args.io.out.display(), batch.num_rows());

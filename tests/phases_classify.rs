@@ -6,9 +6,14 @@ use celltopo::phases::{Phase, PhaseParams, classify, measure};
 const L: f64 = 20.0;
 
 fn phase_of(frame: &Frame) -> (Phase, String) {
+    phase_from(frame, None)
+}
+
+/// The phase of a frame of a run that started with this blue share (`None`: constant population).
+fn phase_from(frame: &Frame, starting_blue_share: Option<f64>) -> (Phase, String) {
     let params = PhaseParams::default();
     let m = measure(&frame.points, &frame.types, L, &params).expect("valid frame");
-    let c = classify(&m, &params);
+    let c = classify(&m, &params, starting_blue_share);
     (c.phase, c.reason)
 }
 
@@ -68,6 +73,23 @@ fn one_cluster_of_randomly_intermixed_types_is_v() {
         let mut rng = Lcg(seed);
         hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, _| if rng.next_f64() < 0.6 { BLUE } else { ORANGE });
         assert_phase(&f, Phase::V);
+    }
+}
+
+#[test]
+fn an_intermixed_cluster_whose_composition_moved_is_xiv_or_xv_with_proliferation_only() {
+    // The same random clusters (≈ 200 cells, blue share 0.6 ± 0.035 each), from three starting
+    // shares. Started at 0.35, blue has gained ≈ 0.25 ≥ 0.15: "more blue cells than orange
+    // cells" (xiv); started at 0.85, orange has (xv); started at 0.6, nothing moved (v); and a
+    // constant population, whose composition cannot move, stays v whatever its share.
+    for seed in 1..=10 {
+        let mut f = Frame::default();
+        let mut rng = Lcg(seed);
+        hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, _| if rng.next_f64() < 0.6 { BLUE } else { ORANGE });
+        for (start, expected) in [(Some(0.35), Phase::Xiv), (Some(0.85), Phase::Xv), (Some(0.6), Phase::V), (None, Phase::V)] {
+            let (phase, reason) = phase_from(&f, start);
+            assert_eq!(phase, expected, "seed {seed}, starting share {start:?}: {reason}");
+        }
     }
 }
 

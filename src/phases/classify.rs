@@ -6,10 +6,10 @@ use super::measure::Measures;
 use super::params::PhaseParams;
 
 /// The paper's spatial phases, in its numbering (names in the paper's words; see
-/// reference/paper_phase_regions.md). xiii–xv occur only with proliferation; [`classify`]
-/// never returns them (their descriptions, "mixed stripes and spots" and "partially sorted,
-/// more blue/orange", are not separable from v/vi/x on one frame without the proliferation
-/// context), but they are listed so that labels from the paper's proliferation claims parse.
+/// reference/paper_phase_regions.md). xiii–xv occur only with proliferation. [`classify`]
+/// names xiv and xv ("partially sorted, more blue/orange") only when it is told the starting
+/// composition, which one frame cannot give; it never names xiii ("mixed stripes and spots"),
+/// which it cannot tell from vi and x, but xiii is listed so that the paper's claims parse.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Phase {
@@ -121,8 +121,11 @@ pub struct Classification {
 /// 5. Both types in elongated domains: stripes 1–2 cells thick (almost every cell on an
 ///    interface) → vi; thicker fingers → xii.
 /// 6. Otherwise (round domains): sorted (segregation index ≥ threshold) → iv, separate
-///    clusters that touch; random or partially sorted mixing → v.
-pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
+///    clusters that touch; random or partially sorted mixing → v, or, where the population
+///    grew from a known blue share (`starting_blue_share`, proliferating runs) and the blue
+///    share of the frame has moved from it by `composition_min_shift` or more, → xiv (towards
+///    blue: "more blue cells than orange cells") or xv (towards orange).
+pub fn classify(measures: &Measures, params: &PhaseParams, starting_blue_share: Option<f64>) -> Classification {
     let m = measures;
     let p = params;
     let f = p.clustered_min_fraction;
@@ -198,6 +201,19 @@ pub fn classify(measures: &Measures, params: &PhaseParams) -> Classification {
         // too, and have a high segregation index for the same reason.
         if m.mixed_segregation >= p.separate_min_segregation {
             return done(Phase::Iv, format!("{pattern} >= {} (sorted clusters touching); {shape}", p.separate_min_segregation));
+        }
+        // The paper's xiv and xv are partially sorted clusters whose composition has moved
+        // away from the starting 60:40 (Results L221); a constant population cannot move.
+        if let Some(start) = starting_blue_share {
+            let share = m.n_blue as f64 / (m.n_blue + m.n_orange) as f64;
+            let shift = share - start;
+            if shift.abs() >= p.composition_min_shift {
+                let (phase, towards) = if shift > 0.0 { (Phase::Xiv, "blue") } else { (Phase::Xv, "orange") };
+                return done(
+                    phase,
+                    format!("{pattern}; {shape}; more {towards}: blue share {share:.2} from {start:.2} ({shift:+.2}, |shift| >= {})", p.composition_min_shift),
+                );
+            }
         }
         return done(Phase::V, format!("{pattern}; {shape}"));
     }

@@ -1,8 +1,9 @@
 //! Every threshold of the annotator, with the reason for its default.
 //!
 //! The defaults were set from the model's force law and the paper's wording *before* looking at
-//! simulations; REPORT.md says which (if any) were revisited on the calibration slices
-//! J_BO ∈ {0.00, 0.05, 0.13}.
+//! simulations; each field's comment says which (if any) were revisited on the calibration
+//! slices J_BO ∈ {0.00, 0.05, 0.13} (docs/results.md has the measurements), and
+//! `composition_min_shift` was set on the proliferating J_BO = 0.05 slice.
 
 use serde::{Deserialize, Serialize};
 
@@ -119,6 +120,16 @@ pub struct PhaseParams {
     /// pair, 0.5). First choice 0.35; on the calibration slices the paper's xi spots
     /// (J_BO = 0.13) had radii 0.06–0.26 and its vii spots (J_BO = 0.05) 0.26–0.59, so 0.25.
     pub single_spot_max_radius: f64,
+    /// Partially sorted clusters of a proliferating run are xiv ("more blue cells than orange
+    /// cells") or xv (more orange) when the blue share of the frame has moved at least this far
+    /// from the starting share (default 0.15). Why: with contact-inhibited division the type
+    /// that adheres more weakly to itself has fewer neighbours, divides more and takes over,
+    /// which is what the paper describes at J_BO = 0.05 with one homotypic adhesion at its
+    /// weakest. At a few hundred cells the share of a population that keeps its composition
+    /// varies by √(0.6 · 0.4 / 250) ≈ 0.03, so 0.15 is five of those. Chosen after seeing the
+    /// proliferating J_BO = 0.05 slice (docs/results.md, "xiv and xv"): its five xiv claims
+    /// 0.78–0.83 from 0.60, its diagonal (v) 0.52–0.61, and the J_OO = 0.05 column 0.24–0.30.
+    pub composition_min_shift: f64,
 }
 
 impl Default for PhaseParams {
@@ -140,6 +151,7 @@ impl Default for PhaseParams {
             stripe_min_elongation: 0.8,
             tight_min_coordination: 9.0,
             single_spot_max_radius: 0.25,
+            composition_min_shift: 0.15,
         }
     }
 }
@@ -166,6 +178,7 @@ impl PhaseParams {
             ("matrix_min_fraction", self.matrix_min_fraction),
             ("stripe_min_interface_fraction", self.stripe_min_interface_fraction),
             ("stripe_min_elongation", self.stripe_min_elongation),
+            ("composition_min_shift", self.composition_min_shift),
         ] {
             if !(0.0..=1.0).contains(&value) {
                 return invalid(name, value, "[0, 1]");

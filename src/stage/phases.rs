@@ -28,6 +28,10 @@ pub struct PhasesParams {
     pub half_width: f64,
     /// The annotator's thresholds (pipeline.yaml's `phases:` section).
     pub annotator: PhaseParams,
+    /// The share of blue among blue and orange cells at the start, for a proliferating run
+    /// (whose composition can move: phases xiv and xv); absent for a constant population.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub starting_blue_share: Option<f64>,
 }
 
 /// Names the phase of the final frame of every simulation in `positions`. The phases are the
@@ -36,13 +40,16 @@ pub struct PhasesParams {
 /// blue-orange ground truth phase classification".
 pub fn phases(positions: &Table, params: &PhasesParams) -> Result<RecordBatch, StageError> {
     params.annotator.validate()?;
+    if let Some(share) = params.starting_blue_share.filter(|s| !(0.0..=1.0).contains(s)) {
+        return Err(StageError::Input { path: positions.path.clone(), message: format!("starting_blue_share {share} is outside [0, 1]") });
+    }
     let (mut sims, mut names, mut reasons) = (Vec::new(), Vec::new(), Vec::new());
     let mut measures: Vec<serde_json::Map<String, serde_json::Value>> = Vec::new();
     for cloud in frames(positions, &FrameSelection::Final)? {
         let (points, types): (Vec<[f64; 2]>, Vec<u8>) = cloud.points.iter().filter(|p| p.1 < 2).map(|p| (p.0, p.1)).unzip();
         let measured = measure(&points, &types, params.half_width, &params.annotator)
             .map_err(|e| StageError::Input { path: positions.path.clone(), message: format!("{}: {e}", cloud.sim) })?;
-        let named = classify(&measured, &params.annotator);
+        let named = classify(&measured, &params.annotator, params.starting_blue_share);
         sims.push(cloud.sim);
         names.push(named.phase.as_str().to_string());
         reasons.push(named.reason);
