@@ -66,26 +66,29 @@ fn separate_blue_and_orange_clusters_are_iv() {
     assert_phase(&f, Phase::Iv);
 }
 
+/// One hexagonal cluster (≈ 200 cells) of randomly intermixed types, 60 % blue on average.
+fn random_cluster(seed: u64) -> Frame {
+    let mut f = Frame::default();
+    let mut rng = Lcg(seed);
+    hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, _| if rng.next_f64() < 0.6 { BLUE } else { ORANGE });
+    f
+}
+
 #[test]
 fn one_cluster_of_randomly_intermixed_types_is_v() {
     for seed in 1..=10 {
-        let mut f = Frame::default();
-        let mut rng = Lcg(seed);
-        hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, _| if rng.next_f64() < 0.6 { BLUE } else { ORANGE });
-        assert_phase(&f, Phase::V);
+        assert_phase(&random_cluster(seed), Phase::V);
     }
 }
 
 #[test]
 fn an_intermixed_cluster_whose_composition_moved_is_xiv_or_xv_with_proliferation_only() {
-    // The same random clusters (≈ 200 cells, blue share 0.6 ± 0.035 each), from three starting
-    // shares. Started at 0.35, blue has gained ≈ 0.25 ≥ 0.15: "more blue cells than orange
-    // cells" (xiv); started at 0.85, orange has (xv); started at 0.6, nothing moved (v); and a
-    // constant population, whose composition cannot move, stays v whatever its share.
+    // The same random clusters (blue share 0.6 ± 0.035 each), from three starting shares.
+    // Started at 0.35, blue has gained ≈ 0.25 ≥ 0.15: "more blue cells than orange cells"
+    // (xiv); started at 0.85, orange has (xv); started at 0.6, nothing moved (v); and a constant
+    // population, whose composition cannot move, stays v whatever its share.
     for seed in 1..=10 {
-        let mut f = Frame::default();
-        let mut rng = Lcg(seed);
-        hex_cluster(&mut f, [0.0, 0.0], 7.5, |_, _| if rng.next_f64() < 0.6 { BLUE } else { ORANGE });
+        let f = random_cluster(seed);
         for (start, expected) in [(Some(0.35), Phase::Xiv), (Some(0.85), Phase::Xv), (Some(0.6), Phase::V), (None, Phase::V)] {
             let (phase, reason) = phase_from(&f, start);
             assert_eq!(phase, expected, "seed {seed}, starting share {start:?}: {reason}");
