@@ -64,6 +64,8 @@ fn every_preset_has_the_papers_number_of_simulations() {
         ("three-types.yaml", 8 * 8 * 4 * 2),
         // Its baseline: the same points less green.
         ("two-types.yaml", 8 * 8 * 4 * 2),
+        // The same types with proliferation, on four slices of the proliferating grid.
+        ("three-types-proliferation.yaml", 6 * 6 * 4),
         // One slice run twice as long, analysed at 5,000,000 steps and at the end.
         ("run-length-slice005-at5M.yaml", 8 * 8),
         ("run-length-slice005-final.yaml", 8 * 8),
@@ -71,7 +73,7 @@ fn every_preset_has_the_papers_number_of_simulations() {
         assert_eq!(simulations(&graph(preset)), expected, "{preset}");
     }
     let shipped = yaml_files("pipelines");
-    assert_eq!(shipped.len(), 17, "a preset was added without a check here: {shipped:?}");
+    assert_eq!(shipped.len(), 18, "a preset was added without a check here: {shipped:?}");
 }
 
 /// The `.yaml` files directly in `dir` (relative to the crate).
@@ -163,10 +165,29 @@ fn the_slice_presets_are_slices_of_the_full_sweeps() {
             assert_eq!((simulations(&slice), per_simulation_keys(&slice)), (8 * 8 * j_bo.len(), point_keys(whole, in_cut)), "{preset}");
         }
     }
+    // The three-type proliferating study grows as the proliferating sweep does, in its box, and
+    // has three-types.yaml's types; its J_BO = 0.25 slice is a cut of it.
+    let growing_three = graph("three-types-proliferation.yaml");
+    let (grown, typed) = (&proliferating.pipeline.points[0].model, &three.pipeline.points[0].model);
+    for point in &growing_three.pipeline.points {
+        let m = &point.model;
+        assert_eq!(
+            (&m.proliferation, m.half_width, m.edge_margin, m.steps, m.n_cells),
+            (&grown.proliferation, grown.half_width, grown.edge_margin, grown.steps, 200)
+        );
+        assert_eq!(
+            (&m.fractions, &m.adhesion[2], m.adhesion[0][2], m.adhesion[1][2]),
+            (&typed.fractions, &typed.adhesion[2], typed.adhesion[0][2], typed.adhesion[1][2])
+        );
+    }
+    let cut = graph("slices/three-types-proliferation-jbo025.yaml");
+    let wanted = point_keys(&growing_three, |point| point.model.adhesion[0][1] == 0.25);
+    assert_eq!((simulations(&cut), per_simulation_keys(&cut)), (6 * 6, wanted));
     let shipped = yaml_files("pipelines/slices");
     // Besides `expected`: L20, the two proliferating J_BO = 0.25 variants, the four other
-    // proliferating cuts, the domain-size one and the three-type cuts with their baselines (6).
-    assert_eq!(shipped.len(), expected.len() + 14, "a slice preset was added without a check here: {shipped:?}");
+    // proliferating cuts, the domain-size one, the three-type cuts with their baselines (6) and
+    // the three-type proliferating one.
+    assert_eq!(shipped.len(), expected.len() + 15, "a slice preset was added without a check here: {shipped:?}");
 }
 
 #[test]
