@@ -267,10 +267,18 @@ fn protocol_sentence(results: &Table) -> Result<String, StageError> {
         .collect();
     protocols.sort();
     protocols.dedup();
-    Ok(format!(
-        "**Protocol:** {}. The paper's (brackets): Ward on all 1,536 simulations, every one hand-labelled, cut at its 12 phases; its cluster-to-phase matching is not stated.\n",
-        protocols.join("; ")
-    ))
+    // The paper's sweeps and their numbers of phases (Methods L131, L170; Tables S1–S6).
+    let mut papers: Vec<&str> = results
+        .string_column("population")?
+        .iter()
+        .map(|population| match population.as_str() {
+            "proliferating" => "Ward on all 648 proliferating simulations, every one hand-labelled, cut at its 10 phases",
+            _ => "Ward on all 1,536 simulations, every one hand-labelled, cut at its 12 phases",
+        })
+        .collect();
+    papers.sort();
+    papers.dedup();
+    Ok(format!("**Protocol:** {}. The paper's (brackets): {}; its cluster-to-phase matching is not stated.\n", protocols.join("; "), papers.join("; ")))
 }
 
 /// One-to-one / many-to-one accuracy per J_BO slice of every both-types image combination (the
@@ -527,6 +535,27 @@ pub fn format_results(results: &Table) -> Result<String, StageError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use arrow_array::{ArrayRef, UInt64Array};
+
+    #[test]
+    fn the_protocol_names_the_papers_sweep_of_each_population() {
+        // One score row per population: the paper clustered 1,536 constant runs at 12 phases
+        // and 648 proliferating ones at 10 (Methods L131; Tables S1–S6).
+        let strings = |v: &[&str]| -> ArrayRef { Arc::new(StringArray::from(v.to_vec())) };
+        let counts = |v: &[u64]| -> ArrayRef { Arc::new(UInt64Array::from(v.to_vec())) };
+        let rows = crate::table::test_table(vec![
+            ("population", strings(&["constant", "proliferating"])),
+            ("cluster_on", strings(&["scored", "scored"])),
+            ("k", counts(&[9, 7])),
+            ("n_sims", counts(&[187, 61])),
+            ("n_scored", counts(&[187, 61])),
+            ("n_phases", counts(&[9, 7])),
+        ]);
+        let sentence = protocol_sentence(&rows).unwrap();
+        assert!(sentence.contains("cut at k = 7 (7 phases among the labelled), scored on the 61 labelled"), "{sentence}");
+        let papers = "The paper's (brackets): Ward on all 1,536 simulations, every one hand-labelled, cut at its 12 phases; Ward on all 648 proliferating simulations, every one hand-labelled, cut at its 10 phases;";
+        assert!(sentence.contains(papers), "{sentence}");
+    }
 
     /// Two-type models at 60:40, N = 200, at every (J_BB, J_OO, J_BO) of `values`.
     fn grid(values: &[f64]) -> Vec<ModelParams> {
