@@ -713,12 +713,8 @@ mod tests {
     #[test]
     fn only_a_proliferating_runs_annotator_is_told_the_starting_composition() {
         // 60:40 of 50 cells is 30 blue; with a third type, blue's share of blue and orange.
-        for (fractions, share) in ["[0.6, 0.4]", "[0.5, 0.3, 0.2]"].iter().zip([0.6, 0.625]) {
-            let (types, adhesion) = if fractions.matches(',').count() == 2 {
-                ("cell_types: [blue, orange, green]\n", "  adhesion: [[0.1, 0.1, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, 0.0]]\n")
-            } else {
-                ("", "")
-            };
+        let three_types = ("cell_types: [blue, orange, green]\n", "  adhesion: [[0.1, 0.1, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, 0.0]]\n");
+        for ((types, adhesion), fractions, share) in [(("", ""), "[0.6, 0.4]", 0.6), (three_types, "[0.5, 0.3, 0.2]", 0.625)] {
             let text = format!(
                 "seed: 3\n{types}sweep:\n  j_bb: [0.1]\n  proliferation: [false, true]\nsimulate:\n  n_cells: 50\n  fractions: {fractions}\n{adhesion}labels:\n  source: none\n"
             );

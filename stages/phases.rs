@@ -59,9 +59,6 @@ fn run(args: Args) -> Result<ExitCode> {
     if !(half_width.is_finite() && half_width > 0.0) {
         bail!("--half-width {half_width}: allowed a finite half-width > 0");
     }
-    if let Some(share) = args.starting_blue_share.filter(|s| !(0.0..=1.0).contains(s)) {
-        bail!("--starting-blue-share {share}: allowed a share in [0, 1]");
-    }
     let params = PhasesParams { half_width, annotator, starting_blue_share: args.starting_blue_share };
     let batch = phases(&Table::read_any(input)?, &params)?;
     write_standalone(StageKind::Phases, &params, &[("positions", input)], &batch, &[], &args.io.out)?;

@@ -237,6 +237,9 @@ fn the_phase_annotator_runs_on_a_microscopy_csv_and_refuses_bad_thresholds() {
     assert!(!stderr(&output).contains("<input>"), "the parser's placeholder, not the file: {}", stderr(&output));
     let output = run(phases, &["--input", "cells.csv", "--half-width=-1", "--out", "q.parquet"], &scratch);
     assert!(stderr(&output).contains("--half-width -1: allowed a finite half-width > 0"), "{}", stderr(&output));
+    let output = run(phases, &["--input", "cells.csv", "--half-width", "10", "--starting-blue-share", "1.5", "--out", "q.parquet"], &scratch);
+    assert!(stderr(&output).contains("starting_blue_share = 1.5 is out of range: allowed [0, 1]"), "{}", stderr(&output));
+    assert!(!scratch.path().join("q.parquet").exists(), "no partial output");
 }
 
 #[test]

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::StageError;
 use crate::labels::{self, Conflicts, Population};
-use crate::phases::{PhaseParams, ReplicateConsistency, classify, measure, replicate_consistency};
+use crate::phases::{PhaseParams, PhasesError, ReplicateConsistency, classify, measure, replicate_consistency};
 use crate::stage::diagrams::{FrameSelection, frames};
 use crate::table::{self, Table};
 
@@ -40,8 +40,8 @@ pub struct PhasesParams {
 /// blue-orange ground truth phase classification".
 pub fn phases(positions: &Table, params: &PhasesParams) -> Result<RecordBatch, StageError> {
     params.annotator.validate()?;
-    if let Some(share) = params.starting_blue_share.filter(|s| !(0.0..=1.0).contains(s)) {
-        return Err(StageError::Input { path: positions.path.clone(), message: format!("starting_blue_share {share} is outside [0, 1]") });
+    if let Some(value) = params.starting_blue_share.filter(|s| !(0.0..=1.0).contains(s)) {
+        return Err(PhasesError::InvalidParameter { name: "starting_blue_share", value, allowed: "[0, 1]" }.into());
     }
     let (mut sims, mut names, mut reasons) = (Vec::new(), Vec::new(), Vec::new());
     let mut measures: Vec<serde_json::Map<String, serde_json::Value>> = Vec::new();
